@@ -1,0 +1,64 @@
+cmake_minimum_required(VERSION 3.18)
+project(FlapIR VERSION 0.1.0 LANGUAGES CXX)
+
+# FlapIR: indicial-response blade-element solver for flapping-wing vehicles.
+# Layers: flapir_physics (solver core, Eigen only) <- flapir_io (YAML, CSV) <- flapir CLI.
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+
+option(FLAPIR_WERROR "Treat compiler warnings as errors" OFF)
+option(FLAPIR_SANITIZE "Build with address and undefined-behaviour sanitizers" OFF)
+option(FLAPIR_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(FLAPIR_BUILD_BENCHMARKS "Build the Google Benchmark targets" ON)
+
+# Dependencies: Debian packages only (scripts/deps.sh names them).
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(yaml-cpp REQUIRED)
+find_package(CLI11 REQUIRED)
+
+add_library(flapir_warnings INTERFACE)
+target_compile_options(flapir_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wconversion
+  -Wno-sign-conversion $<$<BOOL:${FLAPIR_WERROR}>:-Werror>)
+# Results identical across builds: no fused multiply-add contraction.
+target_compile_options(flapir_warnings INTERFACE -ffp-contract=off)
+if(FLAPIR_SANITIZE)
+  target_compile_options(flapir_warnings INTERFACE -fsanitize=address,undefined -fno-omit-frame-pointer)
+  target_link_options(flapir_warnings INTERFACE -fsanitize=address,undefined)
+endif()
+
+add_library(flapir_physics STATIC
+  src/physics/motion.cpp
+  src/physics/airfoil_polar.cpp
+  src/physics/unsteady_section.cpp
+  src/physics/lifting_line.cpp
+  src/physics/wing.cpp
+  src/physics/flapping_mav.cpp
+  src/physics/design.cpp
+  src/physics/theory.cpp)
+target_include_directories(flapir_physics PUBLIC include)
+target_link_libraries(flapir_physics PUBLIC Eigen3::Eigen PRIVATE flapir_warnings)
+
+add_library(flapir_io STATIC
+  src/io/config_loader.cpp
+  src/io/polar_reader.cpp
+  src/io/results_writer.cpp
+  src/io/atomic_file.cpp
+  src/io/input_error.cpp)
+target_include_directories(flapir_io PUBLIC include)
+target_link_libraries(flapir_io PUBLIC flapir_physics PRIVATE yaml-cpp flapir_warnings)
+
+add_executable(flapir src/cli/main.cpp)
+target_link_libraries(flapir PRIVATE flapir_io CLI11::CLI11 flapir_warnings)
+
+if(FLAPIR_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(FLAPIR_BUILD_BENCHMARKS)
+  add_subdirectory(tests/benchmarks)
+endif()

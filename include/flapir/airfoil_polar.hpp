@@ -1,0 +1,63 @@
+// Steady airfoil polar: c_l, c_d, c_m against angle of attack, with fast lookup.
+//
+// Out-of-range behaviour (documented contract): outside [alpha_min, alpha_max] the coefficients
+// are held at the end values (c_l slope 0) and the lookup reports `out_of_range`; the solver
+// counts such lookups and the summary reports their fraction.
+#pragma once
+
+#include <string>
+#include <vector>
+
+namespace flapir {
+
+// Coefficients at one angle. `cl_slope` is dc_l/dalpha (1/rad) of the interpolant.
+struct PolarPoint {
+  double cl = 0.0;
+  double cd = 0.0;
+  double cm = 0.0;  // about the quarter chord, positive nose-up
+  double cl_slope = 0.0;
+  bool out_of_range = false;
+};
+
+// One tabulated row, angle in degrees.
+struct PolarRow {
+  double alpha_deg = 0.0;
+  double cl = 0.0;
+  double cd = 0.0;
+  double cm = 0.0;
+};
+
+class AirfoilPolar {
+ public:
+  // Builds a polar from rows in any order. Rows with equal angles are merged (coefficients
+  // averaged). Throws std::invalid_argument when fewer than 2 distinct angles remain or a value
+  // is not finite. `name` identifies the polar in messages (a file path or a label).
+  AirfoilPolar(std::string name, std::vector<PolarRow> rows);
+
+  // The thin-airfoil polar c_l = 2 pi alpha, c_d = 0, c_m = 0 over [-limit, +limit] degrees.
+  static AirfoilPolar thin_airfoil(double limit_deg = 30.0);
+
+  // Linear interpolation at alpha (rad). O(1): a uniform bucket index locates the segment.
+  // Allocates nothing.
+  PolarPoint lookup(double alpha_rad) const;
+
+  const std::string& name() const { return name_; }
+  double alpha_min_rad() const { return alpha_.front(); }
+  double alpha_max_rad() const { return alpha_.back(); }
+  // Number of distinct angles after merging.
+  std::size_t size() const { return alpha_.size(); }
+  // Angles (deg) that had duplicates merged, and gaps wider than 3x the median spacing,
+  // as human-readable notes (empty when the table is clean).
+  const std::vector<std::string>& notes() const { return notes_; }
+  // Angle of zero lift (rad) by interpolation, or NaN if c_l does not change sign.
+  double zero_lift_alpha() const;
+
+ private:
+  std::string name_;
+  std::vector<double> alpha_, cl_, cd_, cm_, slope_;
+  std::vector<int> bucket_;  // segment index at the start of each uniform bucket
+  double bucket_origin_ = 0.0, bucket_inv_width_ = 0.0;
+  std::vector<std::string> notes_;
+};
+
+}  // namespace flapir

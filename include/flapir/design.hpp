@@ -1,0 +1,108 @@
+// Plain description of a flapping-wing design (thesis Table 4.1 as named fields).
+//
+// Units: SI throughout (m, s, kg/m^3, N); angles in degrees in the description, radians inside
+// the solver. Frames and signs (model.md §1): body axes x forward, y toward the right wing tip,
+// z down. Flap angle positive raises the tip, sweep angle positive moves the tip forward, pitch
+// and twist positive nose-up about the wing's span axis.
+#pragma once
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "flapir/airfoil_polar.hpp"
+#include "flapir/motion.hpp"
+
+namespace flapir {
+
+// Free-stream flight condition.
+struct FlightCondition {
+  double speed = 0.0;           // V_inf, m/s (0 = hover)
+  double density = 1.225;       // rho, kg/m^3
+  double axis_angle_deg = 0.0;  // gamma: flapping-axis angle to the flight path, nose up (deg)
+  // Reference speed for coefficients when speed == 0 (m/s); 0 = use the mean wing-tip speed.
+  double hover_reference_speed = 0.0;
+};
+
+// Spanwise chord distribution.
+enum class Planform { kRectangular, kTapered, kElliptic, kTabulated };
+
+// Placement of blade elements along the span.
+enum class ElementSpacing {
+  kUniform,  // equal strips (the thesis)
+  kCosine,   // strips clustered toward root and tip (better lifting-line accuracy)
+};
+
+// One spanwise station of a tabulated planform.
+struct ChordStation {
+  double r_over_R = 0.0;  // distance from root as a fraction of the root-to-tip length
+  double chord = 0.0;     // m
+};
+
+// Geometry of one wing (the right one; the left is its mirror image).
+struct WingGeometry {
+  double span = 0.3;               // R: root-to-tip length of the wing line, m
+  Planform planform = Planform::kRectangular;
+  double root_chord = 0.05;        // m (rectangular, tapered, elliptic: chord at the root)
+  double taper_ratio = 1.0;        // tip chord / root chord (tapered)
+  std::vector<ChordStation> chord_table;  // tabulated planform, linearly interpolated
+  double pitch_axis = 0.25;        // x_p: pitch axis, fraction of chord aft of the leading edge
+  double moment_axis = 0.25;       // chordwise position about which section moments are reported
+  double root_x = 0.0, root_y = 0.0, root_z = 0.0;  // wing-root point in body axes, m
+};
+
+// Prescribed motion of one wing (model.md §1, thesis eqs. 3.1-3.3).
+// theta(t, r) = pitch(t) + (r / R) * twist(t): twist is the tip twist, linear along the span.
+struct WingKinematics {
+  AngleMotion flap;   // beta(t)
+  AngleMotion sweep;  // Lambda(t)
+  AngleMotion pitch;  // uniform pitch alpha(t), including alpha_base as its mean
+  AngleMotion twist;  // tip twist, including twist_base as its mean
+};
+
+// One wing: name, geometry, airfoil and motion.
+struct WingDesign {
+  std::string name = "wing";
+  WingGeometry geometry;
+  std::shared_ptr<const AirfoilPolar> airfoil;  // required
+  WingKinematics kinematics;
+};
+
+// Finite-span correction (model.md §3).
+enum class FiniteSpanMode {
+  kNone,      // independent 2-D strips (infinite aspect ratio)
+  kMirror,    // nonlinear lifting line over the wing and its mirror image (default)
+  kHalfSpan,  // lifting line over the simulated half span only (the thesis's method)
+};
+
+// Simulation settings (thesis Table 4.1, arguments 1, 4, 5, 6).
+struct SimulationSettings {
+  int steps_per_cycle = 80;
+  int cycles = 3;           // cycles simulated
+  int cycles_averaged = 1;  // last cycles used for averages and the time history
+  int elements = 20;        // blade elements per wing
+  ElementSpacing spacing = ElementSpacing::kCosine;
+  FiniteSpanMode finite_span = FiniteSpanMode::kMirror;
+  double lifting_line_tolerance = 1e-10;  // Newton stop: max |residual| / max |Gamma|
+  int lifting_line_max_iterations = 50;
+};
+
+// A complete design: everything FlappingMAV needs.
+struct Design {
+  FlightCondition flight;
+  double frequency_hz = 5.0;  // flapping frequency f: one cycle lasts 1/f s
+  std::vector<WingDesign> wings;
+  SimulationSettings simulation;
+};
+
+// Upper bound on blade elements x steps the solver accepts (memory and time guard).
+inline constexpr long long kMaxElementSteps = 2'000'000'000LL;
+inline constexpr int kMaxElements = 2000;
+inline constexpr long long kMaxHistoryRows = 5'000'000LL;
+
+// Checks that `design` is physical and within the solver's limits. Returns an empty string when
+// valid, otherwise one message naming the offending field (e.g. "wings[0].geometry.root_chord
+// must be > 0 (got -1)").
+std::string validate(const Design& design);
+
+}  // namespace flapir

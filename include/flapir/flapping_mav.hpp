@@ -1,0 +1,84 @@
+// FlappingMAV: one complete flapping-wing design and its simulation (thesis ch. 4).
+//
+// Totals (model.md §4): each wing's loads plus its mirror image's (y -> -y: force (Fx, -Fy, Fz),
+// moment (-Mx, My, -Mz)); lift L = Fx sin(gamma) - Fz cos(gamma), thrust T = Fx cos(gamma) +
+// Fz sin(gamma) (thesis eqs. 3.43-3.44). Coefficients C = F / (q_ref S) with S the area of all
+// wings (both sides), q_ref = 1/2 rho V_ref^2, V_ref = V_inf, or in hover the configured
+// reference speed or the first wing's mean tip speed; moments also divided by the mean
+// aerodynamic chord; power coefficient P / (q_ref S V_ref).
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "flapir/design.hpp"
+#include "flapir/wing.hpp"
+
+namespace flapir {
+
+// Dimensional loads of the whole vehicle (or one wing pair) at one instant or averaged.
+struct Loads {
+  double fx = 0, fy = 0, fz = 0;  // N, body axes
+  double mx = 0, my = 0, mz = 0;  // N m, about the body origin
+  double lift = 0, thrust = 0;    // N
+  double power = 0;               // W, aerodynamic power required
+  Loads& operator+=(const Loads& o);
+  Loads& operator*=(double s);
+};
+
+// Non-dimensional coefficients of a Loads value.
+struct Coefficients {
+  double cl = 0, ct = 0, cfx = 0, cfy = 0, cfz = 0, cmx = 0, cmy = 0, cmz = 0, cp = 0;
+};
+
+// Averages and extremes over the averaged cycles.
+struct Summary {
+  Loads mean, downstroke, upstroke;  // downstroke: d beta / dt < 0 of the first wing
+  Coefficients mean_coefficients, downstroke_coefficients, upstroke_coefficients;
+  double peak_lift = 0, min_lift = 0, peak_thrust = 0, min_thrust = 0;  // N
+  double peak_power = 0, min_power = 0;                                 // W
+  // Propulsive efficiency T V_inf / P (model.md §4); NaN unless T > 0, P > 0 and V_inf > 0.
+  double efficiency = 0;
+  double reference_speed = 0;  // m/s
+  double reference_area = 0;   // m^2, all wings, both sides
+  double mean_chord = 0;       // m
+  int steps = 0;               // steps simulated
+  int averaged_steps = 0;
+  double out_of_range_fraction = 0;  // element-steps outside a polar (averaged cycles)
+  double mean_lifting_line_iterations = 0;
+  int lifting_line_failures = 0;     // steps whose lifting line did not converge
+  bool finite = true;                // every averaged load is finite
+  double run_time_s = 0;             // wall time of simulate()
+};
+
+// Time history of the averaged cycles: one row per step, columns named with units.
+struct History {
+  std::vector<std::string> columns;
+  std::vector<double> values;  // row-major, columns.size() per row
+  std::size_t rows() const { return columns.empty() ? 0 : values.size() / columns.size(); }
+};
+
+class FlappingMAV {
+ public:
+  // Builds the design. Throws std::invalid_argument with validate()'s message when invalid.
+  explicit FlappingMAV(Design design);
+
+  // Runs cycles * steps_per_cycle steps from an impulsive start and returns the averages of the
+  // last cycles_averaged cycles. When `history` is given, it receives the time history of those
+  // cycles (allocated before the time loop; the loop itself allocates nothing).
+  Summary simulate(History* history = nullptr);
+
+  const Design& design() const { return design_; }
+  const std::vector<Wing>& wings() const { return wings_; }
+  // Coefficients of `loads` with this design's reference values.
+  Coefficients coefficients(const Loads& loads) const;
+  double reference_speed() const { return reference_speed_; }
+  double reference_area() const { return reference_area_; }
+
+ private:
+  Design design_;
+  std::vector<Wing> wings_;
+  double reference_speed_ = 0, reference_area_ = 0, mean_chord_ = 0;
+};
+
+}  // namespace flapir

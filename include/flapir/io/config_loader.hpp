@@ -1,0 +1,28 @@
+// Loading a design from YAML (the `flapir simulate` file; schema in configs/README.md).
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "flapir/design.hpp"
+
+namespace flapir::io {
+
+// A design read from a file, with notes worth showing the user (polar gaps, merged angles).
+struct LoadedDesign {
+  Design design;
+  std::vector<std::string> notes;
+};
+
+// Reads and validates the design file at `path`. Relative file names inside it (airfoil
+// polars, motion tables) are resolved against the file's directory. Throws InputError naming
+// the file, the line and the key for: a missing file, YAML syntax errors, a missing required
+// key, an unknown key (with the nearest valid key suggested), a wrong type, or a non-physical
+// value (negative chord, zero steps, NaN, sizes beyond the solver's limits).
+LoadedDesign load_design(const std::string& path);
+
+// Writes `design` as a complete YAML design file that load_design() reads back to the same
+// design (motion tables inline, airfoil by its file path). Atomic.
+void write_design(const Design& design, const std::string& path);
+
+}  // namespace flapir::io

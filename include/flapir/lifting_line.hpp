@@ -1,0 +1,56 @@
+// Nonlinear numerical lifting line solved by Newton's method (model.md §3).
+//
+// References
+//  [1] J. D. Anderson, Fundamentals of Aerodynamics, §5.4-5.5 (Prandtl's lifting line, the
+//      nonlinear numerical method of Anderson, Corda & Van Wie); thesis eqs. 3.33-3.38.
+//  [2] W. F. Phillips, D. O. Snyder, "Modern adaptation of Prandtl's classic lifting-line
+//      theory", J. Aircraft 37(4), 2000 (Newton solution of the nonlinear system).
+//
+// Discretisation: the wing line is cut into strips with constant circulation Gamma_n; a
+// semi-infinite trailing vortex of strength Gamma_right - Gamma_left leaves each strip edge.
+// The induced angle at strip centre eta_n is alpha_i = (1 / (4 pi U_n)) sum_k dGamma_k /
+// (eta_n - eta_k), the discrete form of eq. 3.33 with the local speed U_n in place of V_inf (so
+// that hover works). Mirror mode adds the image wing's trailing vortices (Gamma(-eta) = Gamma(eta)).
+// Equations solved: F_n(Gamma) = Gamma_n - 1/2 U_n c_n c_l(alpha_unsteady,n - alpha_i,n) = 0.
+// Newton with Jacobian J = I + diag(1/2 c_n c_l'(alpha_eff,n)) K; the linear-range Jacobian
+// (slope 2 pi) is factored once, and refactored with the actual slopes when convergence slows.
+#pragma once
+
+#include <Eigen/Dense>
+#include <vector>
+
+#include "flapir/airfoil_polar.hpp"
+
+namespace flapir {
+
+class LiftingLine {
+ public:
+  LiftingLine() = default;
+  // Strip edges `edges` (size n+1, increasing, distance from the symmetry plane in m), strip
+  // chords (size n, m); `mirror` adds the image wing. Throws std::invalid_argument on bad sizes.
+  LiftingLine(const std::vector<double>& edges, const std::vector<double>& chords, bool mirror);
+
+  // Solves for the circulation given each strip's speed U_n (m/s) and unsteady angle (rad),
+  // warm-started from the previous solution. Writes the induced angles (rad) into
+  // `alpha_induced` (size n, preallocated). Returns the Newton iterations used (capped at
+  // max_iterations; converged() says whether the tolerance was met). Allocates nothing.
+  int solve(const double* speed, const double* alpha_unsteady, const AirfoilPolar& polar,
+            double tolerance, int max_iterations, double* alpha_induced);
+
+  bool converged() const { return converged_; }
+  // Circulation of the last solution, m^2/s.
+  const Eigen::VectorXd& circulation() const { return gamma_; }
+  // Influence matrix: induced downwash velocity (m/s) at strip n per unit Gamma_m.
+  const Eigen::MatrixXd& influence() const { return k_; }
+  void reset() { gamma_.setZero(); }
+
+ private:
+  void factor(const Eigen::VectorXd& slopes);
+  Eigen::MatrixXd k_;         // downwash influence, 1/m
+  Eigen::VectorXd chord_, gamma_, residual_, step_, downwash_, slope_, half_chord_slope_;
+  Eigen::MatrixXd jacobian_;
+  Eigen::PartialPivLU<Eigen::MatrixXd> lu_;
+  bool converged_ = false;
+};
+
+}  // namespace flapir

@@ -1,0 +1,73 @@
+// One wing of a FlappingMAV: kinematics, blade elements and finite-span correction (model.md
+// §1-§4, thesis ch. 3-4). The simulated wing is the right one; loads of its mirror image are
+// added by FlappingMAV.
+#pragma once
+
+#include <Eigen/Core>
+#include <vector>
+
+#include "flapir/design.hpp"
+#include "flapir/lifting_line.hpp"
+#include "flapir/motion.hpp"
+#include "flapir/unsteady_section.hpp"
+
+namespace flapir {
+
+// Loads and angles of one (right) wing at one step, in body axes about the body origin.
+struct WingStep {
+  Eigen::Vector3d force = Eigen::Vector3d::Zero();   // N
+  Eigen::Vector3d moment = Eigen::Vector3d::Zero();  // N m, about the body origin
+  double power = 0.0;          // aerodynamic power required, W (model.md §4)
+  double axis_moment = 0.0;    // torsional moment about the moment-reference axis, N m
+  double flap_deg = 0.0, sweep_deg = 0.0, pitch_root_deg = 0.0, pitch_tip_deg = 0.0;
+  double flap_rate = 0.0;      // d beta / dt, rad/s (downstroke: < 0)
+  int out_of_range = 0;        // elements whose effective angle left the polar
+  int lifting_line_iterations = 0;
+  bool lifting_line_converged = true;
+};
+
+class Wing {
+ public:
+  // Builds the wing's elements for `design` (already validated) and settings.
+  Wing(const WingDesign& design, const FlightCondition& flight, double frequency_hz,
+       const SimulationSettings& settings);
+
+  // Resets the state and starts impulsively at t = 0 (returns the step-0 loads).
+  WingStep start(bool finite_span);
+  // Advances the state from the last step by dt to time t and returns the loads; the
+  // lifting line runs only when `finite_span` is true (the shed-wake state does not depend on
+  // it, so skipping it in unlogged cycles changes nothing else; thesis §4.2 step 10).
+  WingStep advance(double t, double dt, bool finite_span);
+
+  double area() const { return area_; }                  // one wing, m^2
+  double mean_chord() const { return mean_chord_; }      // mean aerodynamic chord, m
+  double span() const { return span_; }                  // root-to-tip length R, m
+  int elements() const { return static_cast<int>(r_.size()); }
+  // Mean wing-tip speed over one cycle, relative to the body (m/s).
+  double mean_tip_speed(double frequency_hz, int samples) const;
+  // Element radii (m from the root) and the last step's sectional loads per unit span along
+  // the wing's section normal (N/m), for spanwise distributions.
+  const std::vector<double>& radii() const { return r_; }
+  const std::vector<double>& normal_force_per_span() const { return f_n_; }
+  const LiftingLine& lifting_line() const { return lifting_line_; }
+
+ private:
+  WingStep evaluate(double t, double dt, bool first, bool finite_span);
+
+  WingDesign design_;
+  Eigen::Vector3d air_velocity_, root_;
+  PeriodicAngle flap_, sweep_, pitch_, twist_;
+  double span_ = 0.0, area_ = 0.0, mean_chord_ = 0.0;
+  FiniteSpanMode mode_;
+  double tolerance_;
+  int max_iterations_;
+  // Parameters per element.
+  std::vector<double> r_, dr_;
+  std::vector<UnsteadySection> sections_;
+  LiftingLine lifting_line_;
+  // Work arrays (sized once).
+  std::vector<double> speed_, alpha_us_, alpha_i_, f_n_, section_rate_;
+  std::vector<Eigen::Vector3d> e_c_, e_n_;
+};
+
+}  // namespace flapir

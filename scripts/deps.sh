@@ -1,0 +1,16 @@
+#!/usr/bin/env bash
+# Installs FlapIR's build and run dependencies from Debian's packages when any is missing.
+# This list is the one place the dependencies are named.
+set -euo pipefail
+packages=(build-essential cmake libeigen3-dev libnlopt-cxx-dev libyaml-cpp-dev libgtest-dev
+          libbenchmark-dev libcli11-dev)
+missing=()
+for p in "${packages[@]}" "$@"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if [ ${#missing[@]} -gt 0 ]; then
+  echo "installing: ${missing[*]}" >&2
+  if [ "$(id -u)" -ne 0 ]; then sudo=sudo; else sudo=; fi
+  $sudo apt-get update -q
+  DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -q --no-install-recommends "${missing[@]}"
+fi

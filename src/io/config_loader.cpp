@@ -1,0 +1,505 @@
+// YAML design files: reading with file/line/key errors, and writing back.
+//
+// Structure and types are checked here; physical values are checked by flapir::validate()
+// (one place), whose message names the key path; the loader maps that path back to its line.
+#include "flapir/io/config_loader.hpp"
+
+#include <yaml-cpp/yaml.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <map>
+#include <sstream>
+
+#include "flapir/io/atomic_file.hpp"
+#include "flapir/io/input_error.hpp"
+#include "flapir/io/polar_reader.hpp"
+
+namespace flapir::io {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+std::size_t edit_distance(const std::string& a, const std::string& b) {
+  std::vector<std::size_t> row(b.size() + 1);
+  for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    std::size_t diag = row[0];
+    row[0] = i;
+    for (std::size_t j = 1; j <= b.size(); ++j) {
+      const std::size_t up = row[j];
+      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diag + (a[i - 1] == b[j - 1] ? 0 : 1)});
+      diag = up;
+    }
+  }
+  return row[b.size()];
+}
+
+std::string nearest(const std::string& word, const std::vector<std::string>& options) {
+  std::string best;
+  std::size_t best_d = std::numeric_limits<std::size_t>::max();
+  for (const std::string& o : options) {
+    const std::size_t d = edit_distance(word, o);
+    if (d < best_d) {
+      best_d = d;
+      best = o;
+    }
+  }
+  return best;
+}
+
+std::string join(const std::vector<std::string>& v) {
+  std::string out;
+  for (const std::string& s : v) out += (out.empty() ? "" : ", ") + s;
+  return out;
+}
+
+int line_of(const YAML::Node& n) { return n.Mark().line + 1; }
+
+// A YAML mapping at a key path, with typed accessors that raise InputError.
+class Section {
+ public:
+  Section(YAML::Node node, std::string path, const std::string& file,
+          std::map<std::string, int>& lines)
+      : node_(std::move(node)), path_(std::move(path)), file_(file), lines_(lines) {
+    if (!node_.IsMap())
+      throw InputError(file_, line_of(node_), path_.empty() ? "(top level)" : path_,
+                       "expected a mapping of keys to values");
+    lines_[path_] = line_of(node_);
+  }
+
+  std::string key(const std::string& k) const { return path_.empty() ? k : path_ + "." + k; }
+  bool has(const std::string& k) const { return static_cast<bool>(node_[k]); }
+  YAML::Node raw(const std::string& k) const { return node_[k]; }
+  int line() const { return line_of(node_); }
+  const std::string& path() const { return path_; }
+  const std::string& file() const { return file_; }
+  std::map<std::string, int>& lines() const { return lines_; }
+
+  // Rejects keys outside `allowed`, suggesting the nearest valid one.
+  void only(const std::vector<std::string>& allowed) const {
+    for (const auto& kv : node_) {
+      const std::string k = kv.first.as<std::string>();
+      if (std::find(allowed.begin(), allowed.end(), k) == allowed.end())
+        throw InputError(file_, line_of(kv.first), key(k),
+                         "unknown key; did you mean '" + nearest(k, allowed) +
+                             "'? (valid keys: " + join(allowed) + ")");
+    }
+  }
+
+  void require(const std::string& k, const std::string& what) const {
+    if (!has(k)) throw InputError(file_, line(), key(k), "required key missing: " + what);
+  }
+
+  double number(const std::string& k, double fallback) const {
+    if (!has(k)) return fallback;
+    const YAML::Node n = node_[k];
+    lines_[key(k)] = line_of(n);
+    if (!n.IsScalar()) throw InputError(file_, line_of(n), key(k), "expected a number");
+    try {
+      return n.as<double>();
+    } catch (const YAML::Exception&) {
+      throw InputError(file_, line_of(n), key(k),
+                       "expected a number, got '" + n.as<std::string>() + "'");
+    }
+  }
+
+  int integer(const std::string& k, int fallback) const {
+    if (!has(k)) return fallback;
+    const YAML::Node n = node_[k];
+    lines_[key(k)] = line_of(n);
+    if (n.IsScalar()) {
+      try {
+        const long long v = n.as<long long>();
+        if (v >= std::numeric_limits<int>::min() && v <= std::numeric_limits<int>::max())
+          return static_cast<int>(v);
+        throw InputError(file_, line_of(n), key(k), "integer out of range: " + n.as<std::string>());
+      } catch (const YAML::Exception&) {
+      }
+    }
+    throw InputError(file_, line_of(n), key(k),
+                     "expected an integer, got '" + (n.IsScalar() ? n.as<std::string>() : "a collection") + "'");
+  }
+
+  std::string text(const std::string& k, const std::string& fallback) const {
+    if (!has(k)) return fallback;
+    const YAML::Node n = node_[k];
+    lines_[key(k)] = line_of(n);
+    if (!n.IsScalar()) throw InputError(file_, line_of(n), key(k), "expected a text value");
+    return n.as<std::string>();
+  }
+
+  template <typename Enum>
+  Enum choice(const std::string& k, Enum fallback,
+              const std::vector<std::pair<std::string, Enum>>& options) const {
+    if (!has(k)) return fallback;
+    const std::string v = text(k, "");
+    std::vector<std::string> names;
+    for (const auto& [name, value] : options) {
+      if (name == v) return value;
+      names.push_back(name);
+    }
+    throw InputError(file_, line_of(node_[k]), key(k),
+                     "unknown value '" + v + "'; did you mean '" + nearest(v, names) +
+                         "'? (one of: " + join(names) + ")");
+  }
+
+  Section child(const std::string& k) const { return Section(node_[k], key(k), file_, lines_); }
+
+ private:
+  YAML::Node node_;
+  std::string path_;
+  const std::string& file_;
+  std::map<std::string, int>& lines_;
+};
+
+std::string resolve(const std::string& base_dir, const std::string& name) {
+  const fs::path p(name);
+  return p.is_absolute() ? name : (fs::path(base_dir) / p).lexically_normal().string();
+}
+
+// Reads a motion table file: rows "phase angle_deg" (phase in [0, 1) of a cycle).
+std::vector<AngleSample> read_motion_table(const std::string& path, const std::string& key,
+                                           const std::string& config, int config_line) {
+  std::ifstream in(path);
+  if (!in)
+    throw InputError(config, config_line, key, "cannot open the motion table '" + path + "'");
+  std::vector<AngleSample> out;
+  int line_no = 0;
+  for (std::string line; std::getline(in, line);) {
+    ++line_no;
+    const auto hash = line.find('#');
+    if (hash != std::string::npos) line = line.substr(0, hash);
+    std::replace(line.begin(), line.end(), ',', ' ');
+    std::istringstream is(line);
+    std::string a, b;
+    if (!(is >> a)) continue;
+    if (out.empty() && a == "phase") continue;  // header
+    char* end = nullptr;
+    AngleSample s;
+    s.phase = std::strtod(a.c_str(), &end);
+    const bool ok_a = *end == '\0';
+    if (!(is >> b)) throw InputError(path, line_no, "", "expected 'phase angle_deg'");
+    s.angle_deg = std::strtod(b.c_str(), &end);
+    if (!ok_a || *end != '\0') throw InputError(path, line_no, "", "expected two numbers");
+    if (!(s.phase >= 0.0 && s.phase < 1.0))
+      throw InputError(path, line_no, "", "phase must lie in [0, 1) (fraction of a cycle)");
+    if (!out.empty() && !(s.phase > out.back().phase))
+      throw InputError(path, line_no, "", "phases must increase strictly");
+    if (!std::isfinite(s.angle_deg)) throw InputError(path, line_no, "", "angle is not finite");
+    out.push_back(s);
+  }
+  if (out.size() < 3) throw InputError(path, 0, "", "a motion table needs at least 3 rows");
+  return out;
+}
+
+AngleMotion read_motion(const Section& s, const std::string& base_dir) {
+  s.only({"mean_deg", "amplitude_deg", "phase_deg", "multiple", "harmonics", "table"});
+  AngleMotion m;
+  m.mean_deg = s.number("mean_deg", 0.0);
+  const bool shorthand = s.has("amplitude_deg") || s.has("phase_deg") || s.has("multiple");
+  if (shorthand && s.has("harmonics"))
+    throw InputError(s.file(), s.line(), s.key("harmonics"),
+                     "give either amplitude_deg/phase_deg/multiple or a harmonics list, not both");
+  if (shorthand) {
+    Harmonic h{s.number("amplitude_deg", 0.0), s.number("phase_deg", 0.0),
+               s.number("multiple", 1.0)};
+    for (const char* k : {"amplitude_deg", "phase_deg", "multiple"}) {
+      if (s.has(k)) s.lines()[s.key("harmonics[0].") + k] = line_of(s.raw(k));
+    }
+    m.harmonics.push_back(h);
+  }
+  if (s.has("harmonics")) {
+    const YAML::Node list = s.raw("harmonics");
+    if (!list.IsSequence())
+      throw InputError(s.file(), line_of(list), s.key("harmonics"),
+                       "expected a list of {amplitude_deg, phase_deg, multiple}");
+    for (std::size_t i = 0; i < list.size(); ++i) {
+      Section h(list[i], s.key("harmonics[" + std::to_string(i) + "]"), s.file(), s.lines());
+      h.only({"amplitude_deg", "phase_deg", "multiple"});
+      h.require("amplitude_deg", "the harmonic's amplitude in degrees");
+      m.harmonics.push_back(
+          {h.number("amplitude_deg", 0.0), h.number("phase_deg", 0.0), h.number("multiple", 1.0)});
+    }
+  }
+  if (s.has("table")) {
+    const YAML::Node t = s.raw("table");
+    const std::string key = s.key("table");
+    s.lines()[key] = line_of(t);
+    if (t.IsScalar()) {
+      m.table_source = resolve(base_dir, t.as<std::string>());
+      m.table = read_motion_table(m.table_source, key, s.file(), line_of(t));
+    } else if (t.IsSequence()) {
+      for (std::size_t i = 0; i < t.size(); ++i) {
+        const YAML::Node row = t[i];
+        const std::string rk = key + "[" + std::to_string(i) + "]";
+        s.lines()[rk + ".phase"] = s.lines()[rk + ".angle_deg"] = line_of(row);
+        if (!row.IsSequence() || row.size() != 2)
+          throw InputError(s.file(), line_of(row), rk, "expected [phase, angle_deg]");
+        try {
+          m.table.push_back({row[0].as<double>(), row[1].as<double>()});
+        } catch (const YAML::Exception&) {
+          throw InputError(s.file(), line_of(row), rk, "expected two numbers [phase, angle_deg]");
+        }
+      }
+      m.table_source = "inline";
+    } else {
+      throw InputError(s.file(), line_of(t), key,
+                       "expected a file name or a list of [phase, angle_deg] rows");
+    }
+  }
+  return m;
+}
+
+WingDesign read_wing(const Section& s, const std::string& base_dir, std::size_t index,
+                     std::vector<std::string>& notes) {
+  s.only({"name", "airfoil", "geometry", "kinematics"});
+  WingDesign w;
+  w.name = s.text("name", "wing" + std::to_string(index));
+  s.require("airfoil", "a polar file (XFOIL, XFLR5 or columns) or 'thin_airfoil'");
+  const std::string airfoil = s.text("airfoil", "");
+  if (airfoil == "thin_airfoil") {
+    w.airfoil = std::make_shared<const AirfoilPolar>(AirfoilPolar::thin_airfoil());
+  } else {
+    const std::string path = resolve(base_dir, airfoil);
+    if (!fs::exists(path))
+      throw InputError(s.file(), line_of(s.raw("airfoil")), s.key("airfoil"),
+                       "polar file not found: " + path);
+    w.airfoil = read_polar(path);
+    for (const std::string& n : w.airfoil->notes()) notes.push_back(path + ": " + n);
+  }
+
+  s.require("geometry", "the wing's span, chord and axes");
+  const Section g = s.child("geometry");
+  g.only({"span", "planform", "root_chord", "taper_ratio", "chord_table", "pitch_axis",
+          "moment_axis", "root_x", "root_y", "root_z"});
+  WingGeometry& geo = w.geometry;
+  g.require("span", "root-to-tip length in m");
+  geo.span = g.number("span", 0.0);
+  geo.planform = g.choice<Planform>("planform", Planform::kRectangular,
+                                    {{"rectangular", Planform::kRectangular},
+                                     {"tapered", Planform::kTapered},
+                                     {"elliptic", Planform::kElliptic},
+                                     {"tabulated", Planform::kTabulated}});
+  if (geo.planform == Planform::kTabulated) {
+    g.require("chord_table", "a list of [r_over_R, chord] rows for a tabulated planform");
+    const YAML::Node t = g.raw("chord_table");
+    if (!t.IsSequence())
+      throw InputError(g.file(), line_of(t), g.key("chord_table"), "expected a list of [r_over_R, chord]");
+    for (std::size_t i = 0; i < t.size(); ++i) {
+      const std::string rk = g.key("chord_table[" + std::to_string(i) + "]");
+      g.lines()[rk + ".chord"] = g.lines()[rk + ".r_over_R"] = line_of(t[i]);
+      if (!t[i].IsSequence() || t[i].size() != 2)
+        throw InputError(g.file(), line_of(t[i]), rk, "expected [r_over_R, chord]");
+      try {
+        geo.chord_table.push_back({t[i][0].as<double>(), t[i][1].as<double>()});
+      } catch (const YAML::Exception&) {
+        throw InputError(g.file(), line_of(t[i]), rk, "expected two numbers [r_over_R, chord]");
+      }
+    }
+  } else {
+    g.require("root_chord", "chord at the root in m");
+    geo.root_chord = g.number("root_chord", 0.0);
+  }
+  geo.taper_ratio = g.number("taper_ratio", 1.0);
+  geo.pitch_axis = g.number("pitch_axis", geo.pitch_axis);
+  geo.moment_axis = g.number("moment_axis", geo.pitch_axis);
+  geo.root_x = g.number("root_x", 0.0);
+  geo.root_y = g.number("root_y", 0.0);
+  geo.root_z = g.number("root_z", 0.0);
+  g.lines()[g.key("root")] = g.line();
+
+  if (s.has("kinematics")) {
+    const Section k = s.child("kinematics");
+    k.only({"flap", "sweep", "pitch", "twist"});
+    AngleMotion* motions[] = {&w.kinematics.flap, &w.kinematics.sweep, &w.kinematics.pitch,
+                              &w.kinematics.twist};
+    const char* names[] = {"flap", "sweep", "pitch", "twist"};
+    for (int i = 0; i < 4; ++i)
+      if (k.has(names[i])) *motions[i] = read_motion(k.child(names[i]), base_dir);
+  }
+  return w;
+}
+
+// Maps a validate() message "<path> must be ..." to the line of <path> (or its parent).
+[[noreturn]] void raise_invalid(const std::string& file, const std::string& message,
+                                const std::map<std::string, int>& lines) {
+  std::string path = message.substr(0, message.find(' '));
+  std::string rest = message.substr(path.size() + 1);
+  for (std::string p = path;;) {
+    if (auto it = lines.find(p); it != lines.end()) throw InputError(file, it->second, path, rest);
+    const auto cut = p.find_last_of(".[");
+    if (cut == std::string::npos) break;
+    p = p.substr(0, cut);
+  }
+  throw InputError(file, 0, path, rest);
+}
+
+}  // namespace
+
+LoadedDesign load_design(const std::string& path) {
+  if (!fs::exists(path)) throw InputError(path, 0, "", "design file not found");
+  YAML::Node root;
+  try {
+    root = YAML::LoadFile(path);
+  } catch (const YAML::ParserException& e) {
+    throw InputError(path, e.mark.line + 1, "", "YAML syntax error: " + e.msg);
+  } catch (const YAML::Exception& e) {
+    throw InputError(path, 0, "", std::string("cannot read: ") + e.what());
+  }
+  if (!root || root.IsNull()) throw InputError(path, 0, "", "the design file is empty");
+  const std::string base_dir = fs::path(path).parent_path().string();
+  std::map<std::string, int> lines;
+  LoadedDesign out;
+  Design& d = out.design;
+  const Section top(root, "", path, lines);
+  top.only({"flight", "frequency_hz", "wings", "simulation"});
+
+  top.require("flight", "speed (m/s) and density (kg/m^3)");
+  const Section f = top.child("flight");
+  f.only({"speed", "density", "axis_angle_deg", "hover_reference_speed"});
+  f.require("speed", "flight speed V_inf in m/s (0 for hover)");
+  f.require("density", "air density in kg/m^3 (1.225 at sea level)");
+  d.flight.speed = f.number("speed", 0.0);
+  d.flight.density = f.number("density", 0.0);
+  d.flight.axis_angle_deg = f.number("axis_angle_deg", 0.0);
+  d.flight.hover_reference_speed = f.number("hover_reference_speed", 0.0);
+
+  top.require("frequency_hz", "flapping frequency in Hz");
+  d.frequency_hz = top.number("frequency_hz", 0.0);
+
+  if (top.has("simulation")) {
+    const Section s = top.child("simulation");
+    s.only({"steps_per_cycle", "cycles", "cycles_averaged", "elements", "spacing",
+            "finite_span", "lifting_line_tolerance", "lifting_line_max_iterations"});
+    SimulationSettings& sim = d.simulation;
+    sim.steps_per_cycle = s.integer("steps_per_cycle", sim.steps_per_cycle);
+    sim.cycles = s.integer("cycles", sim.cycles);
+    sim.cycles_averaged = s.integer("cycles_averaged", sim.cycles_averaged);
+    sim.elements = s.integer("elements", sim.elements);
+    sim.spacing = s.choice<ElementSpacing>(
+        "spacing", sim.spacing, {{"cosine", ElementSpacing::kCosine}, {"uniform", ElementSpacing::kUniform}});
+    sim.finite_span = s.choice<FiniteSpanMode>("finite_span", sim.finite_span,
+                                               {{"mirror", FiniteSpanMode::kMirror},
+                                                {"half_span", FiniteSpanMode::kHalfSpan},
+                                                {"none", FiniteSpanMode::kNone}});
+    sim.lifting_line_tolerance = s.number("lifting_line_tolerance", sim.lifting_line_tolerance);
+    sim.lifting_line_max_iterations =
+        s.integer("lifting_line_max_iterations", sim.lifting_line_max_iterations);
+  }
+
+  top.require("wings", "a list of wings");
+  const YAML::Node wings = top.raw("wings");
+  if (!wings.IsSequence() || wings.size() == 0)
+    throw InputError(path, line_of(wings), "wings", "expected a non-empty list of wings");
+  lines["wings"] = line_of(wings);
+  for (std::size_t i = 0; i < wings.size(); ++i) {
+    const Section w(wings[i], "wings[" + std::to_string(i) + "]", path, lines);
+    d.wings.push_back(read_wing(w, base_dir, i, out.notes));
+  }
+
+  const std::string error = validate(d);
+  if (!error.empty()) raise_invalid(path, error, lines);
+  return out;
+}
+
+namespace {
+
+void emit_motion(YAML::Emitter& e, const char* name, const AngleMotion& m) {
+  e << YAML::Key << name << YAML::Value << YAML::BeginMap;
+  e << YAML::Key << "mean_deg" << YAML::Value << m.mean_deg;
+  if (!m.harmonics.empty()) {
+    e << YAML::Key << "harmonics" << YAML::Value << YAML::BeginSeq;
+    for (const Harmonic& h : m.harmonics)
+      e << YAML::Flow << YAML::BeginMap << YAML::Key << "amplitude_deg" << YAML::Value
+        << h.amplitude_deg << YAML::Key << "phase_deg" << YAML::Value << h.phase_deg
+        << YAML::Key << "multiple" << YAML::Value << h.multiple << YAML::EndMap;
+    e << YAML::EndSeq;
+  }
+  if (!m.table.empty()) {
+    e << YAML::Key << "table" << YAML::Value << YAML::BeginSeq;
+    for (const AngleSample& s : m.table)
+      e << YAML::Flow << YAML::BeginSeq << s.phase << s.angle_deg << YAML::EndSeq;
+    e << YAML::EndSeq;
+  }
+  e << YAML::EndMap;
+}
+
+const char* name_of(Planform p) {
+  switch (p) {
+    case Planform::kRectangular: return "rectangular";
+    case Planform::kTapered: return "tapered";
+    case Planform::kElliptic: return "elliptic";
+    case Planform::kTabulated: return "tabulated";
+  }
+  return "rectangular";
+}
+
+}  // namespace
+
+void write_design(const Design& d, const std::string& path) {
+  YAML::Emitter e;
+  e.SetDoublePrecision(17);
+  e << YAML::BeginMap;
+  e << YAML::Key << "flight" << YAML::Value << YAML::BeginMap
+    << YAML::Key << "speed" << YAML::Value << d.flight.speed
+    << YAML::Key << "density" << YAML::Value << d.flight.density
+    << YAML::Key << "axis_angle_deg" << YAML::Value << d.flight.axis_angle_deg
+    << YAML::Key << "hover_reference_speed" << YAML::Value << d.flight.hover_reference_speed
+    << YAML::EndMap;
+  e << YAML::Key << "frequency_hz" << YAML::Value << d.frequency_hz;
+  const SimulationSettings& s = d.simulation;
+  e << YAML::Key << "simulation" << YAML::Value << YAML::BeginMap
+    << YAML::Key << "steps_per_cycle" << YAML::Value << s.steps_per_cycle
+    << YAML::Key << "cycles" << YAML::Value << s.cycles
+    << YAML::Key << "cycles_averaged" << YAML::Value << s.cycles_averaged
+    << YAML::Key << "elements" << YAML::Value << s.elements
+    << YAML::Key << "spacing" << YAML::Value
+    << (s.spacing == ElementSpacing::kUniform ? "uniform" : "cosine")
+    << YAML::Key << "finite_span" << YAML::Value
+    << (s.finite_span == FiniteSpanMode::kNone       ? "none"
+        : s.finite_span == FiniteSpanMode::kHalfSpan ? "half_span"
+                                                     : "mirror")
+    << YAML::Key << "lifting_line_tolerance" << YAML::Value << s.lifting_line_tolerance
+    << YAML::Key << "lifting_line_max_iterations" << YAML::Value << s.lifting_line_max_iterations
+    << YAML::EndMap;
+  e << YAML::Key << "wings" << YAML::Value << YAML::BeginSeq;
+  for (const WingDesign& w : d.wings) {
+    const WingGeometry& g = w.geometry;
+    e << YAML::BeginMap << YAML::Key << "name" << YAML::Value << w.name;
+    const std::string airfoil = w.airfoil->name() == AirfoilPolar::thin_airfoil().name()
+                                    ? "thin_airfoil"
+                                    : fs::absolute(w.airfoil->name()).string();
+    e << YAML::Key << "airfoil" << YAML::Value << airfoil;
+    e << YAML::Key << "geometry" << YAML::Value << YAML::BeginMap
+      << YAML::Key << "span" << YAML::Value << g.span
+      << YAML::Key << "planform" << YAML::Value << name_of(g.planform);
+    if (g.planform == Planform::kTabulated) {
+      e << YAML::Key << "chord_table" << YAML::Value << YAML::BeginSeq;
+      for (const ChordStation& c : g.chord_table)
+        e << YAML::Flow << YAML::BeginSeq << c.r_over_R << c.chord << YAML::EndSeq;
+      e << YAML::EndSeq;
+    } else {
+      e << YAML::Key << "root_chord" << YAML::Value << g.root_chord;
+    }
+    e << YAML::Key << "taper_ratio" << YAML::Value << g.taper_ratio
+      << YAML::Key << "pitch_axis" << YAML::Value << g.pitch_axis
+      << YAML::Key << "moment_axis" << YAML::Value << g.moment_axis
+      << YAML::Key << "root_x" << YAML::Value << g.root_x
+      << YAML::Key << "root_y" << YAML::Value << g.root_y
+      << YAML::Key << "root_z" << YAML::Value << g.root_z << YAML::EndMap;
+    e << YAML::Key << "kinematics" << YAML::Value << YAML::BeginMap;
+    emit_motion(e, "flap", w.kinematics.flap);
+    emit_motion(e, "sweep", w.kinematics.sweep);
+    emit_motion(e, "pitch", w.kinematics.pitch);
+    emit_motion(e, "twist", w.kinematics.twist);
+    e << YAML::EndMap << YAML::EndMap;
+  }
+  e << YAML::EndSeq << YAML::EndMap;
+  write_file_atomically(path, std::string(e.c_str()) + "\n");
+}
+
+}  // namespace flapir::io

@@ -1,0 +1,127 @@
+// Simulation results as CSV, YAML and a terminal table.
+#include "flapir/io/results_writer.hpp"
+
+#include <yaml-cpp/yaml.h>
+
+#include <cmath>
+#include <cstdio>
+#include <sstream>
+
+namespace flapir::io {
+
+namespace {
+
+// Shortest decimal that reads back to the same double.
+std::string number(double v) {
+  if (std::isnan(v)) return "nan";
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.17g", v);
+  for (int precision = 6; precision < 17; ++precision) {
+    char tryb[32];
+    std::snprintf(tryb, sizeof tryb, "%.*g", precision, v);
+    if (std::strtod(tryb, nullptr) == v) return tryb;
+  }
+  return buf;
+}
+
+void emit_loads(YAML::Emitter& e, const char* name, const Loads& l, const Coefficients& c) {
+  e << YAML::Key << name << YAML::Value << YAML::BeginMap;
+  const std::pair<const char*, double> rows[] = {
+      {"lift_N", l.lift}, {"thrust_N", l.thrust}, {"power_W", l.power}, {"Fx_N", l.fx},
+      {"Fy_N", l.fy},     {"Fz_N", l.fz},         {"Mx_Nm", l.mx},      {"My_Nm", l.my},
+      {"Mz_Nm", l.mz},    {"CL", c.cl},           {"CT", c.ct},         {"CP", c.cp},
+      {"CFx", c.cfx},     {"CFz", c.cfz},         {"CMy", c.cmy}};
+  for (const auto& [k, v] : rows) {
+    e << YAML::Key << k << YAML::Value;
+    if (std::isnan(v)) e << ".nan"; else e << v;
+  }
+  e << YAML::EndMap;
+}
+
+}  // namespace
+
+std::string history_csv(const History& h) {
+  std::string out;
+  for (std::size_t c = 0; c < h.columns.size(); ++c) out += (c ? "," : "") + h.columns[c];
+  out += '\n';
+  const std::size_t cols = h.columns.size();
+  for (std::size_t r = 0; r < h.rows(); ++r) {
+    for (std::size_t c = 0; c < cols; ++c) {
+      if (c) out += ',';
+      out += number(h.values[r * cols + c]);
+    }
+    out += '\n';
+  }
+  return out;
+}
+
+std::string summary_yaml(const Summary& s, const std::string& design_file) {
+  YAML::Emitter e;
+  e.SetDoublePrecision(10);
+  e << YAML::Comment("FlapIR summary. Lift is perpendicular to the flight path (up), thrust along "
+                     "it; power is the aerodynamic power required (W). Averages over the last "
+                     "cycles_averaged cycles; downstroke = d(flap)/dt < 0 of the first wing.");
+  e << YAML::BeginMap;
+  e << YAML::Key << "design" << YAML::Value << design_file;
+  emit_loads(e, "mean", s.mean, s.mean_coefficients);
+  emit_loads(e, "downstroke", s.downstroke, s.downstroke_coefficients);
+  emit_loads(e, "upstroke", s.upstroke, s.upstroke_coefficients);
+  e << YAML::Key << "extremes" << YAML::Value << YAML::BeginMap
+    << YAML::Key << "lift_max_N" << YAML::Value << s.peak_lift
+    << YAML::Key << "lift_min_N" << YAML::Value << s.min_lift
+    << YAML::Key << "thrust_max_N" << YAML::Value << s.peak_thrust
+    << YAML::Key << "thrust_min_N" << YAML::Value << s.min_thrust
+    << YAML::Key << "power_max_W" << YAML::Value << s.peak_power
+    << YAML::Key << "power_min_W" << YAML::Value << s.min_power << YAML::EndMap;
+  e << YAML::Key << "propulsive_efficiency" << YAML::Value;
+  if (std::isnan(s.efficiency)) e << ".nan"; else e << s.efficiency;
+  e << YAML::Key << "reference" << YAML::Value << YAML::BeginMap
+    << YAML::Key << "speed_m_s" << YAML::Value << s.reference_speed
+    << YAML::Key << "area_m2" << YAML::Value << s.reference_area
+    << YAML::Key << "mean_chord_m" << YAML::Value << s.mean_chord << YAML::EndMap;
+  e << YAML::Key << "solver" << YAML::Value << YAML::BeginMap
+    << YAML::Key << "steps" << YAML::Value << s.steps
+    << YAML::Key << "averaged_steps" << YAML::Value << s.averaged_steps
+    << YAML::Key << "out_of_polar_fraction" << YAML::Value << s.out_of_range_fraction
+    << YAML::Key << "lifting_line_mean_iterations" << YAML::Value << s.mean_lifting_line_iterations
+    << YAML::Key << "lifting_line_failures" << YAML::Value << s.lifting_line_failures
+    << YAML::Key << "finite" << YAML::Value << s.finite
+    << YAML::Key << "run_time_s" << YAML::Value << s.run_time_s << YAML::EndMap;
+  e << YAML::EndMap;
+  return std::string(e.c_str()) + "\n";
+}
+
+std::string summary_table(const Summary& s) {
+  std::ostringstream os;
+  char line[160];
+  std::snprintf(line, sizeof line, "%-12s %12s %12s %12s %10s %10s %10s\n", "", "lift [N]",
+                "thrust [N]", "power [W]", "CL", "CT", "CP");
+  os << line;
+  const std::pair<const char*, std::pair<const Loads*, const Coefficients*>> rows[] = {
+      {"mean", {&s.mean, &s.mean_coefficients}},
+      {"downstroke", {&s.downstroke, &s.downstroke_coefficients}},
+      {"upstroke", {&s.upstroke, &s.upstroke_coefficients}}};
+  for (const auto& [name, lc] : rows) {
+    std::snprintf(line, sizeof line, "%-12s %12.5g %12.5g %12.5g %10.4f %10.4f %10.4f\n", name,
+                  lc.first->lift, lc.first->thrust, lc.first->power, lc.second->cl,
+                  lc.second->ct, lc.second->cp);
+    os << line;
+  }
+  char efficiency[48];
+  if (std::isnan(s.efficiency)) {
+    std::snprintf(efficiency, sizeof efficiency, "n/a (needs T > 0, P > 0, V > 0)");
+  } else {
+    std::snprintf(efficiency, sizeof efficiency, "%.4f", s.efficiency);
+  }
+  std::snprintf(line, sizeof line,
+                "peak lift %.5g N, peak thrust %.5g N, peak power %.5g W; propulsive "
+                "efficiency %s\n",
+                s.peak_lift, s.peak_thrust, s.peak_power, efficiency);
+  os << line;
+  std::snprintf(line, sizeof line, "%d steps in %.3g ms; %.3g%% of element-steps outside the polar\n",
+                s.steps, s.run_time_s * 1e3, 100.0 * s.out_of_range_fraction);
+  os << line;
+  return os.str();
+}
+
+}  // namespace flapir::io

@@ -1,0 +1,187 @@
+// FlappingMAV: the time loop, mirror-wing totals, averages and coefficients (model.md §4).
+#include "flapir/flapping_mav.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <numbers>
+#include <stdexcept>
+
+namespace flapir {
+
+Loads& Loads::operator+=(const Loads& o) {
+  fx += o.fx; fy += o.fy; fz += o.fz;
+  mx += o.mx; my += o.my; mz += o.mz;
+  lift += o.lift; thrust += o.thrust; power += o.power;
+  return *this;
+}
+
+Loads& Loads::operator*=(double s) {
+  fx *= s; fy *= s; fz *= s;
+  mx *= s; my *= s; mz *= s;
+  lift *= s; thrust *= s; power *= s;
+  return *this;
+}
+
+namespace {
+constexpr double kDeg = std::numbers::pi / 180.0;
+
+// Loads of a wing and its mirror image, with lift and thrust (eqs. 3.43-3.44).
+Loads pair_loads(const WingStep& w, double gamma) {
+  Loads l;
+  l.fx = 2.0 * w.force.x();
+  l.fy = 0.0;
+  l.fz = 2.0 * w.force.z();
+  l.mx = 0.0;
+  l.my = 2.0 * w.moment.y();
+  l.mz = 0.0;
+  l.power = 2.0 * w.power;
+  l.lift = l.fx * std::sin(gamma) - l.fz * std::cos(gamma);
+  l.thrust = l.fx * std::cos(gamma) + l.fz * std::sin(gamma);
+  return l;
+}
+
+bool all_finite(const Loads& l) {
+  return std::isfinite(l.fx) && std::isfinite(l.fy) && std::isfinite(l.fz) &&
+         std::isfinite(l.mx) && std::isfinite(l.my) && std::isfinite(l.mz) &&
+         std::isfinite(l.power);
+}
+
+constexpr const char* kWingColumns[] = {
+    "flap_deg", "sweep_deg", "pitch_root_deg", "pitch_tip_deg", "Fx_N", "Fz_N", "My_Nm",
+    "lift_N", "thrust_N", "power_W", "axis_moment_Nm"};
+constexpr const char* kTotalColumns[] = {"Fx_N", "Fy_N", "Fz_N", "Mx_Nm", "My_Nm", "Mz_Nm",
+                                         "lift_N", "thrust_N", "power_W", "CL", "CT", "CFx",
+                                         "CFz", "CMy", "CP"};
+}  // namespace
+
+FlappingMAV::FlappingMAV(Design design) : design_(std::move(design)) {
+  const std::string error = validate(design_);
+  if (!error.empty()) throw std::invalid_argument(error);
+  for (const WingDesign& w : design_.wings) {
+    wings_.emplace_back(w, design_.flight, design_.frequency_hz, design_.simulation);
+    reference_area_ += 2.0 * wings_.back().area();
+  }
+  double chord_area = 0.0;
+  for (const Wing& w : wings_) chord_area += 2.0 * w.area() * w.mean_chord();
+  mean_chord_ = chord_area / reference_area_;
+  reference_speed_ = design_.flight.speed;
+  if (reference_speed_ == 0.0) {
+    reference_speed_ = design_.flight.hover_reference_speed > 0.0
+                           ? design_.flight.hover_reference_speed
+                           : wings_.front().mean_tip_speed(design_.frequency_hz, 360);
+  }
+}
+
+Coefficients FlappingMAV::coefficients(const Loads& l) const {
+  const double q = 0.5 * design_.flight.density * reference_speed_ * reference_speed_;
+  const double qs = q * reference_area_;
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  if (!(qs > 0.0)) return {nan, nan, nan, nan, nan, nan, nan, nan, nan};
+  const double qsc = qs * mean_chord_;
+  return {l.lift / qs, l.thrust / qs, l.fx / qs, l.fy / qs, l.fz / qs,
+          l.mx / qsc,  l.my / qsc,    l.mz / qsc, l.power / (qs * reference_speed_)};
+}
+
+Summary FlappingMAV::simulate(History* history) {
+  const auto clock_start = std::chrono::steady_clock::now();
+  const SimulationSettings& sim = design_.simulation;
+  const int total = sim.steps_per_cycle * sim.cycles;
+  const int first_logged = sim.steps_per_cycle * (sim.cycles - sim.cycles_averaged);
+  const double dt = 1.0 / (design_.frequency_hz * sim.steps_per_cycle);
+  const double gamma = design_.flight.axis_angle_deg * kDeg;
+  const std::size_t n_wings = wings_.size();
+
+  if (history) {
+    history->columns = {"time_s", "phase"};
+    for (const WingDesign& w : design_.wings)
+      for (const char* c : kWingColumns) history->columns.push_back(w.name + "." + c);
+    for (const char* c : kTotalColumns) history->columns.push_back(c);
+    history->values.clear();
+    history->values.reserve(history->columns.size() * static_cast<std::size_t>(total - first_logged));
+  }
+
+  Summary s;
+  s.steps = total;
+  s.peak_lift = s.peak_thrust = s.peak_power = -std::numeric_limits<double>::infinity();
+  s.min_lift = s.min_thrust = s.min_power = std::numeric_limits<double>::infinity();
+  int down_count = 0, up_count = 0;
+  long long out_of_range = 0, ll_iterations = 0;
+
+  for (int k = 0; k < total; ++k) {
+    const double t = k * dt;
+    const bool logged = k >= first_logged;
+    Loads total_loads;
+    double flap_rate = 0.0;
+    for (std::size_t w = 0; w < n_wings; ++w) {
+      const WingStep ws = k == 0 ? wings_[w].start(logged) : wings_[w].advance(t, dt, logged);
+      if (!logged) continue;
+      const Loads pair = pair_loads(ws, gamma);
+      total_loads += pair;
+      if (w == 0) flap_rate = ws.flap_rate;
+      out_of_range += ws.out_of_range;
+      ll_iterations += ws.lifting_line_iterations;
+      if (!ws.lifting_line_converged) ++s.lifting_line_failures;
+      if (history) {
+        const double row[] = {ws.flap_deg,  ws.sweep_deg,   ws.pitch_root_deg, ws.pitch_tip_deg,
+                              pair.fx,      pair.fz,        pair.my,           pair.lift,
+                              pair.thrust,  pair.power,     2.0 * ws.axis_moment};
+        if (w == 0) {
+          history->values.push_back(t);
+          history->values.push_back(std::fmod(t * design_.frequency_hz, 1.0));
+        }
+        history->values.insert(history->values.end(), std::begin(row), std::end(row));
+      }
+    }
+    if (!logged) continue;
+    s.mean += total_loads;
+    if (flap_rate < 0.0) {
+      s.downstroke += total_loads;
+      ++down_count;
+    } else {
+      s.upstroke += total_loads;
+      ++up_count;
+    }
+    s.peak_lift = std::max(s.peak_lift, total_loads.lift);
+    s.min_lift = std::min(s.min_lift, total_loads.lift);
+    s.peak_thrust = std::max(s.peak_thrust, total_loads.thrust);
+    s.min_thrust = std::min(s.min_thrust, total_loads.thrust);
+    s.peak_power = std::max(s.peak_power, total_loads.power);
+    s.min_power = std::min(s.min_power, total_loads.power);
+    if (!all_finite(total_loads)) s.finite = false;
+    if (history) {
+      const Coefficients c = coefficients(total_loads);
+      const double row[] = {total_loads.fx,  total_loads.fy,     total_loads.fz, total_loads.mx,
+                            total_loads.my,  total_loads.mz,     total_loads.lift,
+                            total_loads.thrust, total_loads.power, c.cl, c.ct, c.cfx, c.cfz,
+                            c.cmy, c.cp};
+      history->values.insert(history->values.end(), std::begin(row), std::end(row));
+    }
+  }
+
+  s.averaged_steps = total - first_logged;
+  s.mean *= 1.0 / s.averaged_steps;
+  if (down_count > 0) s.downstroke *= 1.0 / down_count;
+  if (up_count > 0) s.upstroke *= 1.0 / up_count;
+  s.mean_coefficients = coefficients(s.mean);
+  s.downstroke_coefficients = coefficients(s.downstroke);
+  s.upstroke_coefficients = coefficients(s.upstroke);
+  const double v = design_.flight.speed;
+  s.efficiency = (s.mean.thrust > 0.0 && s.mean.power > 0.0 && v > 0.0)
+                     ? s.mean.thrust * v / s.mean.power
+                     : std::numeric_limits<double>::quiet_NaN();
+  s.reference_speed = reference_speed_;
+  s.reference_area = reference_area_;
+  s.mean_chord = mean_chord_;
+  int elements = 0;
+  for (const Wing& w : wings_) elements += w.elements();
+  s.out_of_range_fraction =
+      static_cast<double>(out_of_range) / (static_cast<double>(elements) * s.averaged_steps);
+  s.mean_lifting_line_iterations =
+      static_cast<double>(ll_iterations) / (static_cast<double>(n_wings) * s.averaged_steps);
+  s.run_time_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - clock_start).count();
+  return s;
+}
+
+}  // namespace flapir

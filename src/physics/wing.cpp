@@ -1,0 +1,199 @@
+// One wing: blade-element kinematics (thesis eqs. 3.1-3.8), sections and lifting line.
+//
+// Wing frame (model.md §1): span axis e_s = Rz(Lambda) Rx(beta) y = (cos b sin L, cos b cos L,
+// -sin b); before pitch the chord axis is e_c0 = (cos L, -sin L, 0) and the upper normal
+// e_n0 = d e_s / d beta = (-sin b sin L, -sin b cos L, -cos b). Pitch theta rotates the section
+// nose-up about e_s: e_c = cos(theta) e_c0 + sin(theta) e_n0, e_n = -sin(theta) e_c0 +
+// cos(theta) e_n0. Frame angular velocity omega = -Lambdadot z - betadot e_c0 + thetadot e_s.
+// Element velocity r de_s/dt and acceleration r d2e_s/dt2 are analytic in the angle rates.
+#include "flapir/wing.hpp"
+
+#include <cmath>
+#include <numbers>
+
+namespace flapir {
+
+namespace {
+constexpr double kDeg = std::numbers::pi / 180.0;
+
+double chord_at(const WingGeometry& g, double x) {  // x = r / R in [0, 1]
+  switch (g.planform) {
+    case Planform::kRectangular: return g.root_chord;
+    case Planform::kTapered: return g.root_chord * (1.0 - (1.0 - g.taper_ratio) * x);
+    case Planform::kElliptic: return g.root_chord * std::sqrt(std::max(0.0, 1.0 - x * x));
+    case Planform::kTabulated: {
+      const auto& t = g.chord_table;
+      if (x <= t.front().r_over_R) return t.front().chord;
+      for (std::size_t i = 1; i < t.size(); ++i) {
+        if (x <= t[i].r_over_R) {
+          const double w = (x - t[i - 1].r_over_R) / (t[i].r_over_R - t[i - 1].r_over_R);
+          return t[i - 1].chord + w * (t[i].chord - t[i - 1].chord);
+        }
+      }
+      return t.back().chord;
+    }
+  }
+  return g.root_chord;
+}
+}  // namespace
+
+Wing::Wing(const WingDesign& design, const FlightCondition& flight, double frequency_hz,
+           const SimulationSettings& settings)
+    : design_(design),
+      flap_(design.kinematics.flap, frequency_hz),
+      sweep_(design.kinematics.sweep, frequency_hz),
+      pitch_(design.kinematics.pitch, frequency_hz),
+      twist_(design.kinematics.twist, frequency_hz),
+      span_(design.geometry.span),
+      mode_(settings.finite_span),
+      tolerance_(settings.lifting_line_tolerance),
+      max_iterations_(settings.lifting_line_max_iterations) {
+  const double gamma = flight.axis_angle_deg * kDeg;
+  air_velocity_ = flight.speed * Eigen::Vector3d(-std::cos(gamma), 0.0, -std::sin(gamma));
+  root_ = {design.geometry.root_x, design.geometry.root_y, design.geometry.root_z};
+
+  const int n = settings.elements;
+  std::vector<double> edges(n + 1), chords(n);
+  for (int k = 0; k <= n; ++k) {
+    const double u = static_cast<double>(k) / n;
+    edges[k] = span_ * (settings.spacing == ElementSpacing::kUniform
+                            ? u
+                            : 0.5 * (1.0 - std::cos(std::numbers::pi * u)));
+  }
+  double chord_sq = 0.0;
+  for (int k = 0; k < n; ++k) {
+    r_.push_back(0.5 * (edges[k] + edges[k + 1]));
+    dr_.push_back(edges[k + 1] - edges[k]);
+    chords[k] = chord_at(design.geometry, r_.back() / span_);
+    area_ += chords[k] * dr_.back();
+    chord_sq += chords[k] * chords[k] * dr_.back();
+    SectionParameters p;
+    p.chord = chords[k];
+    p.pitch_axis = design.geometry.pitch_axis;
+    p.moment_axis = design.geometry.moment_axis;
+    p.density = flight.density;
+    p.polar = design_.airfoil.get();
+    sections_.emplace_back(p);
+  }
+  mean_chord_ = chord_sq / area_;
+  if (mode_ != FiniteSpanMode::kNone) {
+    const bool mirror = mode_ == FiniteSpanMode::kMirror;
+    const double offset = mirror ? std::abs(design.geometry.root_y) : 0.0;
+    std::vector<double> eta(edges);
+    for (double& e : eta) e += offset;
+    lifting_line_ = LiftingLine(eta, chords, mirror);
+  }
+  speed_.assign(n, 0.0);
+  alpha_us_.assign(n, 0.0);
+  alpha_i_.assign(n, 0.0);
+  f_n_.assign(n, 0.0);
+  section_rate_.assign(n, 0.0);
+  e_c_.assign(n, Eigen::Vector3d::Zero());
+  e_n_.assign(n, Eigen::Vector3d::Zero());
+}
+
+double Wing::mean_tip_speed(double frequency_hz, int samples) const {
+  double sum = 0.0;
+  for (int k = 0; k < samples; ++k) {
+    const double t = k / (frequency_hz * samples);
+    const AngleState b = flap_.evaluate(t), l = sweep_.evaluate(t);
+    // |de_s/dt| = sqrt(betadot^2 + (Lambdadot cos beta)^2).
+    sum += span_ * std::hypot(b.rate, l.rate * std::cos(b.value));
+  }
+  return sum / samples;
+}
+
+WingStep Wing::start(bool finite_span) {
+  lifting_line_.reset();
+  return evaluate(0.0, 0.0, true, finite_span);
+}
+
+WingStep Wing::advance(double t, double dt, bool finite_span) {
+  return evaluate(t, dt, false, finite_span);
+}
+
+WingStep Wing::evaluate(double t, double dt, bool first, bool finite_span) {
+  const AngleState beta = flap_.evaluate(t), lam = sweep_.evaluate(t);
+  const AngleState pitch = pitch_.evaluate(t), twist = twist_.evaluate(t);
+  const double sb = std::sin(beta.value), cb = std::cos(beta.value);
+  const double sl = std::sin(lam.value), cl = std::cos(lam.value);
+
+  const Eigen::Vector3d e_s(cb * sl, cb * cl, -sb);
+  const Eigen::Vector3d e_beta(-sb * sl, -sb * cl, -cb);  // d e_s / d beta = e_n0
+  const Eigen::Vector3d e_lam(cb * cl, -cb * sl, 0.0);    // d e_s / d Lambda
+  const Eigen::Vector3d e_bl(-sb * cl, sb * sl, 0.0);     // d2 e_s / d beta d Lambda
+  const Eigen::Vector3d e_ll(-cb * sl, -cb * cl, 0.0);    // d2 e_s / d Lambda2
+  const Eigen::Vector3d e_c0(cl, -sl, 0.0);
+  const Eigen::Vector3d& e_n0 = e_beta;
+  const Eigen::Vector3d span_rate = e_beta * beta.rate + e_lam * lam.rate;
+  const Eigen::Vector3d span_acc = e_beta * beta.acceleration + e_lam * lam.acceleration -
+                                   e_s * (beta.rate * beta.rate) +
+                                   e_bl * (2.0 * beta.rate * lam.rate) +
+                                   e_ll * (lam.rate * lam.rate);
+  const Eigen::Vector3d omega0 = Eigen::Vector3d(0.0, 0.0, -lam.rate) - e_c0 * beta.rate;
+  // Section rotation about e_s from flap and sweep: omega0 . e_s = Lambdadot sin(beta).
+  const double frame_rate = lam.rate * sb;
+  const double frame_acc = lam.acceleration * sb + lam.rate * beta.rate * cb;
+
+  const std::size_t n = sections_.size();
+  const double inv_span = 1.0 / span_;
+  for (std::size_t i = 0; i < n; ++i) {
+    const double x = r_[i] * inv_span;
+    const double theta = pitch.value + x * twist.value;  // eq. 3.3
+    const double st = std::sin(theta), ct = std::cos(theta);
+    const Eigen::Vector3d e_c = ct * e_c0 + st * e_n0;
+    const Eigen::Vector3d e_n = ct * e_n0 - st * e_c0;
+    const double theta_rate = pitch.rate + x * twist.rate;
+    const Eigen::Vector3d omega = omega0 + theta_rate * e_s;
+    const Eigen::Vector3d w = air_velocity_ - r_[i] * span_rate;  // relative air velocity
+    SectionInput in;
+    in.w_c = w.dot(e_c);
+    in.w_n = w.dot(e_n);
+    in.w_n_rate = -r_[i] * span_acc.dot(e_n) + w.dot(omega.cross(e_n));
+    in.alpha_rate = theta_rate + frame_rate;
+    e_c_[i] = e_c;
+    e_n_[i] = e_n;
+    section_rate_[i] = in.alpha_rate;
+    in.alpha_acc = pitch.acceleration + x * twist.acceleration + frame_acc;
+    if (first) {
+      sections_[i].start(in);
+    } else {
+      sections_[i].advance(in, dt);
+    }
+    speed_[i] = sections_[i].speed();
+    alpha_us_[i] = sections_[i].alpha_unsteady();
+  }
+
+  WingStep out;
+  if (finite_span && mode_ != FiniteSpanMode::kNone) {
+    out.lifting_line_iterations = lifting_line_.solve(speed_.data(), alpha_us_.data(),
+                                                      *design_.airfoil, tolerance_,
+                                                      max_iterations_, alpha_i_.data());
+    out.lifting_line_converged = lifting_line_.converged();
+  } else {
+    std::fill(alpha_i_.begin(), alpha_i_.end(), 0.0);
+  }
+
+  // Loads: integrate strips (midpoint rule on the strips the lifting line uses).
+  for (std::size_t i = 0; i < n; ++i) {
+    const SectionLoads s = sections_[i].loads(alpha_i_[i]);
+    const Eigen::Vector3d f = (s.f_c * e_c_[i] + s.f_n * e_n_[i]) * dr_[i];
+    const double m = s.m_pitch_axis * dr_[i];
+    const Eigen::Vector3d position = root_ + r_[i] * e_s;
+    const Eigen::Vector3d velocity = r_[i] * span_rate;
+    out.force += f;
+    out.moment += position.cross(f) + m * e_s;
+    out.power -= f.dot(velocity) + m * section_rate_[i];  // model.md §4
+    out.axis_moment += s.m_moment_axis * dr_[i];
+    out.out_of_range += s.out_of_range ? 1 : 0;
+    f_n_[i] = s.f_n;
+  }
+  out.flap_deg = beta.value / kDeg;
+  out.sweep_deg = lam.value / kDeg;
+  out.pitch_root_deg = pitch.value / kDeg;
+  out.pitch_tip_deg = (pitch.value + twist.value) / kDeg;
+  out.flap_rate = beta.rate;
+  return out;
+}
+
+}  // namespace flapir

@@ -1,0 +1,50 @@
+// Helpers shared by the test executables: analytic 2-D kinematics and harmonic extraction.
+#pragma once
+
+#include <cmath>
+#include <complex>
+#include <numbers>
+#include <vector>
+
+#include "flapir/unsteady_section.hpp"
+
+namespace flapir::test {
+
+// Section input of a 2-D airfoil in a uniform stream U (air moving toward -x), pitching by
+// theta(t) (nose-up, rad) and plunging by h(t) (positive down, m), exact geometry:
+// chord axis (cos th, sin th), upper normal (-sin th, cos th) in (x forward, z up);
+// airfoil velocity (0, -hdot); relative air velocity W = (-U, hdot).
+inline SectionInput section_input_2d(double u, double th, double thd, double thdd, double hd,
+                                     double hdd) {
+  const double c = std::cos(th), s = std::sin(th);
+  SectionInput in;
+  in.w_c = -u * c + hd * s;
+  in.w_n = u * s + hd * c;
+  // d/dt of W . e_n with e_n' = thd * (-cos th, -sin th): W' = (0, hdd).
+  in.w_n_rate = hdd * c + thd * (u * c - hd * s);
+  in.alpha_rate = thd;
+  in.alpha_acc = thdd;
+  return in;
+}
+
+// Vertical (perpendicular to the stream, up) component of a section force.
+inline double vertical_force(const SectionLoads& l, double th) {
+  return l.f_c * std::sin(th) + l.f_n * std::cos(th);
+}
+// Streamwise component along the flight direction (+x): thrust.
+inline double streamwise_force(const SectionLoads& l, double th) {
+  return l.f_c * std::cos(th) - l.f_n * std::sin(th);
+}
+
+// Complex amplitude A of the first harmonic of samples x_k = Re(A e^{i 2 pi k / n}) over one
+// period of n samples.
+inline std::complex<double> first_harmonic(const std::vector<double>& x) {
+  const std::size_t n = x.size();
+  std::complex<double> sum = 0.0;
+  for (std::size_t k = 0; k < n; ++k)
+    sum += x[k] * std::exp(std::complex<double>(
+        0.0, -2.0 * std::numbers::pi * static_cast<double>(k) / static_cast<double>(n)));
+  return 2.0 * sum / static_cast<double>(n);
+}
+
+}  // namespace flapir::test
