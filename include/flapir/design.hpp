@@ -30,7 +30,8 @@ enum class Planform { kRectangular, kTapered, kElliptic, kTabulated };
 // Placement of blade elements along the span.
 enum class ElementSpacing {
   kUniform,  // equal strips (the thesis)
-  kCosine,   // strips clustered toward root and tip (better lifting-line accuracy)
+  kCosine,   // cosine spacing over the lifting surface: clustered at the tip, and at the root
+             // unless the wing joins its mirror image there (second-order lifting line)
 };
 
 // One spanwise station of a tabulated planform.

@@ -13,7 +13,10 @@
 // that hover works). Mirror mode adds the image wing's trailing vortices (Gamma(-eta) = Gamma(eta)).
 // Equations solved: F_n(Gamma) = Gamma_n - 1/2 U_n c_n c_l(alpha_unsteady,n - alpha_i,n) = 0.
 // Newton with Jacobian J = I + diag(1/2 c_n c_l'(alpha_eff,n)) K; the linear-range Jacobian
-// (slope 2 pi) is factored once, and refactored with the actual slopes when convergence slows.
+// (slope 2 pi) is factored once, and refactored with the actual slopes when convergence slows;
+// steps are halved when they do not reduce the residual (past stall).
+// Control points: at the strip's midpoint in the cosine variable for cosine strips (Lan's
+// semicircle rule, which makes the discrete sum converge at second order).
 #pragma once
 
 #include <Eigen/Dense>
@@ -23,12 +26,23 @@
 
 namespace flapir {
 
+// Strip edges (n+1) and control points (n) on [0, length].
+struct StripLayout {
+  std::vector<double> edges, points;
+};
+// Uniform strips (points at midpoints), or cosine strips with points at the midpoints of the
+// cosine variable: clustered at both ends when `both_ends`, else toward `length` only (a half
+// wing that continues into its mirror image at 0, i.e. cosine spacing over the full span).
+StripLayout strip_layout(double length, int n, bool cosine, bool both_ends);
+
 class LiftingLine {
  public:
   LiftingLine() = default;
-  // Strip edges `edges` (size n+1, increasing, distance from the symmetry plane in m), strip
-  // chords (size n, m); `mirror` adds the image wing. Throws std::invalid_argument on bad sizes.
-  LiftingLine(const std::vector<double>& edges, const std::vector<double>& chords, bool mirror);
+  // Strip edges `edges` (size n+1, increasing, distance from the symmetry plane in m), control
+  // points `points` (size n, one inside each strip, m), strip chords (size n, m); `mirror`
+  // adds the image wing. Throws std::invalid_argument on bad sizes.
+  LiftingLine(const std::vector<double>& edges, const std::vector<double>& points,
+              const std::vector<double>& chords, bool mirror);
 
   // Solves for the circulation given each strip's speed U_n (m/s) and unsteady angle (rad),
   // warm-started from the previous solution. Writes the induced angles (rad) into
@@ -46,8 +60,11 @@ class LiftingLine {
 
  private:
   void factor(const Eigen::VectorXd& slopes);
+  // Residual F(Gamma) at the current Gamma into residual_, slopes and induced angles; max |F|.
+  double evaluate(const double* speed, const double* alpha_unsteady, const AirfoilPolar& polar,
+                  double* alpha_induced);
   Eigen::MatrixXd k_;         // downwash influence, 1/m
-  Eigen::VectorXd chord_, gamma_, residual_, step_, downwash_, slope_, half_chord_slope_;
+  Eigen::VectorXd chord_, gamma_, previous_, residual_, step_, downwash_, slope_, half_chord_slope_;
   Eigen::MatrixXd jacobian_;
   Eigen::PartialPivLU<Eigen::MatrixXd> lu_;
   bool converged_ = false;

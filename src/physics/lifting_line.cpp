@@ -2,6 +2,7 @@
 #include "flapir/lifting_line.hpp"
 
 #include <algorithm>
+#include <limits>
 #include <cmath>
 #include <numbers>
 #include <stdexcept>
@@ -10,19 +11,33 @@ namespace flapir {
 
 namespace {
 constexpr double kSpeedFloor = 1e-9;  // m/s; see UnsteadySection
-// Refactor the Jacobian when a Newton step reduces the residual by less than this factor.
-constexpr double kSlowConvergence = 0.25;
+// Refactor the Jacobian when a step reduces the residual by less than this factor: an exact
+// Jacobian gives quadratic convergence, a stale one linear convergence at about this rate.
+constexpr double kSlowConvergence = 0.05;
+constexpr int kMaxHalvings = 8;
 }  // namespace
 
-LiftingLine::LiftingLine(const std::vector<double>& edges, const std::vector<double>& chords,
-                         bool mirror) {
+StripLayout strip_layout(double length, int n, bool cosine, bool both_ends) {
+  StripLayout out;
+  auto at = [&](double u) {  // u in [0, 1] along the strips
+    if (!cosine) return length * u;
+    if (both_ends) return 0.5 * length * (1.0 - std::cos(std::numbers::pi * u));
+    return length * std::sin(0.5 * std::numbers::pi * u);
+  };
+  for (int k = 0; k <= n; ++k) out.edges.push_back(at(static_cast<double>(k) / n));
+  for (int k = 0; k < n; ++k) out.points.push_back(at((k + 0.5) / n));
+  return out;
+}
+
+LiftingLine::LiftingLine(const std::vector<double>& edges, const std::vector<double>& points,
+                         const std::vector<double>& chords, bool mirror) {
   const auto n = static_cast<Eigen::Index>(chords.size());
-  if (n < 1 || edges.size() != chords.size() + 1)
-    throw std::invalid_argument("lifting line: need n chords and n+1 strip edges");
+  if (n < 1 || edges.size() != chords.size() + 1 || points.size() != chords.size())
+    throw std::invalid_argument("lifting line: need n chords, n points and n+1 strip edges");
   k_.resize(n, n);
   const double inv4pi = 1.0 / (4.0 * std::numbers::pi);
   for (Eigen::Index i = 0; i < n; ++i) {
-    const double eta = 0.5 * (edges[i] + edges[i + 1]);
+    const double eta = points[i];
     for (Eigen::Index m = 0; m < n; ++m) {
       // Strip m: +Gamma_m leaves its left edge, -Gamma_m its right edge (dGamma = right - left).
       double w = 1.0 / (eta - edges[m]) - 1.0 / (eta - edges[m + 1]);
@@ -35,6 +50,7 @@ LiftingLine::LiftingLine(const std::vector<double>& edges, const std::vector<dou
   chord_ = Eigen::Map<const Eigen::VectorXd>(chords.data(), n);
   gamma_ = Eigen::VectorXd::Zero(n);
   residual_.resize(n);
+  previous_.resize(n);
   step_.resize(n);
   downwash_.resize(n);
   slope_.resize(n);
@@ -51,35 +67,51 @@ void LiftingLine::factor(const Eigen::VectorXd& slopes) {
   lu_.compute(jacobian_);
 }
 
+double LiftingLine::evaluate(const double* speed, const double* alpha_unsteady,
+                             const AirfoilPolar& polar, double* alpha_induced) {
+  downwash_.noalias() = k_ * gamma_;
+  double norm = 0.0;
+  for (Eigen::Index i = 0; i < gamma_.size(); ++i) {
+    const double u = std::max(speed[i], kSpeedFloor);
+    const double alpha_i = downwash_[i] / u;
+    const PolarPoint pp = polar.lookup(alpha_unsteady[i] - alpha_i);  // eq. 3.35
+    residual_[i] = gamma_[i] - 0.5 * speed[i] * chord_[i] * pp.cl;   // eq. 3.37
+    slope_[i] = pp.cl_slope;
+    alpha_induced[i] = alpha_i;
+    norm = std::max(norm, std::abs(residual_[i]));
+  }
+  return norm;
+}
+
 int LiftingLine::solve(const double* speed, const double* alpha_unsteady,
                        const AirfoilPolar& polar, double tolerance, int max_iterations,
                        double* alpha_induced) {
-  const Eigen::Index n = gamma_.size();
-  double last_norm = 0.0;
   converged_ = false;
-  int iteration = 0;
-  for (;; ++iteration) {
-    downwash_.noalias() = k_ * gamma_;
-    double norm = 0.0, scale = 0.0;
-    for (Eigen::Index i = 0; i < n; ++i) {
-      const double u = std::max(speed[i], kSpeedFloor);
-      const double alpha_i = downwash_[i] / u;
-      const PolarPoint pp = polar.lookup(alpha_unsteady[i] - alpha_i);
-      residual_[i] = gamma_[i] - 0.5 * speed[i] * chord_[i] * pp.cl;  // eq. 3.37
-      slope_[i] = pp.cl_slope;
-      alpha_induced[i] = alpha_i;
-      norm = std::max(norm, std::abs(residual_[i]));
-      scale = std::max(scale, std::abs(gamma_[i]));
-    }
-    if (norm <= tolerance * scale || !std::isfinite(norm)) {
-      converged_ = std::isfinite(norm);
+  double norm = evaluate(speed, alpha_unsteady, polar, alpha_induced);
+  double last_norm = std::numeric_limits<double>::infinity();
+  for (int iteration = 0;; ++iteration) {
+    if (!std::isfinite(norm)) return iteration;
+    if (norm <= tolerance * gamma_.cwiseAbs().maxCoeff()) {
+      converged_ = true;
       return iteration;
     }
     if (iteration >= max_iterations) return iteration;
-    if (iteration > 0 && norm > kSlowConvergence * last_norm) factor(slope_);
+    // Jacobian from the current slopes when the stored one no longer gives fast convergence.
+    if (norm > kSlowConvergence * last_norm) factor(slope_);
     last_norm = norm;
     step_.noalias() = lu_.solve(residual_);
-    gamma_ -= step_;
+    // Backtracking: past c_l,max the slopes jump, and a full step can overshoot.
+    previous_ = gamma_;
+    double lambda = 1.0;
+    for (int halving = 0;; ++halving) {
+      gamma_ = previous_ - lambda * step_;
+      const double trial = evaluate(speed, alpha_unsteady, polar, alpha_induced);
+      if (trial < norm || halving == kMaxHalvings) {
+        norm = trial;
+        break;
+      }
+      lambda *= 0.5;
+    }
   }
 }
 

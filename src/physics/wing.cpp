@@ -53,16 +53,17 @@ Wing::Wing(const WingDesign& design, const FlightCondition& flight, double frequ
   root_ = {design.geometry.root_x, design.geometry.root_y, design.geometry.root_z};
 
   const int n = settings.elements;
-  std::vector<double> edges(n + 1), chords(n);
-  for (int k = 0; k <= n; ++k) {
-    const double u = static_cast<double>(k) / n;
-    edges[k] = span_ * (settings.spacing == ElementSpacing::kUniform
-                            ? u
-                            : 0.5 * (1.0 - std::cos(std::numbers::pi * u)));
-  }
+  // Cosine strips cluster at the tip, and at the root too unless the wing continues into its
+  // mirror image there (mirror mode with the root on the symmetry plane).
+  const bool mirror = mode_ == FiniteSpanMode::kMirror;
+  const double offset = mirror ? std::abs(design.geometry.root_y) : 0.0;
+  const StripLayout layout = strip_layout(span_, n, settings.spacing == ElementSpacing::kCosine,
+                                          !(mirror && offset == 0.0));
+  const std::vector<double>& edges = layout.edges;
+  std::vector<double> chords(n);
   double chord_sq = 0.0;
   for (int k = 0; k < n; ++k) {
-    r_.push_back(0.5 * (edges[k] + edges[k + 1]));
+    r_.push_back(layout.points[k]);
     dr_.push_back(edges[k + 1] - edges[k]);
     chords[k] = chord_at(design.geometry, r_.back() / span_);
     area_ += chords[k] * dr_.back();
@@ -77,11 +78,10 @@ Wing::Wing(const WingDesign& design, const FlightCondition& flight, double frequ
   }
   mean_chord_ = chord_sq / area_;
   if (mode_ != FiniteSpanMode::kNone) {
-    const bool mirror = mode_ == FiniteSpanMode::kMirror;
-    const double offset = mirror ? std::abs(design.geometry.root_y) : 0.0;
-    std::vector<double> eta(edges);
+    std::vector<double> eta(edges), points(r_);
     for (double& e : eta) e += offset;
-    lifting_line_ = LiftingLine(eta, chords, mirror);
+    for (double& p : points) p += offset;
+    lifting_line_ = LiftingLine(eta, points, chords, mirror);
   }
   speed_.assign(n, 0.0);
   alpha_us_.assign(n, 0.0);
