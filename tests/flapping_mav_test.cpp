@@ -1,1 +1,282 @@
+// Whole-vehicle checks of FlappingMAV: Wagner's step response through the 3-D pipeline, the
+// steady lifting line against Glauert, sign and frame checks, mirror symmetry, energy
+// bookkeeping, hover, and step / element convergence of a flapping case's averages.
+#include "flapir/flapping_mav.hpp"
+
 #include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <memory>
+#include <numbers>
+
+#include "flapir/theory.hpp"
+#include "flapir/wagner.hpp"
+
+namespace flapir {
+namespace {
+
+constexpr double kPi = std::numbers::pi;
+constexpr double kDeg = kPi / 180.0;
+
+std::shared_ptr<const AirfoilPolar> thin() {
+  return std::make_shared<const AirfoilPolar>(AirfoilPolar::thin_airfoil(30.0));
+}
+
+// A rectangular wing of span R and chord c in a stream V, no motion unless set by the caller.
+Design rectangular_design(double v, double span, double chord) {
+  Design d;
+  d.flight.speed = v;
+  d.flight.density = 1.225;
+  d.frequency_hz = 4.0;
+  WingDesign w;
+  w.name = "wing";
+  w.geometry.span = span;
+  w.geometry.root_chord = chord;
+  w.airfoil = thin();
+  d.wings.push_back(w);
+  d.simulation.steps_per_cycle = 80;
+  d.simulation.cycles = 3;
+  d.simulation.cycles_averaged = 1;
+  d.simulation.elements = 20;
+  return d;
+}
+
+// The default design's kinematics (Fritz & Long gull wing, thin airfoil).
+Design flapping_design() {
+  Design d = rectangular_design(11.0, 0.445, 0.076);
+  d.frequency_hz = 6.366;
+  WingKinematics& k = d.wings[0].kinematics;
+  k.flap.harmonics = {{30.0, 0.0, 1.0}};
+  k.pitch.mean_deg = -3.0 + 4.0;  // thin airfoil: add the NACA 83XX zero-lift angle roughly
+  k.twist.harmonics = {{20.0, 90.0, 1.0}};
+  return d;
+}
+
+std::size_t column(const History& h, const std::string& name) {
+  for (std::size_t i = 0; i < h.columns.size(); ++i)
+    if (h.columns[i] == name) return i;
+  ADD_FAILURE() << "no column " << name;
+  return 0;
+}
+
+// Impulsive start of a wing at alpha = 5 deg (Katz & Plotkin's case, V dt / c = 1/16), 2-D
+// strips: the lift is 2 pi alpha phi(s) of Jones's Wagner function, rotated by the wake-induced
+// angle alpha (1 - phi): exact to 1e-12 at every step.
+TEST(FlappingMAV, ImpulsiveStartFollowsWagnerFunction_Exact) {
+  Design d = rectangular_design(10.0, 1.0, 0.1);
+  d.wings[0].kinematics.pitch.mean_deg = 5.0;
+  d.simulation.finite_span = FiniteSpanMode::kNone;
+  d.simulation.cycles = d.simulation.cycles_averaged = 1;
+  d.simulation.steps_per_cycle = 400;  // dt = c / (16 V) at f = 4 Hz
+  FlappingMAV mav(d);
+  History h;
+  mav.simulate(&h);
+  const std::size_t t_col = column(h, "time_s"), l_col = column(h, "lift_N");
+  const double q = 0.5 * 1.225 * 100.0, alpha = 5.0 * kDeg;
+  for (std::size_t r = 0; r < h.rows(); ++r) {
+    const double t = h.values[r * h.columns.size() + t_col];
+    const double s = 2.0 * 10.0 * t / 0.1;
+    const double phi = wagner_function(s);
+    const double expected = 2.0 * 1.0 * q * 0.1 * 2.0 * kPi * alpha * phi * std::cos(alpha * (1.0 - phi));
+    EXPECT_NEAR(h.values[r * h.columns.size() + l_col] / expected, 1.0, 1e-12) << "s=" << s;
+  }
+}
+
+// A planar rectangular wing of aspect ratio 8 held at 1 deg until the wake transient has gone
+// (s = 800): C_L matches Glauert's series within 2e-5 (mirror mode, 80 cosine strips); the
+// thesis's half-span mode is off by more than 10 %. (Small angle: the model tilts the section
+// lift by the induced angle, a cos(alpha_i) - 1 ~ 1.4e-4 effect at 5 deg that linear theory
+// leaves out.)
+TEST(FlappingMAV, SteadyRectangularWingMatchesGlauert_AR8_Within2e5) {
+  Design d = rectangular_design(10.0, 0.4, 0.1);  // both sides: span 0.8, AR 8
+  d.wings[0].kinematics.pitch.mean_deg = 1.0;
+  d.frequency_hz = 0.5;  // one cycle = 2 s = 400 semichords of travel
+  d.simulation.steps_per_cycle = 200;
+  d.simulation.cycles = 2;
+  d.simulation.elements = 80;
+  const double expected = theory::glauert_rectangular_slope(8.0, 2.0 * kPi) * 1.0 * kDeg;
+  FlappingMAV mirror(d);
+  const double cl_mirror = mirror.simulate().mean_coefficients.cl;
+  EXPECT_NEAR(cl_mirror / expected, 1.0, 2e-5);
+  d.simulation.finite_span = FiniteSpanMode::kHalfSpan;
+  FlappingMAV half(d);
+  const double cl_half = half.simulate().mean_coefficients.cl;
+  std::printf("AR 8: C_L mirror %.6f, half span %.6f, Glauert %.6f\n", cl_mirror, cl_half, expected);
+  EXPECT_GT(std::abs(cl_half / expected - 1.0), 0.10);
+}
+
+// A wing pitched nose-up lifts, nose-down pushes down; lift is antisymmetric in the pitch.
+TEST(FlappingMAV, NoseUpPitchLiftsAndNoseDownPushesDown) {
+  for (double pitch : {4.0, -4.0}) {
+    Design d = rectangular_design(10.0, 0.3, 0.05);
+    d.wings[0].kinematics.pitch.mean_deg = pitch;
+    const Summary s = FlappingMAV(d).simulate();
+    EXPECT_GT(s.mean.lift * pitch, 0.0) << "pitch " << pitch;
+    EXPECT_LT(s.mean.thrust, 0.0) << "induced drag, pitch " << pitch;
+  }
+}
+
+// A flapping (plunging) wing at zero pitch makes thrust, needs power, and converts it with an
+// efficiency between 0 and 1; lift averages out.
+TEST(FlappingMAV, FlappingWingMakesThrustWithEfficiencyBelowOne) {
+  Design d = rectangular_design(10.0, 0.3, 0.05);
+  d.frequency_hz = 10.0;
+  d.wings[0].kinematics.flap.harmonics = {{20.0, 0.0, 1.0}};
+  const Summary s = FlappingMAV(d).simulate();
+  EXPECT_GT(s.mean.thrust, 0.0);
+  EXPECT_GT(s.mean.power, 0.0);
+  EXPECT_GT(s.efficiency, 0.0);
+  EXPECT_LT(s.efficiency, 1.0);
+  EXPECT_LT(std::abs(s.mean.lift), 0.05 * s.peak_lift);
+  // Downstroke (tip moving down) pushes the wing up: lift there is positive.
+  EXPECT_GT(s.downstroke.lift, 0.0);
+  EXPECT_LT(s.upstroke.lift, 0.0);
+}
+
+// Sweeping: the simulated right wing alone has a side force, and the pair (with its mirror
+// image) has none, nor rolling or yawing moments.
+TEST(FlappingMAV, SweepingRightWingHasSideForceThatTheMirrorWingCancels) {
+  Design d = rectangular_design(10.0, 0.3, 0.05);
+  d.frequency_hz = 8.0;
+  d.wings[0].kinematics.sweep.harmonics = {{25.0, 0.0, 1.0}};
+  d.wings[0].kinematics.flap.harmonics = {{20.0, 90.0, 1.0}};
+  d.wings[0].kinematics.pitch.mean_deg = 5.0;
+  Wing right(d.wings[0], d.flight, d.frequency_hz, d.simulation);
+  double max_side = 0.0;
+  right.start(true);
+  const double dt = 1.0 / (d.frequency_hz * 80);
+  for (int k = 1; k < 160; ++k) max_side = std::max(max_side, std::abs(right.advance(k * dt, dt, true).force.y()));
+  EXPECT_GT(max_side, 1e-3);
+  History h;
+  const Summary s = FlappingMAV(d).simulate(&h);
+  for (const char* c : {"Fy_N", "Mx_Nm", "Mz_Nm"}) {
+    const std::size_t col = column(h, c);
+    for (std::size_t r = 0; r < h.rows(); ++r) EXPECT_EQ(h.values[r * h.columns.size() + col], 0.0);
+  }
+  EXPECT_EQ(s.mean.fy, 0.0);
+}
+
+// Energy bookkeeping: with no pitch rate the element sum P = -sum(f . v + m . omega) must equal
+// -omega . M_root for the rigid rotation omega = -Lambdadot z - betadot e_c0 of flap and sweep,
+// with M_root the wing's moment about its root (1e-10 relative at every step).
+TEST(FlappingMAV, PowerEqualsMinusAngularVelocityDotRootMoment) {
+  Design d = rectangular_design(8.0, 0.3, 0.05);
+  d.frequency_hz = 6.0;
+  WingDesign& w = d.wings[0];
+  w.geometry.root_x = 0.02;
+  w.geometry.root_y = 0.03;
+  w.geometry.root_z = -0.01;
+  w.kinematics.flap.harmonics = {{25.0, 0.0, 1.0}};
+  w.kinematics.sweep.harmonics = {{15.0, 60.0, 1.0}};
+  w.kinematics.pitch.mean_deg = 6.0;
+  w.kinematics.twist.mean_deg = -4.0;
+  Wing wing(w, d.flight, d.frequency_hz, d.simulation);
+  PeriodicAngle flap(w.kinematics.flap, d.frequency_hz), sweep(w.kinematics.sweep, d.frequency_hz);
+  wing.start(true);
+  const double dt = 1.0 / (d.frequency_hz * 80);
+  const Eigen::Vector3d root(0.02, 0.03, -0.01);
+  for (int k = 1; k < 160; ++k) {
+    const double t = k * dt;
+    const WingStep s = wing.advance(t, dt, true);
+    const AngleState b = flap.evaluate(t), l = sweep.evaluate(t);
+    const Eigen::Vector3d e_c0(std::cos(l.value), -std::sin(l.value), 0.0);
+    const Eigen::Vector3d omega = Eigen::Vector3d(0, 0, -l.rate) - b.rate * e_c0;
+    const Eigen::Vector3d m_root = s.moment - root.cross(s.force);
+    EXPECT_NEAR(s.power, -omega.dot(m_root), 1e-10 * std::abs(s.power) + 1e-14) << "t=" << t;
+  }
+}
+
+// Hover (V = 0): a sweeping, flipping wing runs, gives finite loads, uses the mean tip speed
+// as reference speed, produces lift, and reports no propulsive efficiency.
+TEST(FlappingMAV, HoverRunsWithTipSpeedReference) {
+  Design d = rectangular_design(0.0, 0.05, 0.015);
+  d.frequency_hz = 30.0;
+  WingKinematics& k = d.wings[0].kinematics;
+  k.sweep.harmonics = {{60.0, 0.0, 1.0}};
+  // Pitch 90 - 45 cos: leading edge first in both strokes (the wing flips at stroke reversal).
+  k.pitch.mean_deg = 0.0;
+  k.pitch.harmonics = {{45.0, 90.0, 1.0}};
+  d.simulation.finite_span = FiniteSpanMode::kMirror;
+  const Summary s = FlappingMAV(d).simulate();
+  EXPECT_TRUE(s.finite);
+  const double tip_speed = 0.05 * 2.0 * kPi * 30.0 * 60.0 * kDeg * 2.0 / kPi;  // mean |Lambdadot| R
+  EXPECT_NEAR(s.reference_speed / tip_speed, 1.0, 1e-3);
+  EXPECT_TRUE(std::isfinite(s.mean_coefficients.cl));
+  EXPECT_TRUE(std::isnan(s.efficiency));
+  EXPECT_GT(std::abs(s.mean.lift), 0.0);
+}
+
+// The lifting line does not feed back into the shed-wake state, so running it on every cycle
+// or on the averaged cycle only gives the same last cycle, to the lifting line's tolerance
+// (1e-10; only its warm start differs): within 1e-8 relative.
+TEST(FlappingMAV, LiftingLineOnlyInLoggedCyclesChangesNothing) {
+  Design d = flapping_design();
+  History all, last;
+  d.simulation.cycles_averaged = 3;
+  FlappingMAV(d).simulate(&all);
+  d.simulation.cycles_averaged = 1;
+  FlappingMAV(d).simulate(&last);
+  const std::size_t cols = all.columns.size(), offset = (all.rows() - last.rows()) * cols;
+  ASSERT_EQ(last.values.size() + offset, all.values.size());
+  for (std::size_t i = 0; i < last.values.size(); ++i) {
+    ASSERT_NEAR(last.values[i], all.values[offset + i], 1e-8 * (1.0 + std::abs(last.values[i])))
+        << all.columns[i % cols];
+  }
+}
+
+// Averages of the flapping case converge with the time step: successive differences in mean
+// lift, thrust and power (40 -> 80 -> 160 -> 320 steps per cycle) shrink by a factor >= 3.
+TEST(FlappingMAV, AveragesConvergeWithTimeStep) {
+  double last[3] = {0, 0, 0}, last_diff[3] = {0, 0, 0};
+  for (int n : {40, 80, 160, 320}) {
+    Design d = flapping_design();
+    d.simulation.steps_per_cycle = n;
+    const Summary s = FlappingMAV(d).simulate();
+    const double now[3] = {s.mean.lift, s.mean.thrust, s.mean.power};
+    for (int i = 0; i < 3; ++i) {
+      const double diff = std::abs(now[i] - last[i]);
+      if (n >= 160) {
+        std::printf("steps %d: quantity %d change %.3e (previous %.3e)\n", n, i, diff, last_diff[i]);
+        EXPECT_LT(diff * 3.0, last_diff[i]) << "steps " << n << " quantity " << i;
+      }
+      last_diff[i] = diff;
+      last[i] = now[i];
+    }
+  }
+}
+
+// ... and with the element count (10 -> 20 -> 40 -> 80 cosine strips): successive differences
+// shrink by a factor >= 2.5.
+TEST(FlappingMAV, AveragesConvergeWithElementCount) {
+  double last[3] = {0, 0, 0}, last_diff[3] = {0, 0, 0};
+  for (int n : {10, 20, 40, 80}) {
+    Design d = flapping_design();
+    d.simulation.elements = n;
+    const Summary s = FlappingMAV(d).simulate();
+    const double now[3] = {s.mean.lift, s.mean.thrust, s.mean.power};
+    for (int i = 0; i < 3; ++i) {
+      const double diff = std::abs(now[i] - last[i]);
+      if (n >= 40) {
+        std::printf("elements %d: quantity %d change %.3e (previous %.3e)\n", n, i, diff, last_diff[i]);
+        EXPECT_LT(diff * 2.5, last_diff[i]) << "elements " << n << " quantity " << i;
+      }
+      last_diff[i] = diff;
+      last[i] = now[i];
+    }
+  }
+}
+
+// An invalid design is refused with the offending field named.
+TEST(FlappingMAV, RefusesInvalidDesignNamingTheField) {
+  Design d = rectangular_design(10.0, 0.3, -0.05);
+  try {
+    FlappingMAV mav(d);
+    FAIL() << "accepted a negative chord";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("wings[0].geometry.root_chord"), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace flapir

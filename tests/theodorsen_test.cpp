@@ -140,5 +140,44 @@ TEST(Theodorsen, MatchesExactTheodorsenInMagnitudeAndPhase_Within2PercentAnd1p5D
   }
 }
 
+// Mean thrust coefficient T / (q c) of a plate plunging with k h0 / b = 1e-3 over one cycle.
+double plunge_thrust(double k, int n) {
+  const double u = 10.0, b = 0.5, rho = 1.2;
+  const double omega = k * u / b, dt = 2.0 * kPi / omega / n, h0 = 1e-3 * b / k;
+  SectionParameters p;
+  p.chord = 2.0 * b;
+  p.density = rho;
+  p.polar = &thin_polar();
+  UnsteadySection section(p);
+  const int cycles = static_cast<int>(std::ceil(460.0 * k / (2.0 * kPi))) + 2;
+  double sum = 0.0;
+  for (int step = 0; step < cycles * n; ++step) {
+    const double t = step * dt;
+    const double hd = h0 * omega * std::cos(omega * t), hdd = -h0 * omega * omega * std::sin(omega * t);
+    const SectionInput in = test::section_input_2d(u, 0.0, 0.0, 0.0, hd, hdd);
+    if (step == 0) section.start(in); else section.advance(in, dt);
+    if (step >= (cycles - 1) * n) sum += test::streamwise_force(section.loads(0.0), 0.0);
+  }
+  return sum / n / (0.5 * rho * u * u * 2.0 * b);
+}
+
+// Garrick's mean thrust of a plunging plate (leading-edge suction, C_T = pi k^2 (h0/b)^2 |C|^2):
+// with Jones's C(k) within 1e-4 at 256 steps per cycle (measured <= 4.6e-5); against the
+// exact C(k) the deviation is the Jones approximation's own |C|^2 error (up to 4.1 % at k = 1,
+// 3.4 % at k = 0.2) plus at most 1e-4, k from 0.05 to 1.
+TEST(Garrick, PlungingPlateMeanThrust_JonesWithin1e4_ExactWithinJonesError) {
+  for (double k : {0.05, 0.1, 0.2, 0.5, 1.0}) {
+    const double ct = plunge_thrust(k, 256);
+    const double h0b = 1e-3 / k;
+    const double jones = theory::garrick_plunge_thrust(k, h0b, theory::theodorsen_jones(k));
+    const double exact = theory::garrick_plunge_thrust(k, h0b, theory::theodorsen_exact(k));
+    std::printf("k=%.2f C_T %.6e Garrick(Jones) %.6e (%+.2e) Garrick(exact) %.6e (%+.2e)\n", k,
+                ct, jones, ct / jones - 1.0, exact, ct / exact - 1.0);
+    EXPECT_NEAR(ct / jones, 1.0, 1e-4) << "k=" << k;
+    EXPECT_LE(std::abs(ct / exact - 1.0), std::abs(jones / exact - 1.0) + 1e-4) << "k=" << k;
+    EXPECT_LT(std::abs(jones / exact - 1.0), 0.045) << "Jones's approximation, k=" << k;
+  }
+}
+
 }  // namespace
 }  // namespace flapir
