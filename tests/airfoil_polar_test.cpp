@@ -1,1 +1,106 @@
+// Airfoil polars: XFOIL files as XFOIL writes them, plain columns, unsorted and repeated rows,
+// gaps, out-of-range behaviour and the O(1) lookup against a brute-force interpolation.
+#include "flapir/airfoil_polar.hpp"
+
 #include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <numbers>
+#include <random>
+
+#include "flapir/io/input_error.hpp"
+#include "flapir/io/polar_reader.hpp"
+
+namespace flapir {
+namespace {
+
+constexpr double kDeg = std::numbers::pi / 180.0;
+const std::string kData = std::string(FLAPIR_SOURCE_DIR) + "/tests/data/";
+
+std::string write_temp(const std::string& name, const std::string& text) {
+  const std::string path = (std::filesystem::temp_directory_path() / name).string();
+  std::ofstream(path) << text;
+  return path;
+}
+
+// tests/data/naca0012_xfoil.pol: a polar XFOIL 6.99 wrote (see tests/data/README.md).
+TEST(AirfoilPolar, ReadsXfoilPolarFile) {
+  const auto polar = io::read_polar(kData + "naca0012_xfoil.pol");
+  EXPECT_GE(polar->size(), 20u);
+  // Symmetric airfoil: zero lift at zero angle; c_l slope near 2 pi * 1.1 (viscous thickness).
+  EXPECT_NEAR(polar->zero_lift_alpha(), 0.0, 0.05 * kDeg);
+  const PolarPoint p = polar->lookup(2.0 * kDeg);
+  EXPECT_NEAR(p.cl_slope / (2 * std::numbers::pi), 1.0, 0.2);
+  EXPECT_GT(p.cd, 0.004);
+  EXPECT_LT(p.cd, 0.02);
+  EXPECT_FALSE(p.out_of_range);
+}
+
+TEST(AirfoilPolar, SortsMergesDuplicatesAndReportsGaps) {
+  const std::string path = write_temp("flapir_unsorted.dat",
+                                      "# alpha cl cd cm\n4 0.44 0.01 0\n0 0 0.008 0\n2 0.22 0.009 0\n"
+                                      "0 0.02 0.008 0\n-2 -0.22 0.009 0\n16 1.2 0.05 0\n");
+  const auto polar = io::read_polar(path);
+  EXPECT_EQ(polar->size(), 5u);
+  EXPECT_NEAR(polar->lookup(0.0).cl, 0.01, 1e-15);  // merged: mean of 0 and 0.02
+  ASSERT_EQ(polar->notes().size(), 2u);
+  EXPECT_NE(polar->notes()[0].find("merged"), std::string::npos);
+  EXPECT_NE(polar->notes()[1].find("gap"), std::string::npos);
+}
+
+// Outside the table the end values are held, the slope is zero, and the lookup says so.
+TEST(AirfoilPolar, HoldsEndValuesOutsideTheTable) {
+  const AirfoilPolar polar = AirfoilPolar::thin_airfoil(10.0);
+  const PolarPoint hi = polar.lookup(25.0 * kDeg), lo = polar.lookup(-25.0 * kDeg);
+  EXPECT_TRUE(hi.out_of_range);
+  EXPECT_TRUE(lo.out_of_range);
+  EXPECT_NEAR(hi.cl, 2 * std::numbers::pi * 10 * kDeg, 1e-12);
+  EXPECT_NEAR(lo.cl, -2 * std::numbers::pi * 10 * kDeg, 1e-12);
+  EXPECT_EQ(hi.cl_slope, 0.0);
+  EXPECT_TRUE(polar.lookup(std::nan("")).out_of_range);
+}
+
+// The bucket lookup equals a linear search on irregular spacing at 10^5 random angles.
+TEST(AirfoilPolar, BucketLookupEqualsLinearSearch) {
+  std::vector<PolarRow> rows;
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  double a = -20.0;
+  for (int i = 0; i < 60; ++i) {
+    rows.push_back({a, std::sin(a * kDeg * 3), 0.01 + 0.001 * a * a, -0.05 * a * kDeg});
+    a += 0.1 + 0.9 * (u(rng) + 1.0);
+  }
+  const AirfoilPolar polar("irregular", rows);
+  for (int i = 0; i < 100000; ++i) {
+    const double alpha = (rows.front().alpha_deg + (rows.back().alpha_deg - rows.front().alpha_deg) *
+                                                       0.5 * (u(rng) + 1.0)) * kDeg;
+    std::size_t k = 0;
+    while (rows[k + 1].alpha_deg * kDeg < alpha) ++k;
+    const double w = (alpha - rows[k].alpha_deg * kDeg) / ((rows[k + 1].alpha_deg - rows[k].alpha_deg) * kDeg);
+    const double expected = rows[k].cl + w * (rows[k + 1].cl - rows[k].cl);
+    ASSERT_NEAR(polar.lookup(alpha).cl, expected, 1e-12) << alpha;
+  }
+}
+
+TEST(AirfoilPolar, BadFilesNameFileAndLine) {
+  try {
+    io::read_polar(write_temp("flapir_bad.dat", "# alpha cl\n0 0\n2 zero\n"));
+    FAIL();
+  } catch (const io::InputError& e) {
+    EXPECT_EQ(e.line(), 3);
+    EXPECT_NE(std::string(e.what()).find("flapir_bad.dat:3"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(io::read_polar(write_temp("flapir_one.dat", "0 0 0 0\n")), io::InputError);
+  EXPECT_THROW(io::read_polar("/nonexistent/polar.pol"), io::InputError);
+  try {
+    io::read_polar(write_temp("flapir_short.dat", "alpha cd cl\n0 0.01\n"));
+    FAIL();
+  } catch (const io::InputError& e) {
+    EXPECT_EQ(e.line(), 2) << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace flapir
