@@ -1,1 +1,100 @@
+// The flapir command line, run as a user runs it: exit codes, messages, files written.
 #include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+namespace {
+
+namespace fs = std::filesystem;
+
+struct CommandResult {
+  int code;
+  std::string out, err;
+};
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+const fs::path kTmp = fs::temp_directory_path() / "flapir_cli_test";
+
+CommandResult flapir(const std::string& args) {
+  fs::create_directories(kTmp);
+  const std::string cmd = std::string(FLAPIR_BINARY) + " " + args + " > " + (kTmp / "out").string() +
+                          " 2> " + (kTmp / "err").string();
+  const int status = std::system(cmd.c_str());
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, slurp(kTmp / "out"), slurp(kTmp / "err")};
+}
+
+const std::string kDefault = std::string(FLAPIR_SOURCE_DIR) + "/configs/default_design.yaml";
+
+TEST(Cli, SimulateWritesHistorySummaryAndDesign) {
+  const fs::path dir = kTmp / "run";
+  fs::remove_all(dir);
+  const CommandResult r = flapir("simulate " + kDefault + " -o " + dir.string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("mean"), std::string::npos);
+  const std::string history = slurp(dir / "history.csv");
+  EXPECT_EQ(history.rfind("time_s,phase,", 0), 0u);
+  for (const char* col : {"lift_N", "thrust_N", "power_W", "CL", "CT", "wing.flap_deg"})
+    EXPECT_NE(history.find(col), std::string::npos) << col;
+  const std::string summary = slurp(dir / "summary.yaml");
+  for (const char* key : {"mean:", "downstroke:", "upstroke:", "propulsive_efficiency:", "run_time_s:"})
+    EXPECT_NE(summary.find(key), std::string::npos) << key;
+  // The resolved design runs as it is and gives the same summary numbers.
+  const CommandResult again = flapir("simulate " + (dir / "design.yaml").string() + " -o " + (dir / "again").string());
+  ASSERT_EQ(again.code, 0) << again.err;
+  const std::string s2 = slurp(dir / "again" / "summary.yaml");
+  EXPECT_EQ(summary.substr(summary.find("mean:"), summary.find("solver:") - summary.find("mean:")),
+            s2.substr(s2.find("mean:"), s2.find("solver:") - s2.find("mean:")));
+  for (const auto& e : fs::directory_iterator(dir))
+    EXPECT_EQ(e.path().string().find(".tmp."), std::string::npos) << "left behind " << e.path();
+}
+
+TEST(Cli, BadInputExitsWithCode2AndOneMessageNamingFileLineKey) {
+  const fs::path cfg = kTmp / "bad.yaml";
+  fs::create_directories(kTmp);
+  std::ofstream(cfg) << "flight:\n  speed: 10\n  density: 1.2\nfrequency_hz: 5\n"
+                        "wings:\n  - airfoil: thin_airfoil\n    geometry: {span: 0.3, root_chord: -1}\n";
+  const CommandResult r = flapir("simulate " + cfg.string() + " -o " + (kTmp / "bad_out").string());
+  EXPECT_EQ(r.code, 2);
+  EXPECT_EQ(r.err, "flapir: " + cfg.string() +
+                       ":7: wings[0].geometry.root_chord: must be > 0 m (got -1)\n");
+  EXPECT_EQ(r.err.find("terminate"), std::string::npos);
+}
+
+TEST(Cli, UsageErrorsAndMissingFilesExitWithCode2) {
+  EXPECT_EQ(flapir("").code, 2);
+  EXPECT_EQ(flapir("simulate").code, 2);
+  EXPECT_EQ(flapir("fly " + kDefault).code, 2);
+  const CommandResult missing = flapir("simulate /nonexistent.yaml");
+  EXPECT_EQ(missing.code, 2);
+  EXPECT_NE(missing.err.find("/nonexistent.yaml: design file not found"), std::string::npos) << missing.err;
+}
+
+TEST(Cli, FailedRunLeavesEarlierOutputIntact) {
+  const fs::path dir = kTmp / "keep";
+  fs::remove_all(dir);
+  ASSERT_EQ(flapir("simulate " + kDefault + " -o " + dir.string()).code, 0);
+  const std::string before = slurp(dir / "summary.yaml");
+  const fs::path cfg = kTmp / "nan.yaml";
+  std::ofstream(cfg) << "flight: {speed: .nan, density: 1.2}\nfrequency_hz: 5\n"
+                        "wings:\n  - airfoil: thin_airfoil\n    geometry: {span: 0.3, root_chord: 0.1}\n";
+  EXPECT_EQ(flapir("simulate " + cfg.string() + " -o " + dir.string()).code, 2);
+  EXPECT_EQ(slurp(dir / "summary.yaml"), before);
+}
+
+TEST(Cli, UnwritableOutputDirectoryIsARunFailureNotACrash) {
+  const CommandResult r = flapir("simulate " + kDefault + " -o /proc/flapir_cannot_write_here");
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.err.find("flapir: cannot create output directory"), std::string::npos) << r.err;
+}
+
+}  // namespace

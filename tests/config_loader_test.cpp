@@ -1,1 +1,172 @@
+// Design files: every kind of bad input ends in an InputError naming the file, the line and
+// the key; good files load, and write_design() round-trips to the same simulation.
+#include "flapir/io/config_loader.hpp"
+
 #include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <regex>
+
+#include "flapir/flapping_mav.hpp"
+#include "flapir/io/input_error.hpp"
+
+namespace flapir {
+namespace {
+
+namespace fs = std::filesystem;
+
+const std::string kGood = R"(flight:
+  speed: 10.0
+  density: 1.225
+frequency_hz: 5.0
+simulation:
+  steps_per_cycle: 40
+  cycles: 2
+  elements: 10
+wings:
+  - name: main
+    airfoil: thin_airfoil
+    geometry:
+      span: 0.3
+      root_chord: 0.05
+    kinematics:
+      flap: {amplitude_deg: 20}
+      pitch: {mean_deg: 3}
+)";
+
+std::string write_config(const std::string& text, const std::string& name = "design.yaml") {
+  const fs::path dir = fs::temp_directory_path() / "flapir_config_test";
+  fs::create_directories(dir);
+  const std::string path = (dir / name).string();
+  std::ofstream(path) << text;
+  return path;
+}
+
+std::string replace(std::string text, const std::string& from, const std::string& to) {
+  const auto at = text.find(from);
+  EXPECT_NE(at, std::string::npos) << from;
+  return text.replace(at, from.size(), to);
+}
+
+struct Expected {
+  int line;
+  std::string key;
+  std::string fragment;  // part of the message
+};
+
+void expect_error(const std::string& text, const Expected& e) {
+  const std::string path = write_config(text);
+  try {
+    io::load_design(path);
+    FAIL() << "accepted: " << e.fragment;
+  } catch (const io::InputError& err) {
+    EXPECT_EQ(err.file(), path);
+    EXPECT_EQ(err.line(), e.line) << err.what();
+    EXPECT_EQ(err.key(), e.key) << err.what();
+    EXPECT_NE(std::string(err.what()).find(e.fragment), std::string::npos) << err.what();
+  }
+}
+
+TEST(ConfigLoader, LoadsAGoodFile) {
+  const io::LoadedDesign d = io::load_design(write_config(kGood));
+  EXPECT_EQ(d.design.wings.size(), 1u);
+  EXPECT_EQ(d.design.wings[0].kinematics.flap.harmonics[0].amplitude_deg, 20.0);
+  EXPECT_EQ(d.design.simulation.elements, 10);
+}
+
+TEST(ConfigLoader, MissingKey) {
+  expect_error(replace(kGood, "  speed: 10.0\n", ""), {2, "flight.speed", "required key missing"});
+  expect_error(replace(kGood, "      root_chord: 0.05\n", ""),
+               {13, "wings[0].geometry.root_chord", "required key missing"});
+}
+
+TEST(ConfigLoader, UnknownKeySuggestsNearest) {
+  expect_error(replace(kGood, "frequency_hz", "frequncy_hz"),
+               {4, "frequncy_hz", "did you mean 'frequency_hz'"});
+  expect_error(replace(kGood, "      span: 0.3", "      spam: 0.3"),
+               {13, "wings[0].geometry.spam", "did you mean 'span'"});
+  expect_error(replace(kGood, "  cycles: 2", "  cycles: 2\n  finite_span: mirrored"),
+               {8, "simulation.finite_span", "did you mean 'mirror'"});
+}
+
+TEST(ConfigLoader, WrongType) {
+  expect_error(replace(kGood, "elements: 10", "elements: ten"),
+               {8, "simulation.elements", "expected an integer, got 'ten'"});
+  expect_error(replace(kGood, "elements: 10", "elements: 2.5"),
+               {8, "simulation.elements", "expected an integer"});
+  expect_error(replace(kGood, "  speed: 10.0", "  speed: fast"),
+               {2, "flight.speed", "expected a number, got 'fast'"});
+  expect_error(replace(kGood, "  speed: 10.0", "  speed: [1, 2]"), {2, "flight.speed", "expected a number"});
+}
+
+TEST(ConfigLoader, NonPhysicalValues) {
+  expect_error(replace(kGood, "root_chord: 0.05", "root_chord: -0.05"),
+               {14, "wings[0].geometry.root_chord", "must be > 0 m (got -0.05)"});
+  expect_error(replace(kGood, "steps_per_cycle: 40", "steps_per_cycle: 0"),
+               {6, "simulation.steps_per_cycle", "must be >= 4"});
+  expect_error(replace(kGood, "  speed: 10.0", "  speed: .nan"), {2, "flight.speed", "must be >= 0"});
+  expect_error(replace(kGood, "density: 1.225", "density: 0"), {3, "flight.density", "must be > 0"});
+  expect_error(replace(kGood, "flap: {amplitude_deg: 20}", "flap: {amplitude_deg: 20, multiple: -1}"),
+               {16, "wings[0].kinematics.flap.harmonics[0].multiple", "must be > 0"});
+}
+
+TEST(ConfigLoader, SizesThatWouldExhaustMemoryAreRefused) {
+  expect_error(replace(kGood, "steps_per_cycle: 40", "steps_per_cycle: 2000000000"),
+               {6, "simulation.steps_per_cycle", "is at most 2000000000 (got 4e+10)"});
+  expect_error(replace(kGood, "elements: 10", "elements: 100000"),
+               {8, "simulation.elements", "between 1 and 2000"});
+}
+
+TEST(ConfigLoader, MissingFilesAndSyntax) {
+  try {
+    io::load_design("/nonexistent/design.yaml");
+    FAIL();
+  } catch (const io::InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("design file not found"), std::string::npos);
+  }
+  expect_error(replace(kGood, "airfoil: thin_airfoil", "airfoil: no_such.pol"),
+               {11, "wings[0].airfoil", "polar file not found"});
+  expect_error(replace(kGood, "frequency_hz: 5.0", "frequency_hz: [5.0"), {5, "", "YAML syntax error"});
+  expect_error(replace(kGood, "      pitch: {mean_deg: 3}", "      pitch: {table: missing.csv}"),
+               {17, "wings[0].kinematics.pitch.table", "cannot open the motion table"});
+}
+
+TEST(ConfigLoader, MotionTableFileWithBadRowNamesItsLine) {
+  const std::string table = write_config("phase angle_deg\n0 1\n0.5 x\n0.7 2\n", "table.csv");
+  const std::string path = write_config(replace(kGood, "      pitch: {mean_deg: 3}", "      pitch: {table: table.csv}"));
+  try {
+    io::load_design(path);
+    FAIL();
+  } catch (const io::InputError& e) {
+    EXPECT_EQ(e.file(), table);
+    EXPECT_EQ(e.line(), 3) << e.what();
+  }
+}
+
+TEST(ConfigLoader, WrittenDesignRoundTripsToTheSameSimulation) {
+  const io::LoadedDesign d = io::load_design(write_config(kGood));
+  const std::string out = (fs::temp_directory_path() / "flapir_config_test" / "written.yaml").string();
+  io::write_design(d.design, out);
+  const io::LoadedDesign back = io::load_design(out);
+  const Summary a = FlappingMAV(d.design).simulate(), b = FlappingMAV(back.design).simulate();
+  EXPECT_EQ(a.mean.lift, b.mean.lift);
+  EXPECT_EQ(a.mean.thrust, b.mean.thrust);
+  EXPECT_EQ(a.mean.power, b.mean.power);
+}
+
+// Every shipped design under configs/ loads and simulates with finite results.
+TEST(ConfigLoader, ShippedDesignsLoadAndRun) {
+  int count = 0;
+  for (const auto& entry : fs::recursive_directory_iterator(std::string(FLAPIR_SOURCE_DIR) + "/configs")) {
+    if (entry.path().extension() != ".yaml" || entry.path().filename() == "default.yaml") continue;
+    SCOPED_TRACE(entry.path().string());
+    const io::LoadedDesign d = io::load_design(entry.path().string());
+    EXPECT_TRUE(FlappingMAV(d.design).simulate().finite);
+    ++count;
+  }
+  EXPECT_GE(count, 2);
+}
+
+}  // namespace
+}  // namespace flapir

@@ -80,13 +80,15 @@ std::string validate(const Design& d) {
             s.lifting_line_max_iterations);
   const double element_steps = static_cast<double>(s.steps_per_cycle) * s.cycles *
                                s.elements * static_cast<double>(d.wings.size());
-  c.require(element_steps <= static_cast<double>(kMaxElementSteps),
-            "simulation.steps_per_cycle * cycles * elements * wings",
-            "at most " + std::to_string(kMaxElementSteps), element_steps);
+  c.require(element_steps <= static_cast<double>(kMaxElementSteps), "simulation.steps_per_cycle",
+            "small enough that steps_per_cycle * cycles * elements * wings is at most " +
+                std::to_string(kMaxElementSteps),
+            element_steps);
   const double rows = static_cast<double>(s.steps_per_cycle) * s.cycles_averaged;
-  c.require(rows <= static_cast<double>(kMaxHistoryRows),
-            "simulation.steps_per_cycle * cycles_averaged",
-            "at most " + std::to_string(kMaxHistoryRows) + " history rows", rows);
+  c.require(rows <= static_cast<double>(kMaxHistoryRows), "simulation.cycles_averaged",
+            "small enough that steps_per_cycle * cycles_averaged is at most " +
+                std::to_string(kMaxHistoryRows) + " history rows",
+            rows);
 
   if (d.wings.empty()) c.fail("wings must list at least one wing");
   for (std::size_t i = 0; i < d.wings.size(); ++i) {

@@ -1,0 +1,49 @@
+// Solver speed (README "Speed"): time per step of one wing with 50 elements, with and without
+// the finite-span correction, and one evaluation of the shipped default design.
+// Run: build/tests/benchmarks/solver_benchmark
+#include <benchmark/benchmark.h>
+
+#include "flapir/flapping_mav.hpp"
+#include "flapir/io/config_loader.hpp"
+
+namespace {
+
+flapir::Design default_design() {
+  return flapir::io::load_design(std::string(FLAPIR_SOURCE_DIR) + "/configs/default_design.yaml")
+      .design;
+}
+
+// One time step of the default design's wing with 50 blade elements (XFOIL NACA 8306 polar).
+void step(benchmark::State& state, bool finite_span) {
+  flapir::Design d = default_design();
+  d.simulation.elements = 50;
+  flapir::Wing wing(d.wings[0], d.flight, d.frequency_hz, d.simulation);
+  wing.start(finite_span);
+  const double dt = 1.0 / (d.frequency_hz * d.simulation.steps_per_cycle);
+  long k = 0;
+  for (auto _ : state) {
+    ++k;
+    benchmark::DoNotOptimize(wing.advance(static_cast<double>(k) * dt, dt, finite_span));
+  }
+  state.SetItemsProcessed(state.iterations());
+}
+
+void BM_StepFiniteSpan50(benchmark::State& state) { step(state, true); }
+void BM_StepNoFiniteSpan50(benchmark::State& state) { step(state, false); }
+
+// Building and simulating the default design (averages only, no history, no files): what
+// one optimiser evaluation costs.
+void BM_EvaluateDefaultDesign(benchmark::State& state) {
+  const flapir::Design d = default_design();
+  for (auto _ : state) {
+    flapir::FlappingMAV mav(d);
+    benchmark::DoNotOptimize(mav.simulate().mean.thrust);
+  }
+}
+
+}  // namespace
+
+BENCHMARK(BM_StepFiniteSpan50)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_StepNoFiniteSpan50)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_EvaluateDefaultDesign)->Unit(benchmark::kMillisecond);
+BENCHMARK_MAIN();
