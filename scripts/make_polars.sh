@@ -28,9 +28,9 @@ polar() {
     printf 'PLOP\nG F\n\n%s\nPANE\nOPER\n' "$foil"
     [ "$re" != 0 ] && printf 'VISC %s\nITER 200\n' "$re"
     [ -n "$trip" ] && printf 'VPAR\nXTR %s %s\n\n' "$trip" "$trip"
-    # Sweep from 0 outward in both directions so that each branch starts converged.
-    printf 'PACC\n%s\n\nASEQ 0 %s %s\nINIT\nASEQ 0 %s -%s\nPACC\n\nQUIT\n' \
-      "$work/$name" "$amax" "$step" "$amin" "$step"
+    # Sweep from 0 outward in both directions (the second from -step after a fresh start).
+    printf 'PACC\n%s\n\nASEQ 0 %s %s\nINIT\nASEQ -%s %s -%s\nPACC\n\nQUIT\n' \
+      "$work/$name" "$amax" "$step" "$step" "$amin" "$step"
   } > "$work/cmd.txt"
   (cd "$work" && LD_PRELOAD="$work/nofpe.so" xfoil < cmd.txt > "$work/$name.log" 2>&1) || true
   [ -s "$work/$name" ] || { echo "xfoil wrote no polar for $name (see log)"; cat "$work/$name.log" | tail -20; exit 1; }

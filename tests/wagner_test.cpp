@@ -52,8 +52,10 @@ TEST(Wagner, RampResponseMatchesDuhamelClosedForm_Exact1e12) {
 // Zero reduced-time step (a section at rest in hover): the series branch is continuous with
 // the exact form, and the state jumps with the input (phi(0) behaviour).
 TEST(Wagner, ZeroStepIsContinuous) {
-  EXPECT_NEAR(WagnerState::ramp_factor(1e-6), -std::expm1(-1e-6) / 1e-6, 1e-15);
-  EXPECT_DOUBLE_EQ(WagnerState::ramp_factor(0.0), 1.0);
+  for (double z : {0.0, 1e-8, 1e-5, 9.99e-4, 1e-3, 1e-2, 1.0}) {
+    const double exact = z == 0.0 ? 1.0 : -std::expm1(-z) / z;
+    EXPECT_NEAR(WagnerState::ramp_factor(z, std::exp(-z)), exact, 2e-13) << "z=" << z;
+  }
   WagnerState w;
   w.start(0.0);
   EXPECT_NEAR(w.advance(1.0, 0.0), 0.5, 1e-15);

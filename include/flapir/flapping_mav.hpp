@@ -33,7 +33,8 @@ struct Coefficients {
 
 // Averages and extremes over the averaged cycles.
 struct Summary {
-  Loads mean, downstroke, upstroke;  // downstroke: d beta / dt < 0 of the first wing
+  // Downstroke: d beta / dt < 0 of the first wing, upstroke > 0; NaN when the wing does not flap.
+  Loads mean, downstroke, upstroke;
   Coefficients mean_coefficients, downstroke_coefficients, upstroke_coefficients;
   double peak_lift = 0, min_lift = 0, peak_thrust = 0, min_thrust = 0;  // N
   double peak_power = 0, min_power = 0;                                 // W

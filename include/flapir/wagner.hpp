@@ -40,18 +40,21 @@ struct WagnerState {
   // Advances by reduced-time increment ds >= 0 to input q; returns q_eff.
   double advance(double q, double ds) {
     const double dq = q - q_last;
-    x = x * std::exp(-kWagnerB1 * ds) + kWagnerA1 * dq * ramp_factor(kWagnerB1 * ds);
-    y = y * std::exp(-kWagnerB2 * ds) + kWagnerA2 * dq * ramp_factor(kWagnerB2 * ds);
+    const double z1 = kWagnerB1 * ds, z2 = kWagnerB2 * ds;
+    const double e1 = std::exp(-z1), e2 = std::exp(-z2);
+    x = x * e1 + kWagnerA1 * dq * ramp_factor(z1, e1);
+    y = y * e2 + kWagnerA2 * dq * ramp_factor(z2, e2);
     q_last = q;
     return q - x - y;
   }
 
   double effective() const { return q_last - x - y; }
 
-  // (1 - exp(-z)) / z, with its series near z = 0 (z = b ds >= 0).
-  static double ramp_factor(double z) {
-    if (z < 1e-5) return 1.0 - 0.5 * z + z * z / 6.0;
-    return -std::expm1(-z) / z;
+  // (1 - exp(-z)) / z given e = exp(-z), z = b ds >= 0: its series below z = 1e-3 (where
+  // 1 - e would lose digits; the series' truncation error there is below 1e-13).
+  static double ramp_factor(double z, double e) {
+    if (z < 1e-3) return 1.0 - z * (0.5 - z * (1.0 / 6.0 - z / 24.0));
+    return (1.0 - e) / z;
   }
 };
 

@@ -66,8 +66,7 @@ class Wing {
   std::vector<UnsteadySection> sections_;
   LiftingLine lifting_line_;
   // Work arrays (sized once).
-  std::vector<double> speed_, alpha_us_, alpha_i_, f_n_, section_rate_;
-  std::vector<Eigen::Vector3d> e_c_, e_n_;
+  std::vector<double> speed_, alpha_us_, alpha_i_, f_n_, section_rate_, cos_theta_, sin_theta_;
 };
 
 }  // namespace flapir

@@ -102,9 +102,14 @@ std::string summary_table(const Summary& s) {
       {"downstroke", {&s.downstroke, &s.downstroke_coefficients}},
       {"upstroke", {&s.upstroke, &s.upstroke_coefficients}}};
   for (const auto& [name, lc] : rows) {
-    std::snprintf(line, sizeof line, "%-12s %12.5g %12.5g %12.5g %10.4f %10.4f %10.4f\n", name,
-                  lc.first->lift, lc.first->thrust, lc.first->power, lc.second->cl,
-                  lc.second->ct, lc.second->cp);
+    if (std::isnan(lc.first->lift)) {
+      std::snprintf(line, sizeof line, "%-12s %12s %12s %12s %10s %10s %10s\n", name, "n/a", "n/a",
+                    "n/a", "n/a", "n/a", "n/a");
+    } else {
+      std::snprintf(line, sizeof line, "%-12s %12.5g %12.5g %12.5g %10.4f %10.4f %10.4f\n", name,
+                    lc.first->lift, lc.first->thrust, lc.first->power, lc.second->cl,
+                    lc.second->ct, lc.second->cp);
+    }
     os << line;
   }
   char efficiency[48];

@@ -138,7 +138,7 @@ Summary FlappingMAV::simulate(History* history) {
     if (flap_rate < 0.0) {
       s.downstroke += total_loads;
       ++down_count;
-    } else {
+    } else if (flap_rate > 0.0) {
       s.upstroke += total_loads;
       ++up_count;
     }
@@ -161,8 +161,10 @@ Summary FlappingMAV::simulate(History* history) {
 
   s.averaged_steps = total - first_logged;
   s.mean *= 1.0 / s.averaged_steps;
-  if (down_count > 0) s.downstroke *= 1.0 / down_count;
-  if (up_count > 0) s.upstroke *= 1.0 / up_count;
+  // No flapping, no strokes: their averages are undefined (NaN), not zero.
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  s.downstroke *= down_count > 0 ? 1.0 / down_count : nan;
+  s.upstroke *= up_count > 0 ? 1.0 / up_count : nan;
   s.mean_coefficients = coefficients(s.mean);
   s.downstroke_coefficients = coefficients(s.downstroke);
   s.upstroke_coefficients = coefficients(s.upstroke);

@@ -17,10 +17,14 @@ UnsteadySection::UnsteadySection(const SectionParameters& params)
 
 void UnsteadySection::update_kinematics(const SectionInput& in) {
   in_ = in;
-  u_ = std::hypot(in.w_c, in.w_n);
+  u_ = std::sqrt(in.w_c * in.w_c + in.w_n * in.w_n);
   // Unwrapped against the last step so that reversed flow does not make the wake input jump 2 pi.
-  const double alpha = std::atan2(in.w_n, -in.w_c);
-  alpha_n_ = started_ ? alpha_n_ + std::remainder(alpha - alpha_n_, 2.0 * std::numbers::pi) : alpha;
+  double alpha = std::atan2(in.w_n, -in.w_c);
+  if (started_) {
+    constexpr double kTwoPi = 2.0 * std::numbers::pi;
+    alpha += kTwoPi * std::round((alpha_n_ - alpha) / kTwoPi);
+  }
+  alpha_n_ = alpha;
   started_ = true;
   // Three-quarter-chord input on U alpha_eq (eqs. 3.14-3.15): q = U alpha_n + b (1/2 - a) alphadot.
   q_eq_ = u_ * alpha_n_ + b_ * (0.5 - a_) * in.alpha_rate;
@@ -70,9 +74,9 @@ SectionLoads UnsteadySection::loads(double alpha_induced) const {
   const double m_nc = k_am * (b * a * in_.w_n_rate - 0.5 * u * b * in_.alpha_rate -
                               b * b * (0.125 + a * a) * in_.alpha_acc);
 
-  // Table c_m is about the quarter chord: transfer to the pitch axis (model.md §2).
-  const double cm_pa = pp.cm + (p_.pitch_axis - 0.25) *
-                                   (pp.cl * std::cos(alpha_eff) + pp.cd * std::sin(alpha_eff));
+  // Table c_m is about the quarter chord: transfer to the pitch axis with the circulatory
+  // normal-force coefficient on the same effective wind (model.md §2).
+  const double cm_pa = pp.cm + (p_.pitch_axis - 0.25) * (pp.cl * cd + pp.cd * sd);
 
   out.f_c = lift_c * sd - drag * cd;
   out.f_n = lift_c * cd + drag * sd + l_nc;

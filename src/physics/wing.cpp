@@ -88,8 +88,8 @@ Wing::Wing(const WingDesign& design, const FlightCondition& flight, double frequ
   alpha_i_.assign(n, 0.0);
   f_n_.assign(n, 0.0);
   section_rate_.assign(n, 0.0);
-  e_c_.assign(n, Eigen::Vector3d::Zero());
-  e_n_.assign(n, Eigen::Vector3d::Zero());
+  cos_theta_.assign(n, 1.0);
+  sin_theta_.assign(n, 0.0);
 }
 
 double Wing::mean_tip_speed(double frequency_hz, int samples) const {
@@ -135,31 +135,43 @@ WingStep Wing::evaluate(double t, double dt, bool first, bool finite_span) {
   const double frame_rate = lam.rate * sb;
   const double frame_acc = lam.acceleration * sb + lam.rate * beta.rate * cb;
 
+  // Per-step projections on the unpitched frame (e_c0, e_n0): an element at radius r sees the
+  // relative air velocity W = V_air - r de_s/dt, so every dot product it needs is
+  // (projection of V_air) - r (projection of de_s/dt), and pitch theta rotates the pair.
+  const Eigen::Vector3d x_c0 = omega0.cross(e_c0), x_n0 = omega0.cross(e_n0);
+  const double air_c = air_velocity_.dot(e_c0), rate_c = span_rate.dot(e_c0);
+  const double air_n = air_velocity_.dot(e_n0), rate_n = span_rate.dot(e_n0);
+  const double air_xc = air_velocity_.dot(x_c0), rate_xc = span_rate.dot(x_c0);
+  const double air_xn = air_velocity_.dot(x_n0), rate_xn = span_rate.dot(x_n0);
+  const double acc_c = span_acc.dot(e_c0), acc_n = span_acc.dot(e_n0);
+
   const std::size_t n = sections_.size();
   const double inv_span = 1.0 / span_;
   for (std::size_t i = 0; i < n; ++i) {
-    const double x = r_[i] * inv_span;
+    const double r = r_[i], x = r * inv_span;
     const double theta = pitch.value + x * twist.value;  // eq. 3.3
     const double st = std::sin(theta), ct = std::cos(theta);
-    const Eigen::Vector3d e_c = ct * e_c0 + st * e_n0;
-    const Eigen::Vector3d e_n = ct * e_n0 - st * e_c0;
+    // e_c = ct e_c0 + st e_n0, e_n = ct e_n0 - st e_c0.
+    const double w_c0 = air_c - r * rate_c, w_n0 = air_n - r * rate_n;
     const double theta_rate = pitch.rate + x * twist.rate;
-    const Eigen::Vector3d omega = omega0 + theta_rate * e_s;
-    const Eigen::Vector3d w = air_velocity_ - r_[i] * span_rate;  // relative air velocity
     SectionInput in;
-    in.w_c = w.dot(e_c);
-    in.w_n = w.dot(e_n);
-    in.w_n_rate = -r_[i] * span_acc.dot(e_n) + w.dot(omega.cross(e_n));
+    in.w_c = ct * w_c0 + st * w_n0;
+    in.w_n = ct * w_n0 - st * w_c0;
+    // d(W . e_n)/dt = -r (d2e_s/dt2 . e_n) + W . (omega x e_n), omega = omega0 + thetadot e_s,
+    // e_s x e_n = -e_c (thesis eq. 3.8 differentiated in the rotating section frame).
+    const double w_dot_omega_x_en = ct * (air_xn - r * rate_xn) - st * (air_xc - r * rate_xc) -
+                                    theta_rate * in.w_c;
+    in.w_n_rate = -r * (ct * acc_n - st * acc_c) + w_dot_omega_x_en;
     in.alpha_rate = theta_rate + frame_rate;
-    e_c_[i] = e_c;
-    e_n_[i] = e_n;
-    section_rate_[i] = in.alpha_rate;
     in.alpha_acc = pitch.acceleration + x * twist.acceleration + frame_acc;
     if (first) {
       sections_[i].start(in);
     } else {
       sections_[i].advance(in, dt);
     }
+    cos_theta_[i] = ct;
+    sin_theta_[i] = st;
+    section_rate_[i] = in.alpha_rate;
     speed_[i] = sections_[i].speed();
     alpha_us_[i] = sections_[i].alpha_unsteady();
   }
@@ -174,20 +186,29 @@ WingStep Wing::evaluate(double t, double dt, bool first, bool finite_span) {
     std::fill(alpha_i_.begin(), alpha_i_.end(), 0.0);
   }
 
-  // Loads: integrate strips (midpoint rule on the strips the lifting line uses).
+  // Loads: sums over strips (midpoint rule on the lifting line's strips) of the force in the
+  // unpitched frame, its first moment in r, and the pitching moments; then
+  // F = S_c e_c0 + S_n e_n0, M = root x F + e_s x (R_c e_c0 + R_n e_n0) + (sum m) e_s,
+  // P = -sum(f . r de_s/dt + m omega . e_s) (model.md §4).
+  double s_c = 0.0, s_n = 0.0, r_c = 0.0, r_n = 0.0, m_sum = 0.0, m_power = 0.0;
   for (std::size_t i = 0; i < n; ++i) {
     const SectionLoads s = sections_[i].loads(alpha_i_[i]);
-    const Eigen::Vector3d f = (s.f_c * e_c_[i] + s.f_n * e_n_[i]) * dr_[i];
-    const double m = s.m_pitch_axis * dr_[i];
-    const Eigen::Vector3d position = root_ + r_[i] * e_s;
-    const Eigen::Vector3d velocity = r_[i] * span_rate;
-    out.force += f;
-    out.moment += position.cross(f) + m * e_s;
-    out.power -= f.dot(velocity) + m * section_rate_[i];  // model.md §4
-    out.axis_moment += s.m_moment_axis * dr_[i];
+    const double ct = cos_theta_[i], st = sin_theta_[i], dr = dr_[i];
+    const double f_c0 = (s.f_c * ct - s.f_n * st) * dr, f_n0 = (s.f_c * st + s.f_n * ct) * dr;
+    s_c += f_c0;
+    s_n += f_n0;
+    r_c += r_[i] * f_c0;
+    r_n += r_[i] * f_n0;
+    const double m = s.m_pitch_axis * dr;
+    m_sum += m;
+    m_power += m * section_rate_[i];
+    out.axis_moment += s.m_moment_axis * dr;
     out.out_of_range += s.out_of_range ? 1 : 0;
     f_n_[i] = s.f_n;
   }
+  out.force = s_c * e_c0 + s_n * e_n0;
+  out.moment = root_.cross(out.force) + e_s.cross(r_c * e_c0 + r_n * e_n0) + m_sum * e_s;
+  out.power = -(r_c * rate_c + r_n * rate_n) - m_power;
   out.flap_deg = beta.value / kDeg;
   out.sweep_deg = lam.value / kDeg;
   out.pitch_root_deg = pitch.value / kDeg;
