@@ -21,6 +21,13 @@ find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(yaml-cpp REQUIRED)
 find_package(CLI11 REQUIRED)
 
+# Link-time optimisation: the blade-element loop calls across translation units every step.
+include(CheckIPOSupported)
+check_ipo_supported(RESULT FLAPIR_IPO OUTPUT FLAPIR_IPO_ERROR)
+if(FLAPIR_IPO AND NOT FLAPIR_SANITIZE)
+  set(CMAKE_INTERPROCEDURAL_OPTIMIZATION ON)
+endif()
+
 add_library(flapir_warnings INTERFACE)
 target_compile_options(flapir_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wconversion
   -Wno-sign-conversion $<$<BOOL:${FLAPIR_WERROR}>:-Werror>)

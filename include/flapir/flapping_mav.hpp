@@ -52,7 +52,11 @@ struct Summary {
   double run_time_s = 0;             // wall time of simulate()
 };
 
-// Time history of the averaged cycles: one row per step, columns named with units.
+// Time history of the averaged cycles: one row per step, columns named with units. Per wing
+// pair "<name>.<column>": flap, sweep, root and tip pitch angles (deg), the right wing's tip
+// position (m, body axes), and the pair's Fx, Fz (N), My (N m), lift, thrust (N), power (W) and
+// torsional moment about the moment axis (N m); then the vehicle's totals and coefficients.
+// (Thesis Table 4.1 argument 0: loads and geometry logging.)
 struct History {
   std::vector<std::string> columns;
   std::vector<double> values;  // row-major, columns.size() per row

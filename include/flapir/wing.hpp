@@ -21,6 +21,7 @@ struct WingStep {
   double axis_moment = 0.0;    // torsional moment about the moment-reference axis, N m
   double flap_deg = 0.0, sweep_deg = 0.0, pitch_root_deg = 0.0, pitch_tip_deg = 0.0;
   double flap_rate = 0.0;      // d beta / dt, rad/s (downstroke: < 0)
+  Eigen::Vector3d tip = Eigen::Vector3d::Zero();  // wing-tip position in body axes, m
   int out_of_range = 0;        // elements whose effective angle left the polar
   int lifting_line_iterations = 0;
   bool lifting_line_converged = true;

@@ -48,8 +48,8 @@ bool all_finite(const Loads& l) {
 }
 
 constexpr const char* kWingColumns[] = {
-    "flap_deg", "sweep_deg", "pitch_root_deg", "pitch_tip_deg", "Fx_N", "Fz_N", "My_Nm",
-    "lift_N", "thrust_N", "power_W", "axis_moment_Nm"};
+    "flap_deg", "sweep_deg", "pitch_root_deg", "pitch_tip_deg", "tip_x_m", "tip_y_m", "tip_z_m",
+    "Fx_N", "Fz_N", "My_Nm", "lift_N", "thrust_N", "power_W", "axis_moment_Nm"};
 constexpr const char* kTotalColumns[] = {"Fx_N", "Fy_N", "Fz_N", "Mx_Nm", "My_Nm", "Mz_Nm",
                                          "lift_N", "thrust_N", "power_W", "CL", "CT", "CFx",
                                          "CFz", "CMy", "CP"};
@@ -123,9 +123,10 @@ Summary FlappingMAV::simulate(History* history) {
       ll_iterations += ws.lifting_line_iterations;
       if (!ws.lifting_line_converged) ++s.lifting_line_failures;
       if (history) {
-        const double row[] = {ws.flap_deg,  ws.sweep_deg,   ws.pitch_root_deg, ws.pitch_tip_deg,
-                              pair.fx,      pair.fz,        pair.my,           pair.lift,
-                              pair.thrust,  pair.power,     2.0 * ws.axis_moment};
+        const double row[] = {ws.flap_deg,  ws.sweep_deg, ws.pitch_root_deg, ws.pitch_tip_deg,
+                              ws.tip.x(),   ws.tip.y(),   ws.tip.z(),        pair.fx,
+                              pair.fz,      pair.my,      pair.lift,         pair.thrust,
+                              pair.power,   2.0 * ws.axis_moment};
         if (w == 0) {
           history->values.push_back(t);
           history->values.push_back(std::fmod(t * design_.frequency_hz, 1.0));

@@ -1,6 +1,8 @@
 // Blade element: apparent mass + Wagner-lagged circulatory loads (model.md §2).
 #include "flapir/unsteady_section.hpp"
 
+#include "fast_math.hpp"
+
 #include <cmath>
 #include <numbers>
 
@@ -20,9 +22,10 @@ void UnsteadySection::update_kinematics(const SectionInput& in) {
   u_ = std::sqrt(in.w_c * in.w_c + in.w_n * in.w_n);
   // Unwrapped against the last step so that reversed flow does not make the wake input jump 2 pi.
   double alpha = std::atan2(in.w_n, -in.w_c);
-  if (started_) {
-    constexpr double kTwoPi = 2.0 * std::numbers::pi;
-    alpha += kTwoPi * std::round((alpha_n_ - alpha) / kTwoPi);
+  if (started_) {  // at most one wrap per step
+    constexpr double kPi = std::numbers::pi;
+    while (alpha - alpha_n_ > kPi) alpha -= 2.0 * kPi;
+    while (alpha - alpha_n_ < -kPi) alpha += 2.0 * kPi;
   }
   alpha_n_ = alpha;
   started_ = true;
@@ -63,8 +66,13 @@ SectionLoads UnsteadySection::loads(double alpha_induced) const {
 
   // Circulatory lift and drag (eqs. 3.39-3.41) on the effective relative wind: the relative
   // wind rotated by the wake- and span-induced angles.
-  const double alpha_dir = alpha_n_ - alpha_wake_ - alpha_induced;
-  const double sd = std::sin(alpha_dir), cd = std::cos(alpha_dir);
+  // alpha_dir = alpha_n - delta: rotate the known direction of the relative wind by delta.
+  const double delta = alpha_wake_ + alpha_induced;
+  const detail::SinCos rot = detail::sincos(delta);
+  const double cos_n = u > kSpeedFloor ? -in_.w_c / u : 1.0;
+  const double sin_n = u > kSpeedFloor ? in_.w_n / u : 0.0;
+  const double sd = sin_n * rot.cos - cos_n * rot.sin;
+  const double cd = cos_n * rot.cos + sin_n * rot.sin;
   const double lift_c = q * c * pp.cl, drag = q * c * pp.cd;
 
   // Apparent mass (eqs. 3.9-3.10, BAH 5-311/5-312 non-circulatory part), with

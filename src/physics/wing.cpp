@@ -8,6 +8,8 @@
 // Element velocity r de_s/dt and acceleration r d2e_s/dt2 are analytic in the angle rates.
 #include "flapir/wing.hpp"
 
+#include "fast_math.hpp"
+
 #include <cmath>
 #include <numbers>
 
@@ -150,7 +152,8 @@ WingStep Wing::evaluate(double t, double dt, bool first, bool finite_span) {
   for (std::size_t i = 0; i < n; ++i) {
     const double r = r_[i], x = r * inv_span;
     const double theta = pitch.value + x * twist.value;  // eq. 3.3
-    const double st = std::sin(theta), ct = std::cos(theta);
+    const detail::SinCos sc = detail::sincos(theta);
+    const double st = sc.sin, ct = sc.cos;
     // e_c = ct e_c0 + st e_n0, e_n = ct e_n0 - st e_c0.
     const double w_c0 = air_c - r * rate_c, w_n0 = air_n - r * rate_n;
     const double theta_rate = pitch.rate + x * twist.rate;
@@ -214,6 +217,7 @@ WingStep Wing::evaluate(double t, double dt, bool first, bool finite_span) {
   out.pitch_root_deg = pitch.value / kDeg;
   out.pitch_tip_deg = (pitch.value + twist.value) / kDeg;
   out.flap_rate = beta.rate;
+  out.tip = root_ + span_ * e_s;
   return out;
 }
 
