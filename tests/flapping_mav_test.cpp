@@ -9,6 +9,7 @@
 #include <cstdio>
 #include <memory>
 #include <numbers>
+#include <vector>
 
 #include "flapir/theory.hpp"
 #include "flapir/wagner.hpp"
@@ -225,20 +226,24 @@ TEST(FlappingMAV, LiftingLineOnlyInLoggedCyclesChangesNothing) {
   }
 }
 
-// Averages of the flapping case converge with the time step: successive differences in mean
-// lift, thrust and power (40 -> 80 -> 160 -> 320 steps per cycle) shrink by a factor >= 3.
-TEST(FlappingMAV, AveragesConvergeWithTimeStep) {
+// Mean lift, thrust and power of the flapping case for each setting in `values` (applied by
+// `set`); from the third setting on, each change must be at least `factor` times smaller than
+// the change before it.
+template <typename Setter>
+void expect_contracting_changes(const char* what, const std::vector<int>& values, Setter set,
+                                double factor) {
   double last[3] = {0, 0, 0}, last_diff[3] = {0, 0, 0};
-  for (int n : {40, 80, 160, 320}) {
+  for (std::size_t v = 0; v < values.size(); ++v) {
     Design d = flapping_design();
-    d.simulation.steps_per_cycle = n;
+    set(d.simulation, values[v]);
     const Summary s = FlappingMAV(d).simulate();
     const double now[3] = {s.mean.lift, s.mean.thrust, s.mean.power};
     for (int i = 0; i < 3; ++i) {
       const double diff = std::abs(now[i] - last[i]);
-      if (n >= 160) {
-        std::printf("steps %d: quantity %d change %.3e (previous %.3e)\n", n, i, diff, last_diff[i]);
-        EXPECT_LT(diff * 3.0, last_diff[i]) << "steps " << n << " quantity " << i;
+      if (v >= 2) {
+        std::printf("%s %d: quantity %d change %.3e (previous %.3e)\n", what, values[v], i, diff,
+                    last_diff[i]);
+        EXPECT_LT(diff * factor, last_diff[i]) << what << " " << values[v] << " quantity " << i;
       }
       last_diff[i] = diff;
       last[i] = now[i];
@@ -246,25 +251,19 @@ TEST(FlappingMAV, AveragesConvergeWithTimeStep) {
   }
 }
 
-// ... and with the element count (10 -> 20 -> 40 -> 80 cosine strips): successive differences
-// shrink by a factor >= 2.5.
+// Averages of the flapping case converge with the time step: successive changes in mean lift,
+// thrust and power (40 -> 80 -> 160 -> 320 steps per cycle) shrink by a factor >= 3
+// (measured 3.1-4.0: second order).
+TEST(FlappingMAV, AveragesConvergeWithTimeStep) {
+  expect_contracting_changes("steps", {40, 80, 160, 320},
+                             [](SimulationSettings& s, int n) { s.steps_per_cycle = n; }, 3.0);
+}
+
+// ... and with the element count (10 -> 20 -> 40 -> 80 cosine strips): factor >= 2.5
+// (measured 3.8-4.0).
 TEST(FlappingMAV, AveragesConvergeWithElementCount) {
-  double last[3] = {0, 0, 0}, last_diff[3] = {0, 0, 0};
-  for (int n : {10, 20, 40, 80}) {
-    Design d = flapping_design();
-    d.simulation.elements = n;
-    const Summary s = FlappingMAV(d).simulate();
-    const double now[3] = {s.mean.lift, s.mean.thrust, s.mean.power};
-    for (int i = 0; i < 3; ++i) {
-      const double diff = std::abs(now[i] - last[i]);
-      if (n >= 40) {
-        std::printf("elements %d: quantity %d change %.3e (previous %.3e)\n", n, i, diff, last_diff[i]);
-        EXPECT_LT(diff * 2.5, last_diff[i]) << "elements " << n << " quantity " << i;
-      }
-      last_diff[i] = diff;
-      last[i] = now[i];
-    }
-  }
+  expect_contracting_changes("elements", {10, 20, 40, 80},
+                             [](SimulationSettings& s, int n) { s.elements = n; }, 2.5);
 }
 
 // An invalid design is refused with the offending field named.

@@ -60,26 +60,29 @@ double lift_slope(Shape shape, double ar, int n, bool mirror, int* iterations = 
   return cl / alpha;
 }
 
+// Lift slope of the lifting line over aspect ratios 2 to 20 (80 strips, mirror wing) against
+// `reference`, within relative `tolerance`.
+template <typename Reference>
+void expect_slopes(Shape shape, const char* name, Reference reference, double tolerance) {
+  for (double ar : {2.0, 4.0, 6.0, 8.0, 12.0, 20.0}) {
+    const double slope = lift_slope(shape, ar, 80, true);
+    const double ref = reference(ar);
+    std::printf("%s AR=%5.1f slope %.5f reference %.5f error %+.3e\n", name, ar, slope, ref,
+                slope / ref - 1.0);
+    EXPECT_NEAR(slope / ref, 1.0, tolerance) << name << " AR=" << ar;
+  }
+}
+
 // Elliptic wings, AR 2 to 20, 80 strips: within 2e-5 of Prandtl (measured <= 8.1e-6).
 TEST(LiftingLine, EllipticWingMatchesPrandtl_AR2to20_Within2e5) {
-  for (double ar : {2.0, 4.0, 6.0, 8.0, 12.0, 20.0}) {
-    const double slope = lift_slope(Shape::kElliptic, ar, 80, true);
-    const double ref = theory::prandtl_elliptic_slope(ar, kA0);
-    std::printf("elliptic AR=%5.1f slope %.5f Prandtl %.5f error %+.3e\n", ar, slope, ref,
-                slope / ref - 1.0);
-    EXPECT_NEAR(slope / ref, 1.0, 2e-5) << "AR=" << ar;
-  }
+  expect_slopes(Shape::kElliptic, "elliptic",
+                [](double ar) { return theory::prandtl_elliptic_slope(ar, kA0); }, 2e-5);
 }
 
 // Rectangular wings, AR 2 to 20, 80 strips: within 2e-5 of Glauert's series (measured <= 1.2e-5).
 TEST(LiftingLine, RectangularWingMatchesGlauert_AR2to20_Within2e5) {
-  for (double ar : {2.0, 4.0, 6.0, 8.0, 12.0, 20.0}) {
-    const double slope = lift_slope(Shape::kRectangular, ar, 80, true);
-    const double ref = theory::glauert_rectangular_slope(ar, kA0);
-    std::printf("rectangular AR=%5.1f slope %.5f Glauert %.5f error %+.3e\n", ar, slope, ref,
-                slope / ref - 1.0);
-    EXPECT_NEAR(slope / ref, 1.0, 2e-5) << "AR=" << ar;
-  }
+  expect_slopes(Shape::kRectangular, "rectangular",
+                [](double ar) { return theory::glauert_rectangular_slope(ar, kA0); }, 2e-5);
 }
 
 // Second-order convergence in the strip count (elliptic AR 6: 10 -> 80 strips; measured
