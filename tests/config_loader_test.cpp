@@ -111,6 +111,11 @@ TEST(ConfigLoader, NonPhysicalValues) {
                {16, "wings[0].kinematics.flap.harmonics[0].multiple", "must be > 0"});
 }
 
+TEST(ConfigLoader, DuplicateWingNamesAreRefused) {
+  const std::string wing = kGood.substr(kGood.find("  - name: main"));
+  expect_error(kGood + wing, {18, "wings[1].name", "already used by wings[0]"});
+}
+
 TEST(ConfigLoader, SizesThatWouldExhaustMemoryAreRefused) {
   expect_error(replace(kGood, "steps_per_cycle: 40", "steps_per_cycle: 2000000000"),
                {6, "simulation.steps_per_cycle", "is at most 2000000000 (got 4e+10)"});

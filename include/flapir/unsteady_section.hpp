@@ -17,6 +17,10 @@
 
 namespace flapir {
 
+// Below this relative speed (m/s) a section's angle of attack is taken as geometric and its
+// induced angle as zero: the dynamic pressure, and with it every circulatory load, vanishes.
+inline constexpr double kSpeedFloor = 1e-9;
+
 // Section parameters, fixed for a run.
 struct SectionParameters {
   double chord = 0.0;        // c, m

@@ -399,6 +399,12 @@ LoadedDesign load_design(const std::string& path) {
   for (std::size_t i = 0; i < wings.size(); ++i) {
     const Section w(wings[i], "wings[" + std::to_string(i) + "]", path, lines);
     d.wings.push_back(read_wing(w, base_dir, i, out.notes));
+    for (std::size_t j = 0; j < i; ++j) {
+      if (d.wings[j].name == d.wings[i].name)
+        throw InputError(path, w.has("name") ? line_of(w.raw("name")) : w.line(), w.key("name"),
+                         "wing name '" + d.wings[i].name + "' is already used by wings[" +
+                             std::to_string(j) + "] (names prefix the history columns)");
+    }
   }
 
   const std::string error = validate(d);

@@ -7,10 +7,11 @@
 #include <numbers>
 #include <stdexcept>
 
+#include "flapir/unsteady_section.hpp"
+
 namespace flapir {
 
 namespace {
-constexpr double kSpeedFloor = 1e-9;  // m/s; see UnsteadySection
 // Refactor the Jacobian when a step reduces the residual by less than this factor: an exact
 // Jacobian gives quadratic convergence, a stale one linear convergence at about this rate.
 constexpr double kSlowConvergence = 0.05;

@@ -8,12 +8,6 @@
 
 namespace flapir {
 
-namespace {
-// Below this relative speed (m/s) the angle of attack is taken as geometric: the dynamic
-// pressure, and with it every circulatory load, vanishes anyway.
-constexpr double kSpeedFloor = 1e-9;
-}  // namespace
-
 UnsteadySection::UnsteadySection(const SectionParameters& params)
     : p_(params), b_(0.5 * params.chord), a_(2.0 * params.pitch_axis - 1.0) {}
 
