@@ -31,5 +31,25 @@ TEST(FastMath, SinCosMatchesTheCLibrary) {
   EXPECT_TRUE(std::isnan(detail::sincos(std::nan("")).sin));
 }
 
+// |error| <= 1e-15 absolute on 10^6 random (y, x) over all quadrants and magnitudes 1e-3..1e3,
+// exact special cases.
+TEST(FastMath, Atan2MatchesTheCLibrary) {
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> u(-1.0, 1.0), e(-3.0, 3.0);
+  double worst = 0.0;
+  for (int i = 0; i < 1000000; ++i) {
+    const double y = u(rng) * std::pow(10.0, e(rng)), x = u(rng) * std::pow(10.0, e(rng));
+    worst = std::max(worst, std::abs(detail::atan2(y, x) - std::atan2(y, x)));
+  }
+  EXPECT_LT(worst, 1e-15);
+  for (double y : {0.0, -0.0, 1.0, -1.0}) {
+    for (double x : {0.0, -0.0, 1.0, -1.0}) {
+      EXPECT_EQ(detail::atan2(y, x), std::atan2(y, x)) << y << " " << x;
+    }
+  }
+  EXPECT_EQ(detail::atan2(1.0, 1.0), std::atan2(1.0, 1.0));
+  EXPECT_TRUE(std::isnan(detail::atan2(std::nan(""), 1.0)));
+}
+
 }  // namespace
 }  // namespace flapir

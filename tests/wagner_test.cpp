@@ -54,7 +54,7 @@ TEST(Wagner, RampResponseMatchesDuhamelClosedForm_Exact1e12) {
 TEST(Wagner, ZeroStepIsContinuous) {
   for (double z : {0.0, 1e-8, 1e-5, 9.99e-4, 1e-3, 1e-2, 1.0}) {
     const double exact = z == 0.0 ? 1.0 : -std::expm1(-z) / z;
-    EXPECT_NEAR(WagnerState::ramp_factor(z, std::exp(-z)), exact, 2e-13) << "z=" << z;
+    EXPECT_NEAR(WagnerState::ramp_factor(z, std::exp(-z), z > 0 ? 1.0 / z : 0.0), exact, 2e-13) << "z=" << z;
   }
   WagnerState w;
   w.start(0.0);

@@ -74,10 +74,11 @@ class UnsteadySection {
 
  private:
   void update_kinematics(const SectionInput& in);
+  void update_angles(double q_eff);  // alpha_unsteady and the wake angle from q_eff
   SectionParameters p_;
-  double b_ = 0.0, a_ = 0.0;  // semichord, pitch-axis parameter
+  double b_ = 0.0, a_ = 0.0, two_over_chord_ = 0.0;  // semichord, pitch-axis parameter, 2 / c
   SectionInput in_;
-  double u_ = 0.0, alpha_n_ = 0.0, q_eq_ = 0.0, alpha_us_ = 0.0, alpha_wake_ = 0.0;
+  double u_ = 0.0, inv_u_ = 0.0, alpha_n_ = 0.0, q_eq_ = 0.0, alpha_us_ = 0.0, alpha_wake_ = 0.0;
   WagnerState wagner_;
   bool started_ = false;
 };

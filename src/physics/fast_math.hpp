@@ -1,7 +1,10 @@
-// Sine and cosine for the blade-element loop (private to the solver).
+// Sine, cosine and atan2 for the blade-element loop (private to the solver).
 //
-// std::sin and std::cos cost about 10 ns a pair here; the loop needs two pairs per element
-// per step (section pitch, wake/span rotation of the lift vector). This version reduces the
+// The C library's versions cost about 10 ns a sine-cosine pair and 11 ns an atan2 here; the
+// loop needs two pairs and one atan2 per element per step (section pitch, rotation of the lift
+// vector by the induced angles, geometric angle of attack).
+//
+// sincos: reduces the
 // argument by multiples of pi/2 (Cody-Waite, two-part constant of fdlibm) and evaluates the Taylor
 // series to x^15 / x^16 on |r| <= pi/4, where the truncation error is below 5e-17: the result
 // is within a few ulp of the correctly rounded value for |x| < 1e5 (checked against std:: in
@@ -54,6 +57,39 @@ inline SinCos sincos(double x) {
     case 2: return {-s, -c};
     default: return {-c, s};
   }
+}
+
+// atan2(y, x) in (-pi, pi]. |y| / |x| (or its inverse) is reduced to t in [0, 1], then to
+// v = (t - c) / (1 + t c) with c = k / 8 the nearest eighth, |v| <= 1/16, and
+// atan(t) = atan(c) + atan(v) with the series of atan(v) to v^13 (truncation below 1e-18).
+// Within about 1 ulp of pi (4.4e-16) of the correctly rounded value (tests/fast_math_test.cpp);
+// zeros, infinities and NaN go to std::atan2.
+inline double atan2(double y, double x) {
+  constexpr double kAtanEighths[9] = {
+      0.0,
+      0.12435499454676144,
+      0.24497866312686414,
+      0.35877067027057225,
+      0.4636476090008061,
+      0.5585993153435624,
+      0.6435011087932844,
+      0.7188299996216245,
+      0.7853981633974483};
+  constexpr double kPi = 3.141592653589793, kPio2 = 1.5707963267948966;
+  const double ax = std::abs(x), ay = std::abs(y);
+  if (!(ax > 0.0 || ay > 0.0) || !(ax < HUGE_VAL) || !(ay < HUGE_VAL)) return std::atan2(y, x);
+  const bool swap = ay > ax;
+  const double t = swap ? ax / ay : ay / ax;
+  const int k = static_cast<int>(t * 8.0 + 0.5);
+  const double c = k * 0.125;
+  const double v = (t - c) / (1.0 + t * c);
+  const double v2 = v * v;
+  const double p =
+      1.0 + v2 * (-1.0 / 3 + v2 * (1.0 / 5 + v2 * (-1.0 / 7 + v2 * (1.0 / 9 + v2 * (-1.0 / 11 + v2 / 13)))));
+  double a = kAtanEighths[k] + v * p;
+  if (swap) a = kPio2 - a;
+  if (x < 0.0) a = kPi - a;
+  return std::copysign(a, y);
 }
 
 }  // namespace flapir::detail

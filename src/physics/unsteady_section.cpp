@@ -1,21 +1,25 @@
 // Blade element: apparent mass + Wagner-lagged circulatory loads (model.md §2).
 #include "flapir/unsteady_section.hpp"
 
-#include "fast_math.hpp"
-
 #include <cmath>
 #include <numbers>
+
+#include "fast_math.hpp"
 
 namespace flapir {
 
 UnsteadySection::UnsteadySection(const SectionParameters& params)
-    : p_(params), b_(0.5 * params.chord), a_(2.0 * params.pitch_axis - 1.0) {}
+    : p_(params),
+      b_(0.5 * params.chord),
+      a_(2.0 * params.pitch_axis - 1.0),
+      two_over_chord_(2.0 / params.chord) {}
 
 void UnsteadySection::update_kinematics(const SectionInput& in) {
   in_ = in;
   u_ = std::sqrt(in.w_c * in.w_c + in.w_n * in.w_n);
+  inv_u_ = u_ > kSpeedFloor ? 1.0 / u_ : 0.0;
   // Unwrapped against the last step so that reversed flow does not make the wake input jump 2 pi.
-  double alpha = std::atan2(in.w_n, -in.w_c);
+  double alpha = detail::atan2(in.w_n, -in.w_c);
   if (started_) {  // at most one wrap per step
     constexpr double kPi = std::numbers::pi;
     while (alpha - alpha_n_ > kPi) alpha -= 2.0 * kPi;
@@ -31,24 +35,25 @@ void UnsteadySection::start(const SectionInput& in) {
   started_ = false;
   update_kinematics(in);
   wagner_.start(q_eq_);
-  const double q_eff = wagner_.effective();
-  alpha_us_ = u_ > kSpeedFloor ? q_eff / u_ : alpha_n_;
-  alpha_wake_ = u_ > kSpeedFloor ? (q_eq_ - q_eff) / u_ : 0.0;
+  update_angles(wagner_.effective());
+}
+
+void UnsteadySection::update_angles(double q_eff) {
+  if (u_ > kSpeedFloor) {
+    alpha_us_ = q_eff * inv_u_;
+    alpha_wake_ = (q_eq_ - q_eff) * inv_u_;  // angle induced by the shed wake
+  } else {
+    alpha_us_ = alpha_n_;
+    alpha_wake_ = 0.0;
+  }
 }
 
 void UnsteadySection::advance(const SectionInput& in, double dt) {
   const double u_last = u_;
   update_kinematics(in);
   // Reduced time s = (2/c) int U dt, trapezoidal (eq. 3.11).
-  const double ds = (u_last + u_) * dt / p_.chord;
-  const double q_eff = wagner_.advance(q_eq_, ds);
-  if (u_ > kSpeedFloor) {
-    alpha_us_ = q_eff / u_;
-    alpha_wake_ = (q_eq_ - q_eff) / u_;  // angle induced by the shed wake
-  } else {
-    alpha_us_ = alpha_n_;
-    alpha_wake_ = 0.0;
-  }
+  const double ds = 0.5 * (u_last + u_) * dt * two_over_chord_;
+  update_angles(wagner_.advance(q_eq_, ds));
 }
 
 SectionLoads UnsteadySection::loads(double alpha_induced) const {
@@ -63,8 +68,8 @@ SectionLoads UnsteadySection::loads(double alpha_induced) const {
   // alpha_dir = alpha_n - delta: rotate the known direction of the relative wind by delta.
   const double delta = alpha_wake_ + alpha_induced;
   const detail::SinCos rot = detail::sincos(delta);
-  const double cos_n = u > kSpeedFloor ? -in_.w_c / u : 1.0;
-  const double sin_n = u > kSpeedFloor ? in_.w_n / u : 0.0;
+  const double cos_n = u > kSpeedFloor ? -in_.w_c * inv_u_ : 1.0;
+  const double sin_n = in_.w_n * inv_u_;
   const double sd = sin_n * rot.cos - cos_n * rot.sin;
   const double cd = cos_n * rot.cos + sin_n * rot.sin;
   const double lift_c = q * c * pp.cl, drag = q * c * pp.cd;
