@@ -2,7 +2,8 @@ cmake_minimum_required(VERSION 3.18)
 project(FlapIR VERSION 0.1.0 LANGUAGES CXX)
 
 # FlapIR: indicial-response blade-element solver for flapping-wing vehicles.
-# Layers: flapir_physics (solver core, Eigen only) <- flapir_io (YAML, CSV) <- flapir CLI.
+# Layers: flapir_physics (solver core, Eigen only), flapir_opt (optimiser, no physics)
+# <- flapir_io (YAML, CSV) <- flapir CLI.
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -49,6 +50,15 @@ add_library(flapir_physics STATIC
   src/physics/theory.cpp)
 target_include_directories(flapir_physics PUBLIC include)
 target_link_libraries(flapir_physics PUBLIC Eigen3::Eigen PRIVATE flapir_warnings)
+
+add_library(flapir_opt STATIC
+  src/opt/problem.cpp
+  src/opt/test_problems.cpp
+  src/opt/pareto.cpp
+  src/opt/batch_evaluator.cpp
+  src/opt/differential_evolution.cpp)
+target_include_directories(flapir_opt PUBLIC include)
+target_link_libraries(flapir_opt PRIVATE flapir_warnings)
 
 add_library(flapir_io STATIC
   src/io/config_loader.cpp

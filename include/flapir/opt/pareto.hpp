@@ -1,0 +1,38 @@
+// Pareto machinery: constrained dominance, non-dominated sorting, crowding, hypervolume.
+//
+// References
+//  [1] K. Deb, A. Pratap, S. Agarwal, T. Meyarivan, "A fast and elitist multiobjective genetic
+//      algorithm: NSGA-II", IEEE TEC 6(2), 2002 (sorting, crowding, constrained dominance).
+//  [2] L. While, P. Hingston, L. Barone, S. Huband, "A faster algorithm for calculating
+//      hypervolume", IEEE TEC 10(1), 2006 (slicing).
+#pragma once
+
+#include <vector>
+
+#include "flapir/opt/problem.hpp"
+
+namespace flapir::opt {
+
+// a dominates b under Deb's constrained dominance: a feasible design beats an infeasible one;
+// between infeasible ones the smaller violation wins; between feasible ones Pareto dominance
+// (no objective worse, at least one better).
+bool dominates(const Evaluation& a, const Evaluation& b);
+
+// Fronts of non-dominated sorting (indices into `points`), best front first.
+std::vector<std::vector<std::size_t>> non_dominated_fronts(const std::vector<Evaluation>& points);
+
+// Crowding distance of each member of `front` (same order; boundary points infinite).
+std::vector<double> crowding_distances(const std::vector<Evaluation>& points,
+                                       const std::vector<std::size_t>& front);
+
+// Indices of the `keep` best points by front rank, then by crowding distance (ties by index).
+std::vector<std::size_t> select_by_rank_and_crowding(const std::vector<Evaluation>& points,
+                                                     std::size_t keep);
+
+// Hypervolume dominated by `points` (objective vectors; pass feasible ones) up to `reference` (all objectives
+// minimised), exact for 1, 2 and 3 objectives; points not strictly better than the reference
+// in every objective contribute nothing. Returns NaN for more than 3 objectives.
+double hypervolume(const std::vector<std::vector<double>>& points,
+                   const std::vector<double>& reference);
+
+}  // namespace flapir::opt

@@ -1,0 +1,34 @@
+// Analytic benchmark problems with known optima, for tests and benchmarks.
+//
+// References
+//  [1] K. Deb, Multi-Objective Optimization Using Evolutionary Algorithms, Wiley 2001.
+//  [2] E. Zitzler, K. Deb, L. Thiele, "Comparison of multiobjective evolutionary algorithms:
+//      empirical results", Evolutionary Computation 8(2), 2000 (ZDT1-ZDT3).
+#pragma once
+
+#include <memory>
+#include <string>
+
+#include "flapir/opt/problem.hpp"
+
+namespace flapir::opt {
+
+// Single-objective problems, minimum 0:
+//  sphere      sum x_i^2 on [-5.12, 5.12]^n, at 0
+//  rosenbrock  sum 100 (x_{i+1} - x_i^2)^2 + (1 - x_i)^2 on [-5, 10]^n, at 1
+//  rastrigin   10 n + sum x_i^2 - 10 cos(2 pi x_i) on [-5.12, 5.12]^n, at 0
+//  ackley      -20 exp(-0.2 sqrt(mean x^2)) - exp(mean cos 2 pi x) + 20 + e on [-32.768, 32.768]^n, at 0
+// Two-objective ZDT1, ZDT2, ZDT3 on [0, 1]^n [2] (Pareto front at x_2..n = 0):
+//  ZDT1 f2 = 1 - sqrt(f1), ZDT2 f2 = 1 - f1^2, ZDT3 f2 = 1 - sqrt(f1) - f1 sin(10 pi f1).
+// A constrained problem (Deb [1], "constr"): minimise (x1, (1 + x2) / x1) on
+// [0.1, 1] x [0, 5] with x2 + 9 x1 >= 6 and -x2 + 9 x1 >= 1; "constr1" minimises x1 alone
+// under the same constraints (minimum 7/18 at x2 = 2.5).
+// Returns nullptr for an unknown name. `dimension` >= 2.
+std::unique_ptr<Problem> make_test_problem(const std::string& name, std::size_t dimension);
+
+// Names accepted by make_test_problem().
+inline constexpr const char* kTestProblems[] = {"sphere", "rosenbrock", "rastrigin", "ackley",
+                                                "zdt1",   "zdt2",       "zdt3",      "constr",
+                                                "constr1"};
+
+}  // namespace flapir::opt

@@ -1,0 +1,266 @@
+// Differential Evolution on analytic problems: each strategy and crossover, jDE, bounds,
+// feasibility rules, failed evaluations, GDE3 on ZDT1-3 against the known fronts, and
+// bit-identical results across thread counts and across an interrupted-and-continued run.
+#include "flapir/opt/differential_evolution.hpp"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <cstdio>
+#include <numbers>
+#include <stdexcept>
+
+#include "flapir/opt/pareto.hpp"
+#include "flapir/opt/test_problems.hpp"
+
+namespace flapir::opt {
+namespace {
+
+double best_objective(const DifferentialEvolution& de, const DeState& s) {
+  return s.population[de.best_index(s)].evaluation.objectives[0];
+}
+
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  return v[v.size() / 2];
+}
+
+TEST(TestProblems, KnownOptima) {
+  const std::vector<double> zero(5, 0.0), one(5, 1.0);
+  EXPECT_EQ(make_test_problem("sphere", 5)->evaluate(zero).objectives[0], 0.0);
+  EXPECT_EQ(make_test_problem("rosenbrock", 5)->evaluate(one).objectives[0], 0.0);
+  EXPECT_NEAR(make_test_problem("rastrigin", 5)->evaluate(zero).objectives[0], 0.0, 1e-12);
+  EXPECT_NEAR(make_test_problem("ackley", 5)->evaluate(zero).objectives[0], 0.0, 1e-12);
+  std::vector<double> x(10, 0.0);
+  x[0] = 0.25;
+  const Evaluation z1 = make_test_problem("zdt1", 10)->evaluate(x);
+  EXPECT_DOUBLE_EQ(z1.objectives[1], 0.5);
+  EXPECT_DOUBLE_EQ(make_test_problem("zdt2", 10)->evaluate(x).objectives[1], 1.0 - 0.0625);
+  EXPECT_EQ(make_test_problem("nonesuch", 5), nullptr);
+}
+
+TEST(DifferentialEvolution, FeasibilityRules) {
+  Evaluation a, b;
+  a.objectives = {5.0};
+  a.constraints = {-1.0};
+  b.objectives = {1.0};
+  b.constraints = {0.2};
+  EXPECT_TRUE(better(a, b));   // feasible beats infeasible
+  b.constraints = {-0.1};
+  EXPECT_TRUE(better(b, a));   // both feasible: objective
+  a.constraints = {0.5};
+  b.constraints = {0.3};
+  EXPECT_TRUE(better(b, a));   // both infeasible: violation
+}
+
+// Every strategy x crossover solves the 5-D sphere to 1e-8 within 300 generations of 40
+// (12,000 evaluations), seeds 1-3.
+TEST(DifferentialEvolution, EveryStrategyAndCrossoverSolvesSphere) {
+  const auto sphere = make_test_problem("sphere", 5);
+  BatchEvaluator eval(*sphere, 1);
+  for (Strategy st : {Strategy::kRand1, Strategy::kBest1, Strategy::kCurrentToBest1, Strategy::kRand2}) {
+    for (Crossover cx : {Crossover::kBinomial, Crossover::kExponential}) {
+      for (std::uint64_t seed : {1, 2, 3}) {
+        DeSettings s;
+        s.strategy = st;
+        s.crossover = cx;
+        s.population = 40;
+        s.max_generations = 300;
+        s.seed = seed;
+        DifferentialEvolution de(*sphere, s);
+        const DeState r = de.run(eval);
+        EXPECT_LT(best_objective(de, r), 1e-8)
+            << "strategy " << static_cast<int>(st) << " crossover " << static_cast<int>(cx)
+            << " seed " << seed;
+      }
+    }
+  }
+}
+
+// jDE rand/1/bin, 10-D, 50 individuals, median of 5 seeds: Rosenbrock < 1e-3 in 150,000
+// evaluations; Rastrigin < 1 and Ackley < 1e-6 in 40,000 (printed).
+TEST(DifferentialEvolution, ConvergesOnMultimodalProblemsWithinBudget) {
+  struct Case {
+    const char* name;
+    long long budget;
+    double limit;
+  };
+  const Case cases[] = {{"rosenbrock", 150000, 1e-3}, {"rastrigin", 40000, 1.0}, {"ackley", 40000, 1e-6}};
+  for (const auto& [name, budget, limit] : cases) {
+    const auto p = make_test_problem(name, 10);
+    BatchEvaluator eval(*p, 2);
+    std::vector<double> results;
+    for (std::uint64_t seed = 1; seed <= 5; ++seed) {
+      DeSettings s;
+      s.population = 50;
+      s.max_generations = 100000;
+      s.max_evaluations = budget;
+      s.seed = seed;
+      DifferentialEvolution de(*p, s);
+      const DeState r = de.run(eval);
+      EXPECT_EQ(r.stop_reason, "budget");
+      EXPECT_LE(r.evaluations, budget);
+      results.push_back(best_objective(de, r));
+    }
+    std::printf("%s: median best %.3e\n", name, median(results));
+    EXPECT_LT(median(results), limit) << name;
+  }
+}
+
+// A problem that records any evaluation outside its bounds, and fails (throws) on a region.
+class Watchful : public Problem {
+ public:
+  std::size_t dimension() const override { return 3; }
+  std::vector<double> lower_bounds() const override { return {-1, 0, 2}; }
+  std::vector<double> upper_bounds() const override { return {1, 0.5, 3}; }
+  std::string name() const override { return "watchful"; }
+  Evaluation evaluate(const std::vector<double>& x) const override {
+    for (std::size_t j = 0; j < 3; ++j)
+      if (x[j] < lower_bounds()[j] || x[j] > upper_bounds()[j]) ++outside;
+    if (x[0] > 0.8) throw std::runtime_error("no convergence");
+    Evaluation e;
+    e.objectives = {std::pow(x[0] - 0.9, 2) + std::pow(x[1] - 0.6, 2) + std::pow(x[2] - 3.5, 2)};
+    return e;
+  }
+  mutable std::atomic<int> outside{0};
+};
+
+// Optima beyond the bounds pull trials outside: they are brought back in (halfway to the
+// bound, so the bound is approached geometrically: 1e-6 after 150 generations); evaluations
+// that throw are recorded as failed with the reason, and lose to any working design.
+TEST(DifferentialEvolution, KeepsTrialsInsideBoundsAndSurvivesFailures) {
+  Watchful p;
+  BatchEvaluator eval(p, 2);
+  DeSettings s;
+  s.population = 20;
+  s.max_generations = 150;
+  DifferentialEvolution de(p, s);
+  DeState st = de.initialise(eval);
+  int failures = 0;
+  while (st.stop_reason.empty()) {
+    GenerationRecord rec;
+    de.step(st, eval, &rec);
+    for (const Evaluation& e : rec.evaluations) {
+      if (!e.ok) {
+        ++failures;
+        EXPECT_EQ(e.failure, "no convergence");
+      }
+    }
+  }
+  EXPECT_EQ(p.outside.load(), 0);
+  EXPECT_GT(failures, 0);
+  const Individual& best = st.population[de.best_index(st)];
+  EXPECT_TRUE(best.evaluation.ok);
+  EXPECT_NEAR(best.x[0], 0.8, 1e-3);
+  EXPECT_NEAR(best.x[1], 0.5, 1e-6);
+  EXPECT_NEAR(best.x[2], 3.0, 1e-6);
+}
+
+// Constrained single objective (Deb's constr, x1 alone): the feasibility rules find 7/18.
+TEST(DifferentialEvolution, FeasibilityRulesFindTheConstrainedOptimum) {
+  const auto p = make_test_problem("constr1", 2);
+  BatchEvaluator eval(*p, 1);
+  DeSettings s;
+  s.population = 30;
+  s.max_generations = 200;
+  DifferentialEvolution de(*p, s);
+  const DeState r = de.run(eval);
+  const Individual& best = r.population[de.best_index(r)];
+  EXPECT_TRUE(best.evaluation.feasible());
+  EXPECT_NEAR(best.evaluation.objectives[0], 7.0 / 18.0, 1e-6);
+}
+
+// Bit-identical populations for 1, 2 and 4 threads, single- and two-objective.
+TEST(DifferentialEvolution, IdenticalForAnyThreadCount) {
+  for (const char* name : {"rastrigin", "zdt1"}) {
+    const auto p = make_test_problem(name, 6);
+    DeSettings s;
+    s.population = 24;
+    s.max_generations = 40;
+    s.seed = 99;
+    DifferentialEvolution de(*p, s);
+    const DeState one = de.run(BatchEvaluator(*p, 1));
+    for (int threads : {2, 4}) {
+      const DeState many = de.run(BatchEvaluator(*p, threads));
+      ASSERT_EQ(one.population.size(), many.population.size());
+      for (std::size_t i = 0; i < one.population.size(); ++i) {
+        EXPECT_EQ(one.population[i].x, many.population[i].x) << name << " threads " << threads;
+        EXPECT_EQ(one.population[i].evaluation.objectives, many.population[i].evaluation.objectives);
+        EXPECT_EQ(one.population[i].f, many.population[i].f);
+      }
+    }
+  }
+}
+
+// Stopping after 15 generations and continuing from the state gives the 30-generation run.
+TEST(DifferentialEvolution, ContinuedRunEqualsUninterruptedRun) {
+  const auto p = make_test_problem("ackley", 4);
+  BatchEvaluator eval(*p, 2);
+  DeSettings s;
+  s.population = 20;
+  s.max_generations = 30;
+  DifferentialEvolution full(*p, s);
+  const DeState uninterrupted = full.run(eval);
+  s.max_generations = 15;
+  DifferentialEvolution first(*p, s);
+  DeState half = first.run(eval);
+  DeState copy = half;  // what a checkpoint holds
+  copy.stop_reason.clear();
+  while (copy.stop_reason.empty()) full.step(copy, eval);
+  ASSERT_EQ(copy.generation, 30);
+  for (std::size_t i = 0; i < copy.population.size(); ++i) {
+    EXPECT_EQ(copy.population[i].x, uninterrupted.population[i].x);
+    EXPECT_EQ(copy.population[i].cr, uninterrupted.population[i].cr);
+  }
+  EXPECT_EQ(copy.evaluations, uninterrupted.evaluations);
+}
+
+// Hypervolume against (1.1, 1.1) of a dense sample of the true front.
+double true_hypervolume(const char* name) {
+  std::vector<std::vector<double>> front;
+  const auto p = make_test_problem(name, 10);
+  for (int k = 0; k <= 20000; ++k) {
+    std::vector<double> x(10, 0.0);
+    x[0] = k / 20000.0;
+    front.push_back(p->evaluate(x).objectives);
+  }
+  return hypervolume(front, {1.1, 1.1});
+}
+
+// GDE3 (jDE rand/1/bin), 10 variables, 100 individuals, 250 generations: the archive's
+// hypervolume reaches 99 % of the true front's on ZDT1, ZDT2 and ZDT3 (seed 1; printed).
+TEST(DifferentialEvolution, Gde3ReachesTheZdtFronts) {
+  for (const char* name : {"zdt1", "zdt2", "zdt3"}) {
+    const auto p = make_test_problem(name, 10);
+    DeSettings s;
+    s.population = 100;
+    s.max_generations = 250;
+    DifferentialEvolution de(*p, s);
+    const DeState r = de.run(BatchEvaluator(*p, 2));
+    std::vector<std::vector<double>> pts;
+    for (const Individual& ind : r.archive) pts.push_back(ind.evaluation.objectives);
+    const double hv = hypervolume(pts, {1.1, 1.1}), ref = true_hypervolume(name);
+    std::printf("%s: archive %zu points, hypervolume %.5f of %.5f (%.2f %%)\n", name, pts.size(), hv,
+                ref, 100.0 * hv / ref);
+    EXPECT_GT(hv / ref, 0.99) << name;
+    EXPECT_LE(hv / ref, 1.0 + 1e-9) << name;
+  }
+}
+
+TEST(DifferentialEvolution, RejectsBadSettings) {
+  const auto p = make_test_problem("sphere", 3);
+  DeSettings s;
+  s.f = 0.0;
+  EXPECT_THROW(DifferentialEvolution(*p, s), std::invalid_argument);
+  s = DeSettings{};
+  s.population = 3;
+  EXPECT_THROW(DifferentialEvolution(*p, s), std::invalid_argument);
+  s = DeSettings{};
+  s.cr = 1.5;
+  EXPECT_THROW(DifferentialEvolution(*p, s), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace flapir::opt
