@@ -3,7 +3,7 @@ project(FlapIR VERSION 0.1.0 LANGUAGES CXX)
 
 # FlapIR: indicial-response blade-element solver for flapping-wing vehicles.
 # Layers: flapir_physics (solver core, Eigen only), flapir_opt (optimiser, no physics)
-# <- flapir_io (YAML, CSV) <- flapir CLI.
+# <- flapir_study (the flapping-wing design problem) <- flapir_io (YAML, CSV) <- flapir CLI.
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -21,6 +21,7 @@ option(FLAPIR_BUILD_BENCHMARKS "Build the Google Benchmark targets" ON)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(yaml-cpp REQUIRED)
 find_package(CLI11 REQUIRED)
+find_package(NLopt REQUIRED CONFIG)
 
 # Link-time optimisation: the blade-element loop calls across translation units every step.
 include(CheckIPOSupported)
@@ -56,9 +57,14 @@ add_library(flapir_opt STATIC
   src/opt/test_problems.cpp
   src/opt/pareto.cpp
   src/opt/batch_evaluator.cpp
-  src/opt/differential_evolution.cpp)
+  src/opt/differential_evolution.cpp
+  src/opt/local_refinement.cpp)
 target_include_directories(flapir_opt PUBLIC include)
-target_link_libraries(flapir_opt PRIVATE flapir_warnings)
+target_link_libraries(flapir_opt PRIVATE NLopt::nlopt flapir_warnings)
+
+add_library(flapir_study STATIC src/study/flapping_problem.cpp)
+target_include_directories(flapir_study PUBLIC include)
+target_link_libraries(flapir_study PUBLIC flapir_physics flapir_opt PRIVATE flapir_warnings)
 
 add_library(flapir_io STATIC
   src/io/config_loader.cpp
@@ -67,7 +73,7 @@ add_library(flapir_io STATIC
   src/io/atomic_file.cpp
   src/io/input_error.cpp)
 target_include_directories(flapir_io PUBLIC include)
-target_link_libraries(flapir_io PUBLIC flapir_physics PRIVATE yaml-cpp flapir_warnings)
+target_link_libraries(flapir_io PUBLIC flapir_physics flapir_study PRIVATE yaml-cpp flapir_warnings)
 
 add_executable(flapir src/cli/main.cpp)
 target_link_libraries(flapir PRIVATE flapir_io CLI11::CLI11 flapir_warnings)

@@ -52,6 +52,18 @@ struct Summary {
   double run_time_s = 0;             // wall time of simulate()
 };
 
+// One named averaged result, e.g. {"mean.lift_N", 2.25}. Names: "<set>.<quantity>" with set
+// mean | downstroke | upstroke and quantity lift_N, thrust_N, power_W, Fx_N, Fy_N, Fz_N, Mx_Nm,
+// My_Nm, Mz_Nm, CL, CT, CP, CFx, CFz, CMy; "extremes.<q>" with q lift_max_N, lift_min_N,
+// thrust_max_N, thrust_min_N, power_max_W, power_min_W; and "propulsive_efficiency".
+struct SummaryOutput {
+  std::string name;
+  double value;
+};
+
+// All named results of `summary`, in the order above (the summary file's order).
+std::vector<SummaryOutput> summary_outputs(const Summary& summary);
+
 // Time history of the averaged cycles: one row per step, columns named with units. Per wing
 // pair "<name>.<column>": flap, sweep, root and tip pitch angles (deg), the right wing's tip
 // position (m, body axes), and the pair's Fx, Fz (N), My (N m), lift, thrust (N), power (W) and

@@ -24,18 +24,12 @@ std::string number(double v) {
   return buf;
 }
 
-void emit_loads(YAML::Emitter& e, const char* name, const Loads& l, const Coefficients& c) {
-  e << YAML::Key << name << YAML::Value << YAML::BeginMap;
-  const std::pair<const char*, double> rows[] = {
-      {"lift_N", l.lift}, {"thrust_N", l.thrust}, {"power_W", l.power}, {"Fx_N", l.fx},
-      {"Fy_N", l.fy},     {"Fz_N", l.fz},         {"Mx_Nm", l.mx},      {"My_Nm", l.my},
-      {"Mz_Nm", l.mz},    {"CL", c.cl},           {"CT", c.ct},         {"CP", c.cp},
-      {"CFx", c.cfx},     {"CFz", c.cfz},         {"CMy", c.cmy}};
-  for (const auto& [k, v] : rows) {
-    e << YAML::Key << k << YAML::Value;
-    if (std::isnan(v)) e << ".nan"; else e << v;
+void emit_number(YAML::Emitter& e, double v) {
+  if (std::isnan(v)) {
+    e << ".nan";
+  } else {
+    e << v;
   }
-  e << YAML::EndMap;
 }
 
 }  // namespace
@@ -63,18 +57,20 @@ std::string summary_yaml(const Summary& s, const std::string& design_file) {
                      "cycles_averaged cycles; downstroke = d(flap)/dt < 0 of the first wing.");
   e << YAML::BeginMap;
   e << YAML::Key << "design" << YAML::Value << design_file;
-  emit_loads(e, "mean", s.mean, s.mean_coefficients);
-  emit_loads(e, "downstroke", s.downstroke, s.downstroke_coefficients);
-  emit_loads(e, "upstroke", s.upstroke, s.upstroke_coefficients);
-  e << YAML::Key << "extremes" << YAML::Value << YAML::BeginMap
-    << YAML::Key << "lift_max_N" << YAML::Value << s.peak_lift
-    << YAML::Key << "lift_min_N" << YAML::Value << s.min_lift
-    << YAML::Key << "thrust_max_N" << YAML::Value << s.peak_thrust
-    << YAML::Key << "thrust_min_N" << YAML::Value << s.min_thrust
-    << YAML::Key << "power_max_W" << YAML::Value << s.peak_power
-    << YAML::Key << "power_min_W" << YAML::Value << s.min_power << YAML::EndMap;
-  e << YAML::Key << "propulsive_efficiency" << YAML::Value;
-  if (std::isnan(s.efficiency)) e << ".nan"; else e << s.efficiency;
+  // Named results, grouped by the prefix before the dot.
+  std::string open_group;
+  for (const SummaryOutput& o : summary_outputs(s)) {
+    const auto dot = o.name.find('.');
+    const std::string group = dot == std::string::npos ? "" : o.name.substr(0, dot);
+    if (group != open_group) {
+      if (!open_group.empty()) e << YAML::EndMap;
+      if (!group.empty()) e << YAML::Key << group << YAML::Value << YAML::BeginMap;
+      open_group = group;
+    }
+    e << YAML::Key << (dot == std::string::npos ? o.name : o.name.substr(dot + 1)) << YAML::Value;
+    emit_number(e, o.value);
+  }
+  if (!open_group.empty()) e << YAML::EndMap;
   e << YAML::Key << "reference" << YAML::Value << YAML::BeginMap
     << YAML::Key << "speed_m_s" << YAML::Value << s.reference_speed
     << YAML::Key << "area_m2" << YAML::Value << s.reference_area

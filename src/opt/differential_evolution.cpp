@@ -45,6 +45,8 @@ std::string DeSettings::validate() const {
   if (!(cr >= 0.0 && cr <= 1.0)) return "CR must be in [0, 1]";
   if (max_generations < 0) return "max_generations must be >= 0";
   if (max_evaluations < 0) return "max_evaluations must be >= 0";
+  if (max_generations == 0 && max_evaluations == 0 && !(tolerance > 0.0))
+    return "no stopping rule: set a generation limit, an evaluation budget or a tolerance";
   if (!(tolerance >= 0.0)) return "tolerance must be >= 0";
   if (archive_capacity < 0) return "archive_capacity must be >= 0";
   return "";
@@ -266,7 +268,7 @@ void DifferentialEvolution::update_archive(DeState& state,
 }
 
 std::string DifferentialEvolution::stop_reason(const DeState& state) const {
-  if (state.generation >= s_.max_generations) return "generations";
+  if (s_.max_generations > 0 && state.generation >= s_.max_generations) return "generations";
   if (s_.max_evaluations > 0 &&
       state.evaluations + static_cast<long long>(state.population.size()) > s_.max_evaluations)
     return "budget";

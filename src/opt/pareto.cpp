@@ -145,4 +145,28 @@ double hypervolume(const std::vector<std::vector<double>>& points,
   return std::numeric_limits<double>::quiet_NaN();
 }
 
+std::size_t compromise_point(const std::vector<std::vector<double>>& front) {
+  const std::size_t m = front.front().size();
+  std::vector<double> lo(m, std::numeric_limits<double>::infinity()), hi(m, -lo[0]);
+  for (const auto& p : front)
+    for (std::size_t k = 0; k < m; ++k) {
+      lo[k] = std::min(lo[k], p[k]);
+      hi[k] = std::max(hi[k], p[k]);
+    }
+  std::size_t best = 0;
+  double best_d = std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i < front.size(); ++i) {
+    double d = 0.0;
+    for (std::size_t k = 0; k < m; ++k) {
+      const double s = hi[k] > lo[k] ? (front[i][k] - lo[k]) / (hi[k] - lo[k]) : 0.0;
+      d += s * s;
+    }
+    if (d < best_d) {
+      best_d = d;
+      best = i;
+    }
+  }
+  return best;
+}
+
 }  // namespace flapir::opt

@@ -83,6 +83,31 @@ Coefficients FlappingMAV::coefficients(const Loads& l) const {
           l.mx / qsc,  l.my / qsc,    l.mz / qsc, l.power / (qs * reference_speed_)};
 }
 
+std::vector<SummaryOutput> summary_outputs(const Summary& s) {
+  std::vector<SummaryOutput> out;
+  const std::pair<const char*, std::pair<const Loads*, const Coefficients*>> sets[] = {
+      {"mean", {&s.mean, &s.mean_coefficients}},
+      {"downstroke", {&s.downstroke, &s.downstroke_coefficients}},
+      {"upstroke", {&s.upstroke, &s.upstroke_coefficients}}};
+  for (const auto& [set, lc] : sets) {
+    const Loads& l = *lc.first;
+    const Coefficients& c = *lc.second;
+    const std::pair<const char*, double> rows[] = {
+        {"lift_N", l.lift}, {"thrust_N", l.thrust}, {"power_W", l.power}, {"Fx_N", l.fx},
+        {"Fy_N", l.fy},     {"Fz_N", l.fz},         {"Mx_Nm", l.mx},      {"My_Nm", l.my},
+        {"Mz_Nm", l.mz},    {"CL", c.cl},           {"CT", c.ct},         {"CP", c.cp},
+        {"CFx", c.cfx},     {"CFz", c.cfz},         {"CMy", c.cmy}};
+    for (const auto& [q, v] : rows) out.push_back({std::string(set) + "." + q, v});
+  }
+  const std::pair<const char*, double> extremes[] = {
+      {"lift_max_N", s.peak_lift},     {"lift_min_N", s.min_lift},
+      {"thrust_max_N", s.peak_thrust}, {"thrust_min_N", s.min_thrust},
+      {"power_max_W", s.peak_power},   {"power_min_W", s.min_power}};
+  for (const auto& [q, v] : extremes) out.push_back({std::string("extremes.") + q, v});
+  out.push_back({"propulsive_efficiency", s.efficiency});
+  return out;
+}
+
 Summary FlappingMAV::simulate(History* history) {
   const auto clock_start = std::chrono::steady_clock::now();
   const SimulationSettings& sim = design_.simulation;

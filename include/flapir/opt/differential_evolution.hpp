@@ -43,7 +43,7 @@ struct DeSettings {
   double f = 0.5;            // differential weight (initial value when self-adaptive)
   double cr = 0.9;           // crossover rate (initial value when self-adaptive)
   bool self_adaptive = true; // jDE [2]: tau1 = tau2 = 0.1, F in [0.1, 1], CR in [0, 1]
-  int max_generations = 100;
+  int max_generations = 100;      // 0: no limit (another stopping rule is then required)
   long long max_evaluations = 0;  // 0: no budget; else stop before exceeding it
   double tolerance = 0.0;    // single objective: stop when the feasible population's spread of
                              // the objective is <= tolerance (0: never)

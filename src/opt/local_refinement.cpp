@@ -1,0 +1,172 @@
+// NLopt local refinement (see local_refinement.hpp).
+#include "flapir/opt/local_refinement.hpp"
+
+#include <nlopt.hpp>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <stdexcept>
+
+#include "flapir/opt/differential_evolution.hpp"
+
+namespace flapir::opt {
+
+std::string RefinementSettings::validate() const {
+  if (max_evaluations <= 0) return "max_evaluations must be positive";
+  if (!(relative_tolerance >= 0.0 && std::isfinite(relative_tolerance)))
+    return "relative_tolerance must be a finite number >= 0";
+  if (!(initial_step > 0.0 && initial_step <= 0.5)) return "initial_step must lie in (0, 0.5]";
+  return "";
+}
+
+namespace {
+
+const char* result_name(nlopt::result r) {
+  switch (r) {
+    case nlopt::SUCCESS: return "SUCCESS";
+    case nlopt::STOPVAL_REACHED: return "STOPVAL_REACHED";
+    case nlopt::FTOL_REACHED: return "FTOL_REACHED";
+    case nlopt::XTOL_REACHED: return "XTOL_REACHED";
+    case nlopt::MAXEVAL_REACHED: return "MAXEVAL_REACHED";
+    case nlopt::MAXTIME_REACHED: return "MAXTIME_REACHED";
+    case nlopt::ROUNDOFF_LIMITED: return "ROUNDOFF_LIMITED";
+    case nlopt::FORCED_STOP: return "FORCED_STOP";
+    default: return "FAILURE";
+  }
+}
+
+// The refinement's working state: NLopt sees the free (non-integer) variables scaled to
+// [0, 1]; every evaluation goes through here, which keeps the best point by the feasibility
+// rules and caches the last one (COBYLA asks for the objective and the constraints of one
+// point in two calls).
+struct Context {
+  explicit Context(const Problem& p, const std::vector<double>& x0)
+      : problem(p), lo(p.lower_bounds()), hi(p.upper_bounds()), x(x0) {}
+
+  const Problem& problem;
+  std::vector<double> lo, hi, x;  // x: full design vector of the current point
+  std::vector<std::size_t> free;
+  bool penalise = false;  // BOBYQA with constraints: objective + kPenalty * violation
+  double failed_objective = 0.0;
+  int evaluations = 0;
+  GenerationRecord trace;
+  std::vector<double> cached_z;
+  Evaluation cached;
+  std::vector<double> best_x;
+  Evaluation best;
+
+  const Evaluation& at(const double* z) {
+    const std::size_t n = free.size();
+    if (cached_z.size() == n && std::equal(z, z + n, cached_z.begin())) return cached;
+    cached_z.assign(z, z + n);
+    for (std::size_t k = 0; k < n; ++k) {
+      const std::size_t i = free[k];
+      // Clip: NLopt may step a rounding error outside [0, 1].
+      x[i] = std::clamp(lo[i] + std::clamp(z[k], 0.0, 1.0) * (hi[i] - lo[i]), lo[i], hi[i]);
+    }
+    const auto t0 = std::chrono::steady_clock::now();
+    cached = evaluate_safely(problem, x);
+    trace.seconds.push_back(
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+    trace.x.push_back(x);
+    trace.evaluations.push_back(cached);
+    ++evaluations;
+    if (better(cached, best)) {
+      best = cached;
+      best_x = x;
+    }
+    return cached;
+  }
+};
+
+constexpr double kPenalty = 1e3;
+
+double objective(unsigned n, const double* z, double* grad, void* data) {
+  (void)n;
+  (void)grad;  // derivative-free algorithms only
+  auto& c = *static_cast<Context*>(data);
+  const Evaluation& e = c.at(z);
+  if (!e.ok) return c.failed_objective;
+  return c.penalise ? e.objectives[0] + kPenalty * e.violation() : e.objectives[0];
+}
+
+void constraints(unsigned m, double* result, unsigned n, const double* z, double* grad,
+                 void* data) {
+  (void)n;
+  (void)grad;
+  auto& c = *static_cast<Context*>(data);
+  const Evaluation& e = c.at(z);
+  for (unsigned j = 0; j < m; ++j) result[j] = e.ok ? e.constraints[j] : 1.0;
+}
+
+}  // namespace
+
+RefinementResult refine(const Problem& problem, const std::vector<double>& x,
+                        const Evaluation& start, const RefinementSettings& settings) {
+  if (problem.objectives() != 1)
+    throw std::invalid_argument("local refinement needs a single-objective problem");
+  if (const std::string error = settings.validate(); !error.empty())
+    throw std::invalid_argument("refinement: " + error);
+
+  Context c(problem, x);
+  const std::vector<bool> integer = problem.integer_variables();
+  for (std::size_t i = 0; i < x.size(); ++i)
+    if (!integer[i]) c.free.push_back(i);
+  c.best = start;
+  c.best_x = x;
+  const double f0 = start.ok ? start.objectives[0] : 0.0;
+  c.failed_objective = f0 + kPenalty * (1.0 + std::abs(f0));
+
+  const bool constrained = problem.constraints() > 0;
+  const bool cobyla = settings.algorithm == LocalAlgorithm::kCobyla ||
+                      (settings.algorithm == LocalAlgorithm::kAuto && constrained);
+  c.penalise = !cobyla && constrained;
+
+  RefinementResult out;
+  out.start_x = x;
+  out.start = start;
+  out.algorithm = cobyla ? "COBYLA" : "BOBYQA";
+  const std::size_t n = c.free.size();
+  if (n == 0) {
+    out.x = x;
+    out.best = start;
+    out.nlopt_result = "NO_FREE_VARIABLES";
+    return out;
+  }
+
+  std::vector<double> z(n);
+  for (std::size_t k = 0; k < n; ++k) {
+    const std::size_t i = c.free[k];
+    z[k] = std::clamp((x[i] - c.lo[i]) / (c.hi[i] - c.lo[i]), 0.0, 1.0);
+  }
+  try {
+    nlopt::opt opt(cobyla ? nlopt::LN_COBYLA : nlopt::LN_BOBYQA, static_cast<unsigned>(n));
+    opt.set_lower_bounds(std::vector<double>(n, 0.0));
+    opt.set_upper_bounds(std::vector<double>(n, 1.0));
+    opt.set_min_objective(objective, &c);
+    if (cobyla)
+      opt.add_inequality_mconstraint(constraints, &c,
+                                     std::vector<double>(problem.constraints(), 0.0));
+    opt.set_maxeval(settings.max_evaluations);
+    opt.set_xtol_rel(settings.relative_tolerance);
+    opt.set_initial_step(settings.initial_step);
+    double f = 0.0;
+    out.nlopt_result = result_name(opt.optimize(z, f));
+  } catch (const nlopt::roundoff_limited&) {
+    out.nlopt_result = "ROUNDOFF_LIMITED";
+  } catch (const nlopt::forced_stop&) {
+    out.nlopt_result = "FORCED_STOP";
+  } catch (const std::exception& e) {
+    out.nlopt_result = std::string("FAILURE (") + e.what() + ")";
+  }
+  // Whatever NLopt returned, the answer is the best point seen.
+  out.x = c.best_x;
+  out.best = c.best;
+  out.evaluations = c.evaluations;
+  out.trace = std::move(c.trace);
+  out.improved = better(c.best, start);
+  return out;
+}
+
+}  // namespace flapir::opt
