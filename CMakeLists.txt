@@ -71,7 +71,10 @@ add_library(flapir_io STATIC
   src/io/polar_reader.cpp
   src/io/results_writer.cpp
   src/io/atomic_file.cpp
-  src/io/input_error.cpp)
+  src/io/input_error.cpp
+  src/io/run_config.cpp
+  src/io/checkpoint.cpp
+  src/io/optimization_run.cpp)
 target_include_directories(flapir_io PUBLIC include)
 target_link_libraries(flapir_io PUBLIC flapir_physics flapir_study PRIVATE yaml-cpp flapir_warnings)
 

@@ -7,36 +7,20 @@
 #include <fstream>
 #include <sstream>
 
+#include "cli_support.hpp"
+
 namespace {
 
 namespace fs = std::filesystem;
 
-struct CommandResult {
-  int code;
-  std::string out, err;
-};
-
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
-const fs::path kTmp = fs::temp_directory_path() / "flapir_cli_test";
-
-CommandResult flapir(const std::string& args) {
-  fs::create_directories(kTmp);
-  const std::string cmd = std::string(FLAPIR_BINARY) + " " + args + " > " + (kTmp / "out").string() +
-                          " 2> " + (kTmp / "err").string();
-  const int status = std::system(cmd.c_str());
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, slurp(kTmp / "out"), slurp(kTmp / "err")};
-}
+using flapir::test::CommandResult;
+using flapir::test::flapir;
+using flapir::test::slurp;
 
 const std::string kDefault = std::string(FLAPIR_SOURCE_DIR) + "/configs/default_design.yaml";
 
 TEST(Cli, SimulateWritesHistorySummaryAndDesign) {
-  const fs::path dir = kTmp / "run";
+  const fs::path dir = flapir::test::scratch_directory() / "run";
   fs::remove_all(dir);
   const CommandResult r = flapir("simulate " + kDefault + " -o " + dir.string());
   ASSERT_EQ(r.code, 0) << r.err;
@@ -59,11 +43,11 @@ TEST(Cli, SimulateWritesHistorySummaryAndDesign) {
 }
 
 TEST(Cli, BadInputExitsWithCode2AndOneMessageNamingFileLineKey) {
-  const fs::path cfg = kTmp / "bad.yaml";
-  fs::create_directories(kTmp);
+  const fs::path cfg = flapir::test::scratch_directory() / "bad.yaml";
+  fs::create_directories(flapir::test::scratch_directory());
   std::ofstream(cfg) << "flight:\n  speed: 10\n  density: 1.2\nfrequency_hz: 5\n"
                         "wings:\n  - airfoil: thin_airfoil\n    geometry: {span: 0.3, root_chord: -1}\n";
-  const CommandResult r = flapir("simulate " + cfg.string() + " -o " + (kTmp / "bad_out").string());
+  const CommandResult r = flapir("simulate " + cfg.string() + " -o " + (flapir::test::scratch_directory() / "bad_out").string());
   EXPECT_EQ(r.code, 2);
   EXPECT_EQ(r.err, "flapir: " + cfg.string() +
                        ":7: wings[0].geometry.root_chord: must be > 0 m (got -1)\n");
@@ -80,11 +64,11 @@ TEST(Cli, UsageErrorsAndMissingFilesExitWithCode2) {
 }
 
 TEST(Cli, FailedRunLeavesEarlierOutputIntact) {
-  const fs::path dir = kTmp / "keep";
+  const fs::path dir = flapir::test::scratch_directory() / "keep";
   fs::remove_all(dir);
   ASSERT_EQ(flapir("simulate " + kDefault + " -o " + dir.string()).code, 0);
   const std::string before = slurp(dir / "summary.yaml");
-  const fs::path cfg = kTmp / "nan.yaml";
+  const fs::path cfg = flapir::test::scratch_directory() / "nan.yaml";
   std::ofstream(cfg) << "flight: {speed: .nan, density: 1.2}\nfrequency_hz: 5\n"
                         "wings:\n  - airfoil: thin_airfoil\n    geometry: {span: 0.3, root_chord: 0.1}\n";
   EXPECT_EQ(flapir("simulate " + cfg.string() + " -o " + dir.string()).code, 2);

@@ -10,6 +10,7 @@
 
 #include "flapir/flapping_mav.hpp"
 #include "flapir/io/input_error.hpp"
+#include "test_support.hpp"
 
 namespace flapir {
 namespace {
@@ -36,9 +37,7 @@ wings:
 )";
 
 std::string write_config(const std::string& text, const std::string& name = "design.yaml") {
-  const fs::path dir = fs::temp_directory_path() / "flapir_config_test";
-  fs::create_directories(dir);
-  const std::string path = (dir / name).string();
+  const std::string path = (test::scratch_directory() / name).string();
   std::ofstream(path) << text;
   return path;
 }
@@ -151,7 +150,7 @@ TEST(ConfigLoader, MotionTableFileWithBadRowNamesItsLine) {
 
 TEST(ConfigLoader, WrittenDesignRoundTripsToTheSameSimulation) {
   const io::LoadedDesign d = io::load_design(write_config(kGood));
-  const std::string out = (fs::temp_directory_path() / "flapir_config_test" / "written.yaml").string();
+  const std::string out = (test::scratch_directory() / "written.yaml").string();
   io::write_design(d.design, out);
   const io::LoadedDesign back = io::load_design(out);
   const Summary a = FlappingMAV(d.design).simulate(), b = FlappingMAV(back.design).simulate();
@@ -160,11 +159,14 @@ TEST(ConfigLoader, WrittenDesignRoundTripsToTheSameSimulation) {
   EXPECT_EQ(a.mean.power, b.mean.power);
 }
 
-// Every shipped design under configs/ loads and simulates with finite results.
+// Every shipped design under configs/ (run files aside: default.yaml and runs/) loads and
+// simulates with finite results.
 TEST(ConfigLoader, ShippedDesignsLoadAndRun) {
   int count = 0;
   for (const auto& entry : fs::recursive_directory_iterator(std::string(FLAPIR_SOURCE_DIR) + "/configs")) {
-    if (entry.path().extension() != ".yaml" || entry.path().filename() == "default.yaml") continue;
+    if (entry.path().extension() != ".yaml" || entry.path().filename() == "default.yaml" ||
+        entry.path().parent_path().filename() == "runs")
+      continue;
     SCOPED_TRACE(entry.path().string());
     const io::LoadedDesign d = io::load_design(entry.path().string());
     EXPECT_TRUE(FlappingMAV(d.design).simulate().finite);

@@ -1,14 +1,34 @@
-// Helpers shared by the test executables: analytic 2-D kinematics and harmonic extraction.
+// Helpers shared by the test executables: a scratch directory per test, analytic 2-D
+// kinematics and harmonic extraction.
 #pragma once
+
+#include <gtest/gtest.h>
 
 #include <cmath>
 #include <complex>
+#include <filesystem>
 #include <numbers>
+#include <string>
 #include <vector>
 
 #include "flapir/unsteady_section.hpp"
 
 namespace flapir::test {
+
+// The running test's own scratch directory (tests may run in parallel under ctest -j):
+// emptied on the first call in each test, the same path on later calls.
+inline std::filesystem::path scratch_directory() {
+  const ::testing::TestInfo* t = ::testing::UnitTest::GetInstance()->current_test_info();
+  const std::string name = "flapir_" + std::string(t->test_suite_name()) + "_" + t->name();
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() / name;
+  static std::string owner;
+  if (owner != name) {
+    std::filesystem::remove_all(dir);
+    std::filesystem::create_directories(dir);
+    owner = name;
+  }
+  return dir;
+}
 
 // Section input of a 2-D airfoil in a uniform stream U (air moving toward -x), pitching by
 // theta(t) (nose-up, rad) and plunging by h(t) (positive down, m), exact geometry:

@@ -1,6 +1,12 @@
 // flapir: the command line. Exit codes: 0 success, 1 run failure (non-finite result, cannot
-// write output), 2 bad input (usage, design or polar file).
+// write output), 2 bad input (usage, design, run, polar or checkpoint file), 128 + signal
+// number for an optimisation stopped by SIGINT or SIGTERM (checkpointed, resumable).
 #include <CLI/CLI.hpp>
+#include <unistd.h>
+
+#include <atomic>
+#include <cmath>
+#include <csignal>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
@@ -9,6 +15,7 @@
 #include "flapir/io/atomic_file.hpp"
 #include "flapir/io/config_loader.hpp"
 #include "flapir/io/input_error.hpp"
+#include "flapir/io/optimization_run.hpp"
 #include "flapir/io/results_writer.hpp"
 
 namespace fs = std::filesystem;
@@ -50,6 +57,62 @@ int run_simulate(const std::string& config, std::string out_dir) {
   return 0;
 }
 
+std::atomic<int> g_stop_signal{0};
+static_assert(std::atomic<int>::is_always_lock_free);
+
+extern "C" void on_stop_signal(int signal_number) { g_stop_signal.store(signal_number); }
+
+void install_stop_handlers() {
+  struct sigaction action {};
+  action.sa_handler = on_stop_signal;
+  sigemptyset(&action.sa_mask);
+  sigaction(SIGINT, &action, nullptr);
+  sigaction(SIGTERM, &action, nullptr);
+}
+
+std::string clock_text(double seconds) {
+  if (!std::isfinite(seconds)) return "?";
+  const long s = std::lround(seconds);
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%ld:%02ld", s / 60, s % 60);
+  return buf;
+}
+
+// One progress line per generation on stderr; on a terminal the line is rewritten in place.
+void print_progress(const flapir::io::RunProgress& p) {
+  static const bool live = isatty(STDERR_FILENO) != 0;
+  char generations[32];
+  if (p.max_generations > 0)
+    std::snprintf(generations, sizeof generations, "%d/%d", p.generation, p.max_generations);
+  else
+    std::snprintf(generations, sizeof generations, "%d", p.generation);
+  char hv[48] = "";
+  if (!std::isnan(p.hypervolume)) std::snprintf(hv, sizeof hv, "  hypervolume %.4g", p.hypervolume);
+  std::fprintf(stderr, "%sgeneration %s  evaluations %lld  best %s %.6g  feasible %3.0f%%%s  %.0f eval/s  %s left%s",
+               live ? "\r\033[K" : "", generations, p.evaluations, p.objective.c_str(), p.best,
+               100.0 * p.feasible_fraction, hv, p.evaluations_per_second,
+               clock_text(p.seconds_left).c_str(), live ? "" : "\n");
+}
+
+int run_optimization(const std::string& run_dir, int threads, int extra_generations,
+                     bool use_previous) {
+  install_stop_handlers();
+  flapir::io::RunOptions options;
+  options.threads = threads;
+  options.stop_requested = &g_stop_signal;
+  options.on_generation = print_progress;
+  const bool live = isatty(STDERR_FILENO) != 0;
+  options.on_message = [live](const std::string& m) {
+    std::fprintf(stderr, "%s%s\n", live ? "\n" : "", m.c_str());
+  };
+  const flapir::io::RunOutcome outcome =
+      flapir::io::run_optimization(run_dir, options, extra_generations, use_previous);
+  if (outcome == flapir::io::RunOutcome::kInterrupted) return 128 + g_stop_signal.load();
+  std::printf("wrote %s/{fitness.csv, evaluations.csv, pareto.csv, best.yaml, status.yaml}\n",
+              run_dir.c_str());
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -59,6 +122,24 @@ int main(int argc, char** argv) {
   CLI::App* simulate = app.add_subcommand("simulate", "run one design from a YAML file");
   simulate->add_option("config", config, "design file (YAML)")->required();
   simulate->add_option("-o,--output", out_dir, "output directory (default results/<config name>)");
+
+  std::string run_file, run_dir;
+  int threads = 0, extra_generations = 0;
+  bool overwrite = false, use_previous = false;
+  CLI::App* optimize = app.add_subcommand("optimize", "launch an optimisation run from a YAML run file");
+  optimize->add_option("config", run_file, "run file (YAML)")->required();
+  optimize->add_option("-o,--output", run_dir, "run directory (default results/<run file name>)");
+  optimize->add_option("--threads", threads, "evaluation threads (default: the run file's, else all)")
+      ->check(CLI::Range(1, 1024));
+  optimize->add_flag("--overwrite", overwrite, "replace an existing run directory");
+  CLI::App* resume = app.add_subcommand("resume", "continue a stopped, killed or finished run");
+  resume->add_option("run_dir", run_dir, "run directory")->required();
+  resume->add_option("--generations", extra_generations, "run this many more generations")
+      ->check(CLI::Range(1, 1000000));
+  resume->add_option("--threads", threads, "evaluation threads (default: the run file's, else all)")
+      ->check(CLI::Range(1, 1024));
+  resume->add_flag("--use-previous-checkpoint", use_previous,
+                   "resume from checkpoint.prev (when the latest checkpoint is damaged)");
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -69,6 +150,13 @@ int main(int argc, char** argv) {
   }
   try {
     if (*simulate) return run_simulate(config, out_dir);
+    if (*optimize) {
+      if (run_dir.empty()) run_dir = (fs::path("results") / fs::path(run_file).stem()).string();
+      flapir::io::create_run_directory(run_file, run_dir, overwrite);
+      std::fprintf(stderr, "run directory %s\n", run_dir.c_str());
+      return run_optimization(run_dir, threads, 0, false);
+    }
+    if (*resume) return run_optimization(run_dir, threads, extra_generations, use_previous);
   } catch (const flapir::io::InputError& e) {
     std::fprintf(stderr, "flapir: %s\n", e.what());
     return kExitBadInput;

@@ -1,4 +1,4 @@
-// Atomic replacement of a file (temporary + fsync + rename).
+// Atomic replacement of a file (temporary + optional fsync + rename).
 #include "flapir/io/atomic_file.hpp"
 
 #include <fcntl.h>
@@ -10,7 +10,7 @@
 
 namespace flapir::io {
 
-void write_file_atomically(const std::string& path, const std::string& contents) {
+void write_file_atomically(const std::string& path, const std::string& contents, Durability durability) {
   const std::string tmp = path + ".tmp." + std::to_string(::getpid());
   const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
   if (fd < 0) throw std::runtime_error("cannot write " + path + ": " + std::strerror(errno));
@@ -26,7 +26,7 @@ void write_file_atomically(const std::string& path, const std::string& contents)
     }
     done += static_cast<std::size_t>(n);
   }
-  if (::fsync(fd) != 0 || ::close(fd) != 0) {
+  if ((durability == Durability::kSynced && ::fsync(fd) != 0) || ::close(fd) != 0) {
     const std::string why = std::strerror(errno);
     ::unlink(tmp.c_str());
     throw std::runtime_error("cannot write " + path + ": " + why);

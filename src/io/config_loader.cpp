@@ -16,6 +16,7 @@
 #include "flapir/io/atomic_file.hpp"
 #include "flapir/io/input_error.hpp"
 #include "flapir/io/polar_reader.hpp"
+#include "yaml_section.hpp"
 
 namespace flapir::io {
 
@@ -23,143 +24,11 @@ namespace fs = std::filesystem;
 
 namespace {
 
-std::size_t edit_distance(const std::string& a, const std::string& b) {
-  std::vector<std::size_t> row(b.size() + 1);
-  for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
-  for (std::size_t i = 1; i <= a.size(); ++i) {
-    std::size_t diag = row[0];
-    row[0] = i;
-    for (std::size_t j = 1; j <= b.size(); ++j) {
-      const std::size_t up = row[j];
-      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diag + (a[i - 1] == b[j - 1] ? 0 : 1)});
-      diag = up;
-    }
-  }
-  return row[b.size()];
-}
-
-std::string nearest(const std::string& word, const std::vector<std::string>& options) {
-  std::string best;
-  std::size_t best_d = std::numeric_limits<std::size_t>::max();
-  for (const std::string& o : options) {
-    const std::size_t d = edit_distance(word, o);
-    if (d < best_d) {
-      best_d = d;
-      best = o;
-    }
-  }
-  return best;
-}
-
-std::string join(const std::vector<std::string>& v) {
-  std::string out;
-  for (const std::string& s : v) out += (out.empty() ? "" : ", ") + s;
-  return out;
-}
-
-int line_of(const YAML::Node& n) { return n.Mark().line + 1; }
-
-// A YAML mapping at a key path, with typed accessors that raise InputError.
-class Section {
- public:
-  Section(YAML::Node node, std::string path, const std::string& file,
-          std::map<std::string, int>& lines)
-      : node_(std::move(node)), path_(std::move(path)), file_(file), lines_(lines) {
-    if (!node_.IsMap())
-      throw InputError(file_, line_of(node_), path_.empty() ? "(top level)" : path_,
-                       "expected a mapping of keys to values");
-    lines_[path_] = line_of(node_);
-  }
-
-  std::string key(const std::string& k) const { return path_.empty() ? k : path_ + "." + k; }
-  bool has(const std::string& k) const { return static_cast<bool>(node_[k]); }
-  YAML::Node raw(const std::string& k) const { return node_[k]; }
-  int line() const { return line_of(node_); }
-  const std::string& path() const { return path_; }
-  const std::string& file() const { return file_; }
-  std::map<std::string, int>& lines() const { return lines_; }
-
-  // Rejects keys outside `allowed`, suggesting the nearest valid one.
-  void only(const std::vector<std::string>& allowed) const {
-    for (const auto& kv : node_) {
-      const std::string k = kv.first.as<std::string>();
-      if (std::find(allowed.begin(), allowed.end(), k) == allowed.end())
-        throw InputError(file_, line_of(kv.first), key(k),
-                         "unknown key; did you mean '" + nearest(k, allowed) +
-                             "'? (valid keys: " + join(allowed) + ")");
-    }
-  }
-
-  void require(const std::string& k, const std::string& what) const {
-    if (!has(k)) throw InputError(file_, line(), key(k), "required key missing: " + what);
-  }
-
-  double number(const std::string& k, double fallback) const {
-    if (!has(k)) return fallback;
-    const YAML::Node n = node_[k];
-    lines_[key(k)] = line_of(n);
-    if (!n.IsScalar()) throw InputError(file_, line_of(n), key(k), "expected a number");
-    try {
-      return n.as<double>();
-    } catch (const YAML::Exception&) {
-      throw InputError(file_, line_of(n), key(k),
-                       "expected a number, got '" + n.as<std::string>() + "'");
-    }
-  }
-
-  int integer(const std::string& k, int fallback) const {
-    if (!has(k)) return fallback;
-    const YAML::Node n = node_[k];
-    lines_[key(k)] = line_of(n);
-    if (n.IsScalar()) {
-      try {
-        const long long v = n.as<long long>();
-        if (v >= std::numeric_limits<int>::min() && v <= std::numeric_limits<int>::max())
-          return static_cast<int>(v);
-        throw InputError(file_, line_of(n), key(k), "integer out of range: " + n.as<std::string>());
-      } catch (const YAML::Exception&) {
-      }
-    }
-    throw InputError(file_, line_of(n), key(k),
-                     "expected an integer, got '" + (n.IsScalar() ? n.as<std::string>() : "a collection") + "'");
-  }
-
-  std::string text(const std::string& k, const std::string& fallback) const {
-    if (!has(k)) return fallback;
-    const YAML::Node n = node_[k];
-    lines_[key(k)] = line_of(n);
-    if (!n.IsScalar()) throw InputError(file_, line_of(n), key(k), "expected a text value");
-    return n.as<std::string>();
-  }
-
-  template <typename Enum>
-  Enum choice(const std::string& k, Enum fallback,
-              const std::vector<std::pair<std::string, Enum>>& options) const {
-    if (!has(k)) return fallback;
-    const std::string v = text(k, "");
-    std::vector<std::string> names;
-    for (const auto& [name, value] : options) {
-      if (name == v) return value;
-      names.push_back(name);
-    }
-    throw InputError(file_, line_of(node_[k]), key(k),
-                     "unknown value '" + v + "'; did you mean '" + nearest(v, names) +
-                         "'? (one of: " + join(names) + ")");
-  }
-
-  Section child(const std::string& k) const { return Section(node_[k], key(k), file_, lines_); }
-
- private:
-  YAML::Node node_;
-  std::string path_;
-  const std::string& file_;
-  std::map<std::string, int>& lines_;
-};
-
-std::string resolve(const std::string& base_dir, const std::string& name) {
-  const fs::path p(name);
-  return p.is_absolute() ? name : (fs::path(base_dir) / p).lexically_normal().string();
-}
+using detail::join;
+using detail::line_of;
+using detail::nearest;
+using detail::resolve;
+using detail::Section;
 
 // Reads a motion table file: rows "phase angle_deg" (phase in [0, 1) of a cycle).
 std::vector<AngleSample> read_motion_table(const std::string& path, const std::string& key,

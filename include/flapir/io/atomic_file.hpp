@@ -5,8 +5,14 @@
 
 namespace flapir::io {
 
+// kSynced: the contents reach the disk (fsync) before the rename, so the new file survives
+// the loss of the machine; kUnsynced: the rename is still atomic for any reader and survives
+// the process being killed, but a machine crash may leave the old file.
+enum class Durability { kSynced, kUnsynced };
+
 // Replaces `path` with `contents` atomically: readers see the old file or the new one, never
 // a partial write. Throws std::runtime_error naming the path on failure (the old file stays).
-void write_file_atomically(const std::string& path, const std::string& contents);
+void write_file_atomically(const std::string& path, const std::string& contents,
+                           Durability durability = Durability::kSynced);
 
 }  // namespace flapir::io

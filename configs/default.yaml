@@ -1,0 +1,31 @@
+# FlapIR default optimisation run (the README main job, about half a minute on 2 cores):
+# the most thrust the Fritz & Long gull-sized wing pair of default_design.yaml can make while
+# carrying a 0.25 kg vehicle (2.45 N) within a 35 W peak aerodynamic power.
+# Schema: configs/README.md ("Run files"). Outputs: flapir optimize writes the run directory.
+design: default_design.yaml        # base design; the variables below override its fields
+variables:                         # each a path into the design file, with bounds
+  - {path: frequency_hz, min: 3.0, max: 10.0}                               # Hz
+  - {path: "wings[0].kinematics.flap.amplitude_deg", min: 10, max: 45}       # deg
+  - {path: "wings[0].kinematics.twist.amplitude_deg", min: 0, max: 40}       # tip twist, deg
+  - {path: "wings[0].kinematics.twist.phase_deg", min: 30, max: 150}         # lead over flap, deg
+  - {path: "wings[0].kinematics.pitch.mean_deg", min: -6, max: 8}            # base pitch, deg
+objectives:
+  - {output: mean.thrust_N, goal: maximize}
+constraints:
+  - {output: mean.lift_N, min: 2.45}            # weight of 0.25 kg
+  - {output: extremes.power_max_W, max: 35.0}   # motor limit
+optimizer:
+  strategy: rand/1                 # rand/1 | best/1 | current-to-best/1 | rand/2
+  crossover: binomial              # binomial | exponential
+  population: 50                   # 10 x the number of variables
+  F: 0.6                           # initial values; jDE adapts them per individual
+  CR: 0.9
+  self_adaptive: true
+  generations: 320
+  seed: 1
+refinement:                        # NLopt polish of the best design (COBYLA: constrained)
+  enabled: true
+  max_evaluations: 300
+evaluation:
+  threads: 0                       # 0: all cores
+  max_out_of_polar_fraction: 0.05  # more element-steps outside the polar: failed design

@@ -1,0 +1,60 @@
+// An optimisation run on disk: the run directory, its logs, its checkpoint, and the loop that
+// launches, continues and finishes a run (`flapir optimize` and `flapir resume`).
+//
+// A run directory holds:
+//   run.yaml, base_design.yaml   the run file and its base design, as read at launch
+//   checkpoint, checkpoint.prev  the state after the last and the previous generation
+//   fitness.csv                  one row per generation
+//   evaluations.csv              every design evaluated
+//   pareto.csv                   the non-dominated designs (one objective: the best design)
+//   best.yaml                    the best (or compromise Pareto) design, runnable by simulate
+//   status.yaml                  state, limits, best values, refinement gain
+#pragma once
+
+#include <atomic>
+#include <functional>
+#include <string>
+
+namespace flapir::io {
+
+// What the run reports after each generation.
+struct RunProgress {
+  int generation = 0;             // generations completed
+  int max_generations = 0;        // 0: no generation limit
+  long long evaluations = 0;
+  long long max_evaluations = 0;  // 0: no budget
+  std::string objective;          // the first objective's output name
+  double best = 0.0;              // best feasible value of it, user units (NaN: none feasible)
+  double feasible_fraction = 0.0; // of the population
+  double hypervolume = 0.0;       // several objectives; NaN otherwise
+  double evaluations_per_second = 0.0;
+  double seconds_left = 0.0;      // estimate; NaN when unknown
+};
+
+struct RunOptions {
+  int threads = 0;  // > 0 overrides the run file's evaluation.threads
+  // Checked after every generation: non-zero stops the run there, checkpointed.
+  const std::atomic<int>* stop_requested = nullptr;
+  std::function<void(const RunProgress&)> on_generation;  // may be empty
+  std::function<void(const std::string&)> on_message;     // notes for the user; may be empty
+};
+
+enum class RunOutcome { kFinished, kInterrupted };
+
+// Reads and checks `run_file` (InputError on bad input, before anything is written) and
+// creates `run_dir` holding run.yaml and base_design.yaml. An existing directory is refused
+// (InputError) unless `overwrite`, which empties it first.
+void create_run_directory(const std::string& run_file, const std::string& run_dir,
+                          bool overwrite);
+
+// Runs the run in `run_dir` from its checkpoint (or from the start when it has none) until
+// a stopping rule holds, then refines the best design with NLopt when the run file asks for it
+// and writes the final outputs. `extra_generations` > 0 extends the limits of a run by that
+// many generations (and its evaluation budget, if any, by as many populations).
+// `use_previous_checkpoint` resumes from checkpoint.prev. Throws InputError for a damaged
+// checkpoint or logs, or a run file changed since the checkpoint; std::runtime_error when
+// another process holds the run directory or files cannot be written.
+RunOutcome run_optimization(const std::string& run_dir, const RunOptions& options,
+                            int extra_generations = 0, bool use_previous_checkpoint = false);
+
+}  // namespace flapir::io

@@ -1,0 +1,45 @@
+// The optimisation run file (`flapir optimize RUN.yaml`; schema in configs/README.md): a base
+// design, design variables, objectives, constraints and the optimiser's settings.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "flapir/design.hpp"
+#include "flapir/opt/differential_evolution.hpp"
+#include "flapir/opt/local_refinement.hpp"
+#include "flapir/study/flapping_problem.hpp"
+
+namespace flapir::io {
+
+struct RunConfig {
+  std::string file;         // the run file read
+  std::string design_file;  // the base design file (resolved path)
+  Design base;
+  std::vector<study::DesignVariable> variables;
+  std::vector<study::Objective> objectives;
+  std::vector<study::Constraint> constraints;
+  opt::DeSettings optimizer;
+  bool refine = true;  // NLopt refinement of the best design (default on for one objective, off otherwise)
+  opt::RefinementSettings refinement;
+  int threads = 0;                          // 0: all hardware threads
+  double max_out_of_polar_fraction = 0.05;  // of element-steps; more is a failed evaluation
+  std::vector<double> hypervolume_reference;  // user-facing units, one per objective; empty: automatic
+};
+
+// Reads and checks the run file at `path` and the design it names, before any evaluation.
+// Throws InputError naming the file, the line and the key for everything load_design()
+// refuses and for: an unknown design-variable path (listing the valid fields), bounds not
+// increasing or giving an invalid design, an unknown output name (nearest one suggested),
+// a constraint without exactly one of min/max, and invalid optimiser settings.
+RunConfig load_run_config(const std::string& path);
+
+// Writes `config` as a run file naming `design_file` (as written) for its base design;
+// load_run_config() reads it back to the same settings. Atomic.
+void write_run_config(const RunConfig& config, const std::string& design_file,
+                      const std::string& path);
+
+// The output names objectives and constraints may use (SummaryOutput names).
+std::vector<std::string> output_names();
+
+}  // namespace flapir::io

@@ -1,0 +1,296 @@
+// Optimisation run files: reading with file/line/key errors, and writing back.
+#include "flapir/io/run_config.hpp"
+
+#include <yaml-cpp/yaml.h>
+
+#include <cmath>
+#include <filesystem>
+
+#include "flapir/flapping_mav.hpp"
+#include "flapir/io/atomic_file.hpp"
+#include "flapir/io/config_loader.hpp"
+#include "flapir/io/input_error.hpp"
+#include "yaml_section.hpp"
+
+namespace flapir::io {
+
+namespace fs = std::filesystem;
+using detail::line_of;
+using detail::nearest;
+using detail::Section;
+
+std::vector<std::string> output_names() {
+  std::vector<std::string> names;
+  for (const SummaryOutput& o : summary_outputs(Summary{})) names.push_back(o.name);
+  return names;
+}
+
+namespace {
+
+const std::vector<std::pair<std::string, opt::Strategy>> kStrategies = {
+    {"rand/1", opt::Strategy::kRand1},
+    {"best/1", opt::Strategy::kBest1},
+    {"current-to-best/1", opt::Strategy::kCurrentToBest1},
+    {"rand/2", opt::Strategy::kRand2}};
+const std::vector<std::pair<std::string, opt::Crossover>> kCrossovers = {
+    {"binomial", opt::Crossover::kBinomial}, {"exponential", opt::Crossover::kExponential}};
+const std::vector<std::pair<std::string, opt::LocalAlgorithm>> kLocalAlgorithms = {
+    {"auto", opt::LocalAlgorithm::kAuto},
+    {"bobyqa", opt::LocalAlgorithm::kBobyqa},
+    {"cobyla", opt::LocalAlgorithm::kCobyla}};
+
+template <typename Enum>
+std::string name_of(Enum value, const std::vector<std::pair<std::string, Enum>>& options) {
+  for (const auto& [name, v] : options)
+    if (v == value) return name;
+  return options.front().first;
+}
+
+std::string checked_output(const Section& s, const std::string& key) {
+  s.require(key, "a solver output, e.g. mean.lift_N or propulsive_efficiency");
+  const std::string name = s.text(key, "");
+  const std::vector<std::string> names = output_names();
+  if (std::find(names.begin(), names.end(), name) == names.end())
+    throw InputError(s.file(), line_of(s.raw(key)), s.key(key),
+                     "unknown output '" + name + "'; did you mean '" + nearest(name, names) +
+                         "'? (outputs: mean|downstroke|upstroke.<lift_N, thrust_N, power_W, "
+                         "Fx_N .. Mz_Nm, CL, CT, CP, CFx, CFz, CMy>, extremes.<lift|thrust_max_N, "
+                         "lift|thrust_min_N, power_max_W, power_min_W>, propulsive_efficiency)");
+  return name;
+}
+
+std::vector<Section> items(const Section& top, const std::string& key, const std::string& what) {
+  const YAML::Node list = top.sequence(key, what);
+  if (list.size() == 0) throw InputError(top.file(), line_of(list), key, "expected at least one " + what);
+  std::vector<Section> out;
+  for (std::size_t i = 0; i < list.size(); ++i)
+    out.emplace_back(list[i], key + "[" + std::to_string(i) + "]", top.file(), top.lines());
+  return out;
+}
+
+}  // namespace
+
+RunConfig load_run_config(const std::string& path) {
+  if (!fs::exists(path)) throw InputError(path, 0, "", "run file not found");
+  YAML::Node root;
+  try {
+    root = YAML::LoadFile(path);
+  } catch (const YAML::ParserException& e) {
+    throw InputError(path, e.mark.line + 1, "", "YAML syntax error: " + e.msg);
+  } catch (const YAML::Exception& e) {
+    throw InputError(path, 0, "", std::string("cannot read: ") + e.what());
+  }
+  if (!root || root.IsNull()) throw InputError(path, 0, "", "the run file is empty");
+  std::map<std::string, int> lines;
+  const Section top(root, "", path, lines);
+  top.only({"design", "variables", "objectives", "constraints", "optimizer", "refinement",
+            "evaluation"});
+  RunConfig c;
+  c.file = path;
+
+  top.require("design", "the base design file (the flapir simulate schema)");
+  c.design_file = detail::resolve(fs::path(path).parent_path().string(), top.text("design", ""));
+  try {
+    c.base = load_design(c.design_file).design;
+  } catch (const InputError& e) {
+    if (e.file() == c.design_file && e.line() == 0 && e.key().empty())
+      throw InputError(path, line_of(top.raw("design")), "design", c.design_file + ": " + e.message());
+    throw;
+  }
+
+  top.require("variables", "a list of {path, min, max[, integer]}");
+  for (const Section& v : items(top, "variables", "design variable")) {
+    v.only({"path", "min", "max", "integer"});
+    v.require("path", "a design field, e.g. frequency_hz or wings[0].kinematics.flap.amplitude_deg");
+    v.require("min", "the variable's lower bound");
+    v.require("max", "the variable's upper bound");
+    study::DesignVariable dv;
+    dv.path = v.text("path", "");
+    dv.lower = v.number("min", 0.0);
+    dv.upper = v.number("max", 0.0);
+    dv.integer = v.boolean("integer", study::is_integer_field(dv.path));
+    const int path_line = line_of(v.raw("path"));
+    for (const study::DesignVariable& other : c.variables)
+      if (other.path == dv.path)
+        throw InputError(path, path_line, v.key("path"), "'" + dv.path + "' is already a variable");
+    if (!(std::isfinite(dv.lower) && std::isfinite(dv.upper) && dv.lower < dv.upper))
+      throw InputError(path, line_of(v.raw("max")), v.key("max"),
+                       "bounds must be finite with min < max");
+    for (const double bound : {dv.lower, dv.upper}) {
+      Design probe = c.base;
+      std::string error;
+      if (!study::set_design_value(probe, dv.path, bound, &error))
+        throw InputError(path, path_line, v.key("path"), error);
+      const std::string invalid = validate(probe);
+      if (!invalid.empty()) {
+        const char* key = bound == dv.lower ? "min" : "max";
+        throw InputError(path, line_of(v.raw(key)), v.key(key),
+                         "at this bound the design is invalid: " + invalid);
+      }
+    }
+    c.variables.push_back(dv);
+  }
+
+  top.require("objectives", "a list of {output, goal: minimize|maximize}");
+  for (const Section& o : items(top, "objectives", "objective")) {
+    o.only({"output", "goal"});
+    study::Objective ob;
+    ob.output = checked_output(o, "output");
+    o.require("goal", "minimize or maximize");
+    ob.maximize = o.choice<bool>("goal", false, {{"minimize", false}, {"maximize", true}});
+    c.objectives.push_back(ob);
+  }
+
+  if (top.has("constraints") && !top.raw("constraints").IsNull()) {
+    const YAML::Node list = top.sequence("constraints", "{output, min|max}");
+    for (std::size_t i = 0; i < list.size(); ++i) {
+      const Section k(list[i], "constraints[" + std::to_string(i) + "]", path, lines);
+      k.only({"output", "min", "max"});
+      study::Constraint ct;
+      ct.output = checked_output(k, "output");
+      if (k.has("min") == k.has("max"))
+        throw InputError(path, k.line(), k.key("min"),
+                         "give exactly one of min (output >= min) or max (output <= max)");
+      ct.is_lower_bound = k.has("min");
+      ct.bound = k.number(ct.is_lower_bound ? "min" : "max", 0.0);
+      if (!std::isfinite(ct.bound))
+        throw InputError(path, line_of(k.raw(ct.is_lower_bound ? "min" : "max")),
+                         k.key(ct.is_lower_bound ? "min" : "max"), "the bound must be finite");
+      c.constraints.push_back(ct);
+    }
+  }
+
+  opt::DeSettings& de = c.optimizer;
+  if (top.has("optimizer")) {
+    const Section s = top.child("optimizer");
+    s.only({"strategy", "crossover", "population", "F", "CR", "self_adaptive", "generations",
+            "max_evaluations", "tolerance", "seed", "archive", "hypervolume_reference"});
+    de.strategy = s.choice("strategy", de.strategy, kStrategies);
+    de.crossover = s.choice("crossover", de.crossover, kCrossovers);
+    de.population = s.integer("population", de.population);
+    de.f = s.number("F", de.f);
+    de.cr = s.number("CR", de.cr);
+    de.self_adaptive = s.boolean("self_adaptive", de.self_adaptive);
+    de.max_generations = s.integer("generations", de.max_generations);
+    de.max_evaluations = s.integer("max_evaluations", static_cast<int>(de.max_evaluations));
+    de.tolerance = s.number("tolerance", de.tolerance);
+    const int seed = s.integer("seed", static_cast<int>(de.seed));
+    if (seed < 0) throw InputError(path, line_of(s.raw("seed")), s.key("seed"), "must be >= 0");
+    de.seed = static_cast<std::uint64_t>(seed);
+    de.archive_capacity = s.integer("archive", de.archive_capacity);
+    if (s.has("hypervolume_reference")) {
+      const YAML::Node r = s.sequence("hypervolume_reference", "numbers, one per objective");
+      if (r.size() != c.objectives.size())
+        throw InputError(path, line_of(r), s.key("hypervolume_reference"),
+                         "expected " + std::to_string(c.objectives.size()) +
+                             " numbers (one per objective, in the objectives' units)");
+      for (const YAML::Node& v : r) {
+        try {
+          c.hypervolume_reference.push_back(v.as<double>());
+        } catch (const YAML::Exception&) {
+          throw InputError(path, line_of(v), s.key("hypervolume_reference"), "expected a number");
+        }
+      }
+    }
+    const std::string error = de.validate();
+    if (!error.empty()) {
+      // Name the key the message starts with (settings use the file's key names).
+      const std::string first = error.substr(0, error.find(' '));
+      const std::string key = first == "max_generations" ? "generations"
+                              : first == "archive_capacity" ? "archive"
+                              : first == "no" ? "generations" : first;
+      throw InputError(path, s.has(key) ? line_of(s.raw(key)) : s.line(), s.key(key), error);
+    }
+  }
+
+  c.refine = c.objectives.size() == 1;
+  if (top.has("refinement")) {
+    const Section s = top.child("refinement");
+    s.only({"enabled", "algorithm", "max_evaluations", "relative_tolerance", "initial_step"});
+    opt::RefinementSettings& r = c.refinement;
+    c.refine = s.boolean("enabled", c.refine);
+    if (c.refine && c.objectives.size() > 1)
+      throw InputError(path, line_of(s.raw("enabled")), s.key("enabled"),
+                       "refinement applies to single-objective runs only");
+    r.algorithm = s.choice("algorithm", r.algorithm, kLocalAlgorithms);
+    r.max_evaluations = s.integer("max_evaluations", r.max_evaluations);
+    r.relative_tolerance = s.number("relative_tolerance", r.relative_tolerance);
+    r.initial_step = s.number("initial_step", r.initial_step);
+    const std::string error = r.validate();
+    if (!error.empty()) {
+      const std::string key = error.substr(0, error.find(' '));
+      throw InputError(path, s.has(key) ? line_of(s.raw(key)) : s.line(), s.key(key), error);
+    }
+  }
+
+  if (top.has("evaluation")) {
+    const Section s = top.child("evaluation");
+    s.only({"threads", "max_out_of_polar_fraction"});
+    c.threads = s.integer("threads", c.threads);
+    if (c.threads < 0 || c.threads > 1024)
+      throw InputError(path, line_of(s.raw("threads")), s.key("threads"),
+                       "expected 0 (all hardware threads) to 1024");
+    c.max_out_of_polar_fraction = s.number("max_out_of_polar_fraction", c.max_out_of_polar_fraction);
+    if (!(c.max_out_of_polar_fraction >= 0.0 && c.max_out_of_polar_fraction <= 1.0))
+      throw InputError(path, line_of(s.raw("max_out_of_polar_fraction")),
+                       s.key("max_out_of_polar_fraction"), "expected a fraction in [0, 1]");
+  }
+  return c;
+}
+
+void write_run_config(const RunConfig& c, const std::string& design_file, const std::string& path) {
+  YAML::Emitter e;
+  e.SetDoublePrecision(17);
+  e << YAML::BeginMap;
+  e << YAML::Key << "design" << YAML::Value << design_file;
+  e << YAML::Key << "variables" << YAML::Value << YAML::BeginSeq;
+  for (const study::DesignVariable& v : c.variables)
+    e << YAML::Flow << YAML::BeginMap << YAML::Key << "path" << YAML::Value << v.path
+      << YAML::Key << "min" << YAML::Value << v.lower << YAML::Key << "max" << YAML::Value
+      << v.upper << YAML::Key << "integer" << YAML::Value << v.integer << YAML::EndMap;
+  e << YAML::EndSeq;
+  e << YAML::Key << "objectives" << YAML::Value << YAML::BeginSeq;
+  for (const study::Objective& o : c.objectives)
+    e << YAML::Flow << YAML::BeginMap << YAML::Key << "output" << YAML::Value << o.output
+      << YAML::Key << "goal" << YAML::Value << (o.maximize ? "maximize" : "minimize")
+      << YAML::EndMap;
+  e << YAML::EndSeq;
+  e << YAML::Key << "constraints" << YAML::Value << YAML::BeginSeq;
+  for (const study::Constraint& k : c.constraints)
+    e << YAML::Flow << YAML::BeginMap << YAML::Key << "output" << YAML::Value << k.output
+      << YAML::Key << (k.is_lower_bound ? "min" : "max") << YAML::Value << k.bound << YAML::EndMap;
+  e << YAML::EndSeq;
+  const opt::DeSettings& d = c.optimizer;
+  e << YAML::Key << "optimizer" << YAML::Value << YAML::BeginMap
+    << YAML::Key << "strategy" << YAML::Value << name_of(d.strategy, kStrategies)
+    << YAML::Key << "crossover" << YAML::Value << name_of(d.crossover, kCrossovers)
+    << YAML::Key << "population" << YAML::Value << d.population
+    << YAML::Key << "F" << YAML::Value << d.f << YAML::Key << "CR" << YAML::Value << d.cr
+    << YAML::Key << "self_adaptive" << YAML::Value << d.self_adaptive
+    << YAML::Key << "generations" << YAML::Value << d.max_generations
+    << YAML::Key << "max_evaluations" << YAML::Value << d.max_evaluations
+    << YAML::Key << "tolerance" << YAML::Value << d.tolerance
+    << YAML::Key << "seed" << YAML::Value << d.seed
+    << YAML::Key << "archive" << YAML::Value << d.archive_capacity;
+  if (!c.hypervolume_reference.empty()) {
+    e << YAML::Key << "hypervolume_reference" << YAML::Value << YAML::Flow << YAML::BeginSeq;
+    for (double v : c.hypervolume_reference) e << v;
+    e << YAML::EndSeq;
+  }
+  e << YAML::EndMap;
+  const opt::RefinementSettings& r = c.refinement;
+  e << YAML::Key << "refinement" << YAML::Value << YAML::BeginMap
+    << YAML::Key << "enabled" << YAML::Value << c.refine
+    << YAML::Key << "algorithm" << YAML::Value << name_of(r.algorithm, kLocalAlgorithms)
+    << YAML::Key << "max_evaluations" << YAML::Value << r.max_evaluations
+    << YAML::Key << "relative_tolerance" << YAML::Value << r.relative_tolerance
+    << YAML::Key << "initial_step" << YAML::Value << r.initial_step << YAML::EndMap;
+  e << YAML::Key << "evaluation" << YAML::Value << YAML::BeginMap
+    << YAML::Key << "threads" << YAML::Value << c.threads
+    << YAML::Key << "max_out_of_polar_fraction" << YAML::Value << c.max_out_of_polar_fraction
+    << YAML::EndMap;
+  e << YAML::EndMap;
+  write_file_atomically(path, std::string(e.c_str()) + "\n");
+}
+
+}  // namespace flapir::io

@@ -1,0 +1,106 @@
+// Optimiser speed (README "Speed"): parallel evaluation of a generation of the default
+// problem, the optimiser's own cost per evaluation on an analytic problem, and the share of a
+// whole default run (files included) that is not spent in evaluations.
+// Run: build/tests/benchmarks/optimizer_benchmark
+#include <benchmark/benchmark.h>
+
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "flapir/io/optimization_run.hpp"
+#include "flapir/io/run_config.hpp"
+#include "flapir/opt/differential_evolution.hpp"
+#include "flapir/opt/test_problems.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+
+const std::string kDefaultRun = std::string(FLAPIR_SOURCE_DIR) + "/configs/default.yaml";
+
+flapir::study::FlappingProblem default_problem() {
+  const flapir::io::RunConfig c = flapir::io::load_run_config(kDefaultRun);
+  return {c.base, c.variables, c.objectives, c.constraints, c.max_out_of_polar_fraction};
+}
+
+// One generation (50 designs, the default run's population, drawn uniformly in the bounds) evaluated on
+// 1 or 2 threads; compare the two times for the speed-up.
+void BM_DefaultGeneration(benchmark::State& state) {
+  const flapir::study::FlappingProblem problem = default_problem();
+  const auto lo = problem.lower_bounds(), hi = problem.upper_bounds();
+  std::vector<std::vector<double>> xs(50);
+  for (std::size_t i = 0; i < xs.size(); ++i) {
+    flapir::opt::Random rng(1, 0, i);
+    for (std::size_t j = 0; j < lo.size(); ++j) xs[i].push_back(rng.uniform(lo[j], hi[j]));
+  }
+  const flapir::opt::BatchEvaluator evaluator(problem, static_cast<int>(state.range(0)));
+  for (auto _ : state) benchmark::DoNotOptimize(evaluator.evaluate(xs));
+  state.SetItemsProcessed(state.iterations() * static_cast<long>(xs.size()));
+}
+BENCHMARK(BM_DefaultGeneration)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+// DE (rand/1/bin, jDE) on the 10-D sphere: the evaluation costs nanoseconds, so the time per
+// evaluation is the optimiser's own overhead.
+void BM_DeOverheadSphere(benchmark::State& state) {
+  const auto problem = flapir::opt::make_test_problem("sphere", 10);
+  flapir::opt::DeSettings s;
+  s.population = 50;
+  s.max_generations = 200;
+  const flapir::opt::DifferentialEvolution de(*problem, s);
+  const flapir::opt::BatchEvaluator evaluator(*problem, 1);
+  long long evaluations = 0;
+  const auto t0 = std::chrono::steady_clock::now();
+  for (auto _ : state) evaluations += de.run(evaluator).evaluations;
+  const double ns = std::chrono::duration<double, std::nano>(std::chrono::steady_clock::now() - t0).count();
+  state.counters["ns_per_evaluation"] = ns / static_cast<double>(evaluations);
+}
+BENCHMARK(BM_DeOverheadSphere)->Unit(benchmark::kMillisecond);
+
+// The whole default run (1 or 2 threads, with logs, checkpoints and refinement) against the
+// summed time of its evaluations (evaluations.csv): overhead_percent = 1 - sum / (threads x
+// wall time) is everything else, load imbalance between the threads included.
+void BM_DefaultRunOverhead(benchmark::State& state) {
+  const fs::path dir = fs::temp_directory_path() / "flapir_run_benchmark";
+  const fs::path run_file = fs::temp_directory_path() / "flapir_run_benchmark.yaml";
+  {
+    std::ifstream in(kDefaultRun);
+    std::stringstream text;
+    text << in.rdbuf();
+    std::string s = text.str();
+    s.replace(s.find("design: default_design.yaml"), 27,
+              "design: " + std::string(FLAPIR_SOURCE_DIR) + "/configs/default_design.yaml");
+    std::ofstream(run_file) << s;
+  }
+  double overhead = 0.0, wall = 0.0;
+  for (auto _ : state) {
+    const auto t0 = std::chrono::steady_clock::now();
+    flapir::io::create_run_directory(run_file.string(), dir.string(), true);
+    flapir::io::RunOptions options;
+    options.threads = static_cast<int>(state.range(0));
+    flapir::io::run_optimization(dir.string(), options);
+    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    state.PauseTiming();
+    std::ifstream log(dir / "evaluations.csv");
+    std::string line;
+    std::getline(log, line);
+    double evaluating = 0.0;
+    while (std::getline(log, line)) {
+      // time_s is the third field from the end (before failure, which is empty here).
+      std::size_t end = line.rfind(','), start = line.rfind(',', end - 1);
+      evaluating += std::stod(line.substr(start + 1, end - start - 1));
+    }
+    overhead += seconds - evaluating / static_cast<double>(state.range(0));
+    wall += seconds;
+    state.ResumeTiming();
+  }
+  state.counters["overhead_percent"] = 100.0 * overhead / wall;
+  fs::remove_all(dir);
+  fs::remove(run_file);
+}
+BENCHMARK(BM_DefaultRunOverhead)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->Iterations(1)->UseRealTime();
+
+}  // namespace
+
+BENCHMARK_MAIN();

@@ -1,0 +1,320 @@
+// flapir optimize / resume, run as a user runs them: the run directory, refusals, thread-count
+// determinism, a run killed with SIGKILL mid-generation or stopped with SIGINT and resumed,
+// damaged checkpoints, changed and malformed run files.
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <thread>
+
+#include "cli_support.hpp"
+
+namespace flapir::test {
+namespace {
+
+namespace fs = std::filesystem;
+
+const std::string kSource = FLAPIR_SOURCE_DIR;
+
+// A cheap design (about 0.1 ms per evaluation).
+const std::string kSmallDesign = R"(flight: {speed: 11.0, density: 1.225}
+frequency_hz: 6.0
+simulation: {steps_per_cycle: 24, cycles: 2, elements: 6}
+wings:
+  - name: wing
+    airfoil: )" + kSource + R"(/configs/airfoils/naca8306_inviscid.pol
+    geometry: {span: 0.445, root_chord: 0.076}
+    kinematics:
+      flap: {amplitude_deg: 30}
+      pitch: {mean_deg: -3}
+      twist: {amplitude_deg: 20, phase_deg: 90}
+)";
+
+// A run file maximising thrust at 2 N of lift; `design` is a path.
+std::string run_text(const std::string& design, int generations, int population,
+                     const std::string& extra = "") {
+  return "design: " + design + R"(
+variables:
+  - {path: frequency_hz, min: 3.0, max: 10.0}
+  - {path: "wings[0].kinematics.flap.amplitude_deg", min: 10, max: 45}
+  - {path: "wings[0].kinematics.twist.amplitude_deg", min: 0, max: 40}
+objectives:
+  - {output: mean.thrust_N, goal: maximize}
+constraints:
+  - {output: mean.lift_N, min: 2.0}
+optimizer:
+  population: )" + std::to_string(population) + "\n  generations: " + std::to_string(generations) +
+         R"(
+  seed: 11
+refinement:
+  max_evaluations: 30
+)" + extra;
+}
+
+// Writes the small design and a run file into the scratch directory; returns the run file.
+std::string small_run(int generations = 6, int population = 10, const std::string& extra = "") {
+  const fs::path dir = scratch_directory();
+  std::ofstream(dir / "design.yaml") << kSmallDesign;
+  std::ofstream(dir / "run_file.yaml") << run_text("design.yaml", generations, population, extra);
+  return (dir / "run_file.yaml").string();
+}
+
+// Lines of a CSV file with the named column removed (timings differ between runs).
+std::string without_column(const fs::path& file, const std::string& column) {
+  std::istringstream in(slurp(file));
+  std::string line, out;
+  long drop = -1;
+  while (std::getline(in, line)) {
+    std::vector<std::string> cells;
+    std::string cell;
+    std::istringstream ls(line);
+    while (std::getline(ls, cell, ',')) cells.push_back(cell);
+    if (drop < 0) {
+      for (std::size_t i = 0; i < cells.size(); ++i)
+        if (cells[i] == column) drop = static_cast<long>(i);
+      EXPECT_GE(drop, 0) << column << " not in " << file;
+    }
+    for (std::size_t i = 0; i < cells.size(); ++i)
+      if (static_cast<long>(i) != drop) out += cells[i] + ",";
+    out += "\n";
+  }
+  return out;
+}
+
+// The checkpoint's optimiser state: the population and archive lines.
+std::string checkpoint_state(const fs::path& run) {
+  std::istringstream in(slurp(run / "checkpoint"));
+  std::string line, out;
+  while (std::getline(in, line))
+    if (line.rfind("ind ", 0) == 0 || line.rfind("generation ", 0) == 0 ||
+        line.rfind("evaluations ", 0) == 0)
+      out += line + "\n";
+  return out;
+}
+
+void expect_same_results(const fs::path& a, const fs::path& b) {
+  EXPECT_EQ(without_column(a / "evaluations.csv", "time_s"), without_column(b / "evaluations.csv", "time_s"));
+  EXPECT_EQ(without_column(a / "fitness.csv", "wall_time_s"), without_column(b / "fitness.csv", "wall_time_s"));
+  EXPECT_EQ(slurp(a / "pareto.csv"), slurp(b / "pareto.csv"));
+  EXPECT_EQ(slurp(a / "best.yaml"), slurp(b / "best.yaml"));
+  EXPECT_EQ(checkpoint_state(a), checkpoint_state(b));
+}
+
+int count_lines(const fs::path& file) {
+  std::ifstream in(file);
+  int n = 0;
+  for (std::string line; std::getline(in, line);) ++n;
+  return n;
+}
+
+TEST(Optimize, WritesARunDirectoryWhoseBestDesignSimulates) {
+  const fs::path run = scratch_directory() / "run";
+  const CommandResult r = flapir("optimize " + small_run() + " -o " + run.string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  for (const char* f : {"run.yaml", "base_design.yaml", "checkpoint", "checkpoint.prev", "fitness.csv",
+                        "evaluations.csv", "pareto.csv", "best.yaml", "status.yaml"})
+    EXPECT_TRUE(fs::exists(run / f)) << f;
+  EXPECT_EQ(count_lines(run / "fitness.csv"), 1 + 7);  // header, generations 0..6
+  // 7 x 10 DE evaluations and the refinement's, each logged once.
+  const std::string evaluations = slurp(run / "evaluations.csv");
+  EXPECT_EQ(count_lines(run / "evaluations.csv"), 1 + 70 + 30);
+  EXPECT_NE(evaluations.find("\nrefine,"), std::string::npos);
+  EXPECT_NE(r.err.find("generation 6/6"), std::string::npos) << r.err;
+  const std::string status = slurp(run / "status.yaml");
+  EXPECT_NE(status.find("state: finished"), std::string::npos) << status;
+  EXPECT_NE(status.find("refinement:"), std::string::npos) << status;
+
+  // best.yaml runs as it is, and gives the thrust pareto.csv reports.
+  const fs::path sim = scratch_directory() / "sim";
+  const CommandResult s = flapir("simulate " + (run / "best.yaml").string() + " -o " + sim.string());
+  ASSERT_EQ(s.code, 0) << s.err;
+  std::istringstream pareto(slurp(run / "pareto.csv"));
+  std::string header, row;
+  std::getline(pareto, header);
+  std::getline(pareto, row);
+  EXPECT_EQ(header, "chosen,frequency_hz,wings[0].kinematics.flap.amplitude_deg,"
+                    "wings[0].kinematics.twist.amplitude_deg,mean.thrust_N,constraint:mean.lift_N,feasible");
+  std::vector<double> cells;
+  std::istringstream rs(row);
+  for (std::string c; std::getline(rs, c, ',');) cells.push_back(std::stod(c));
+  const std::string summary = slurp(sim / "summary.yaml");
+  const auto at = summary.find("thrust_N: ");
+  ASSERT_NE(at, std::string::npos);
+  const double thrust = std::stod(summary.substr(at + 10));
+  EXPECT_NEAR(thrust, cells[4], 1e-9 * std::abs(cells[4]));  // pareto.csv has 10 digits
+}
+
+TEST(Optimize, AnExistingRunDirectoryIsRefusedUnlessOverwriting) {
+  const std::string file = small_run(2, 8);
+  const fs::path run = scratch_directory() / "run";
+  ASSERT_EQ(flapir("optimize " + file + " -o " + run.string()).code, 0);
+  const std::string before = slurp(run / "evaluations.csv");
+  const CommandResult again = flapir("optimize " + file + " -o " + run.string());
+  EXPECT_EQ(again.code, 2);
+  EXPECT_NE(again.err.find("flapir resume"), std::string::npos) << again.err;
+  EXPECT_NE(again.err.find("--overwrite"), std::string::npos) << again.err;
+  EXPECT_EQ(slurp(run / "evaluations.csv"), before);
+  EXPECT_EQ(flapir("optimize " + file + " -o " + run.string() + " --overwrite").code, 0);
+}
+
+TEST(Optimize, ResultsAreIdenticalForOneAndTwoThreads) {
+  const std::string file = small_run(8, 12);
+  const fs::path one = scratch_directory() / "one", two = scratch_directory() / "two";
+  ASSERT_EQ(flapir("optimize " + file + " -o " + one.string() + " --threads 1").code, 0);
+  ASSERT_EQ(flapir("optimize " + file + " -o " + two.string() + " --threads 2").code, 0);
+  expect_same_results(one, two);
+}
+
+// Starts `flapir ARGS...` in the background; returns its pid.
+pid_t spawn(const std::vector<std::string>& args) {
+  const pid_t pid = fork();
+  if (pid == 0) {
+    std::vector<char*> argv;
+    std::string binary = FLAPIR_BINARY;
+    argv.push_back(binary.data());
+    std::vector<std::string> copy = args;
+    for (std::string& a : copy) argv.push_back(a.data());
+    argv.push_back(nullptr);
+    freopen("/dev/null", "w", stdout);
+    freopen("/dev/null", "w", stderr);
+    execv(FLAPIR_BINARY, argv.data());
+    _exit(127);
+  }
+  return pid;
+}
+
+// Waits until `file` has at least `lines` lines (or 60 s pass).
+void wait_for_lines(const fs::path& file, int lines) {
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+  while (count_lines(file) < lines && std::chrono::steady_clock::now() < deadline)
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+}
+
+// The default design (about 0.6 ms per evaluation, 7 ms per generation here), so that a
+// kill lands inside a generation.
+std::string default_run(int generations) {
+  const fs::path file = scratch_directory() / "run_file.yaml";
+  std::ofstream(file) << run_text(kSource + "/configs/default_design.yaml", generations, 12);
+  return file.string();
+}
+
+TEST(Optimize, ARunKilledMidGenerationResumesToTheUninterruptedResult) {
+  const std::string file = default_run(40);
+  const fs::path whole = scratch_directory() / "whole", killed = scratch_directory() / "killed";
+  ASSERT_EQ(flapir("optimize " + file + " -o " + whole.string()).code, 0);
+
+  const pid_t pid = spawn({"optimize", file, "-o", killed.string()});
+  wait_for_lines(killed / "fitness.csv", 1 + 12);  // 12 generations logged
+  std::this_thread::sleep_for(std::chrono::microseconds(3500));  // into the next one
+  ASSERT_EQ(kill(pid, SIGKILL), 0);
+  int status = 0;
+  waitpid(pid, &status, 0);
+  ASSERT_TRUE(WIFSIGNALED(status)) << "the run finished before it was killed";
+  const int logged = count_lines(killed / "fitness.csv") - 1;
+  EXPECT_LT(logged, 41);
+
+  const CommandResult r = flapir("resume " + killed.string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.err.find("resuming at generation"), std::string::npos) << r.err;
+  expect_same_results(whole, killed);
+  EXPECT_NE(slurp(killed / "status.yaml").find("sessions: 2"), std::string::npos);
+}
+
+TEST(Optimize, SigintStopsAtAGenerationAndTheRunResumes) {
+  const std::string file = default_run(40);
+  const fs::path whole = scratch_directory() / "whole", stopped = scratch_directory() / "stopped";
+  ASSERT_EQ(flapir("optimize " + file + " -o " + whole.string()).code, 0);
+  const pid_t pid = spawn({"optimize", file, "-o", stopped.string()});
+  wait_for_lines(stopped / "fitness.csv", 1 + 8);
+  ASSERT_EQ(kill(pid, SIGINT), 0);
+  int status = 0;
+  waitpid(pid, &status, 0);
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 130);  // 128 + SIGINT
+  EXPECT_NE(slurp(stopped / "status.yaml").find("state: interrupted"), std::string::npos);
+  ASSERT_EQ(flapir("resume " + stopped.string()).code, 0);
+  expect_same_results(whole, stopped);
+}
+
+TEST(Optimize, ResumeAddsGenerationsToAFinishedRun) {
+  const fs::path dir = scratch_directory();
+  const std::string short_file = small_run(4, 10);
+  const fs::path extended = dir / "extended", longer = dir / "longer";
+  ASSERT_EQ(flapir("optimize " + short_file + " -o " + extended.string()).code, 0);
+  const CommandResult r = flapir("resume " + extended.string() + " --generations 3");
+  ASSERT_EQ(r.code, 0) << r.err;
+  std::ofstream(dir / "run_file.yaml") << run_text("design.yaml", 7, 10);
+  ASSERT_EQ(flapir("optimize " + (dir / "run_file.yaml").string() + " -o " + longer.string()).code, 0);
+  EXPECT_EQ(count_lines(extended / "fitness.csv"), 1 + 8);
+  EXPECT_EQ(without_column(extended / "fitness.csv", "wall_time_s"),
+            without_column(longer / "fitness.csv", "wall_time_s"));
+  EXPECT_EQ(checkpoint_state(extended), checkpoint_state(longer));
+  EXPECT_EQ(slurp(extended / "best.yaml"), slurp(longer / "best.yaml"));
+  // Resuming a finished run without more generations changes nothing.
+  const std::string before = slurp(extended / "evaluations.csv");
+  ASSERT_EQ(flapir("resume " + extended.string()).code, 0);
+  EXPECT_EQ(slurp(extended / "evaluations.csv"), before);
+}
+
+TEST(Optimize, ADamagedCheckpointIsRefusedAndThePreviousOneResumes) {
+  const fs::path run = scratch_directory() / "run";
+  ASSERT_EQ(flapir("optimize " + small_run(5, 10) + " -o " + run.string()).code, 0);
+  std::string text = slurp(run / "checkpoint");
+  text[text.size() / 2] = text[text.size() / 2] == '1' ? '2' : '1';
+  std::ofstream(run / "checkpoint", std::ios::binary) << text;
+  const CommandResult bad = flapir("resume " + run.string() + " --generations 2");
+  EXPECT_EQ(bad.code, 2);
+  EXPECT_NE(bad.err.find("checksum mismatch"), std::string::npos) << bad.err;
+  EXPECT_NE(bad.err.find("--use-previous-checkpoint"), std::string::npos) << bad.err;
+  // A truncated one too.
+  std::ofstream(run / "checkpoint", std::ios::binary) << text.substr(0, text.size() / 3);
+  EXPECT_EQ(flapir("resume " + run.string()).code, 2);
+  const CommandResult good = flapir("resume " + run.string() + " --use-previous-checkpoint");
+  ASSERT_EQ(good.code, 0) << good.err;
+  EXPECT_NE(good.err.find("resuming at generation 5"), std::string::npos) << good.err;
+  EXPECT_EQ(count_lines(run / "fitness.csv"), 1 + 6);
+}
+
+TEST(Optimize, AChangedRunFileIsRefusedOnResume) {
+  const fs::path run = scratch_directory() / "run";
+  ASSERT_EQ(flapir("optimize " + small_run(2, 8) + " -o " + run.string()).code, 0);
+  std::ofstream(run / "run.yaml", std::ios::app) << "# edited\n";
+  const CommandResult r = flapir("resume " + run.string());
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("changed since the checkpoint"), std::string::npos) << r.err;
+}
+
+TEST(Optimize, AMalformedRunFileFailsBeforeAnything) {
+  const std::string file = small_run(2, 8, "evaluation:\n  treads: 2\n");
+  const fs::path run = scratch_directory() / "run";
+  const CommandResult r = flapir("optimize " + file + " -o " + run.string());
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find(file + ":17: evaluation.treads: unknown key; did you mean 'threads'"),
+            std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(run));
+  EXPECT_EQ(flapir("resume " + (scratch_directory() / "nowhere").string()).code, 2);
+}
+
+TEST(Optimize, TwoObjectivesGiveAParetoFrontWithHypervolume) {
+  const fs::path dir = scratch_directory();
+  std::ofstream(dir / "design.yaml") << kSmallDesign;
+  std::string text = run_text("design.yaml", 8, 16);
+  text.replace(text.find("constraints:"), 0, "  - {output: mean.power_W, goal: minimize}\n");
+  text.replace(text.find("refinement:\n  max_evaluations: 30\n"), 35, "");
+  std::ofstream(dir / "front.yaml") << text;
+  const CommandResult r = flapir("optimize " + (dir / "front.yaml").string() + " -o " + (dir / "run").string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.err.find("hypervolume"), std::string::npos);
+  EXPECT_GT(count_lines(dir / "run" / "pareto.csv"), 3);
+  const std::string status = slurp(dir / "run" / "status.yaml");
+  EXPECT_NE(status.find("hypervolume: "), std::string::npos) << status;
+  EXPECT_EQ(status.find("refinement:"), std::string::npos) << status;
+  EXPECT_NE(slurp(dir / "run" / "fitness.csv").find(",hypervolume,"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace flapir::test

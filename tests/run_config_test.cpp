@@ -1,0 +1,190 @@
+// Run files: every malformed one is refused before any evaluation with the file, the line and
+// the key; shipped run files load; write_run_config() round-trips.
+#include "flapir/io/run_config.hpp"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "flapir/io/input_error.hpp"
+#include "test_support.hpp"
+
+namespace flapir::io {
+namespace {
+
+namespace fs = std::filesystem;
+
+const std::string kDesign = R"(flight: {speed: 10.0, density: 1.225}
+frequency_hz: 5.0
+simulation: {steps_per_cycle: 24, cycles: 2, elements: 6}
+wings:
+  - name: wing
+    airfoil: thin_airfoil
+    geometry: {span: 0.3, root_chord: 0.05}
+    kinematics:
+      flap: {amplitude_deg: 20}
+      pitch: {mean_deg: 3}
+)";
+
+// A good run file; tests replace one line of it.
+const std::string kRun = R"(design: design.yaml
+variables:
+  - path: frequency_hz
+    min: 2.0
+    max: 8.0
+  - {path: "wings[0].kinematics.flap.amplitude_deg", min: 5, max: 40}
+objectives:
+  - output: mean.thrust_N
+    goal: maximize
+constraints:
+  - {output: mean.lift_N, min: 0.1}
+optimizer:
+  strategy: best/1
+  population: 10
+  generations: 5
+  seed: 3
+refinement:
+  max_evaluations: 20
+evaluation:
+  threads: 1
+)";
+
+std::string write_run(const std::string& text) {
+  std::ofstream(test::scratch_directory() / "design.yaml") << kDesign;
+  std::ofstream(test::scratch_directory() / "run.yaml") << text;
+  return (test::scratch_directory() / "run.yaml").string();
+}
+
+std::string replace(std::string text, const std::string& from, const std::string& to) {
+  const auto at = text.find(from);
+  EXPECT_NE(at, std::string::npos) << from;
+  return text.replace(at, from.size(), to);
+}
+
+// Loading `text` throws an InputError at `line` naming `key`, with `words` in the message.
+void expect_error(const std::string& text, int line, const std::string& key,
+                  const std::string& words) {
+  const std::string path = write_run(text);
+  try {
+    load_run_config(path);
+    ADD_FAILURE() << "no error for key " << key;
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.file(), path) << e.what();
+    EXPECT_EQ(e.line(), line) << e.what();
+    EXPECT_EQ(e.key(), key) << e.what();
+    EXPECT_NE(std::string(e.what()).find(words), std::string::npos) << e.what();
+  }
+}
+
+TEST(RunConfig, LoadsAGoodFile) {
+  const RunConfig c = load_run_config(write_run(kRun));
+  ASSERT_EQ(c.variables.size(), 2u);
+  EXPECT_EQ(c.variables[1].path, "wings[0].kinematics.flap.amplitude_deg");
+  EXPECT_EQ(c.variables[0].lower, 2.0);
+  EXPECT_TRUE(c.objectives[0].maximize);
+  EXPECT_TRUE(c.constraints[0].is_lower_bound);
+  EXPECT_EQ(c.optimizer.strategy, opt::Strategy::kBest1);
+  EXPECT_EQ(c.optimizer.population, 10);
+  EXPECT_EQ(c.optimizer.seed, 3u);
+  EXPECT_TRUE(c.refine);
+  EXPECT_EQ(c.refinement.max_evaluations, 20);
+  EXPECT_EQ(c.threads, 1);
+  EXPECT_EQ(c.base.frequency_hz, 5.0);
+}
+
+TEST(RunConfig, UnknownKeysSuggestTheNearest) {
+  expect_error(replace(kRun, "optimizer:", "optimiser:"), 12, "optimiser", "did you mean 'optimizer'");
+  expect_error(replace(kRun, "  population: 10", "  populaton: 10"), 14, "optimizer.populaton",
+               "did you mean 'population'");
+  expect_error(replace(kRun, "output: mean.thrust_N", "output: mean.thrust"), 8,
+               "objectives[0].output", "did you mean 'mean.thrust_N'");
+}
+
+TEST(RunConfig, MissingAndWrongTypedKeys) {
+  expect_error(replace(kRun, "    max: 8.0\n", ""), 3, "variables[0].max", "required");
+  expect_error(replace(kRun, "design: design.yaml\n", ""), 1, "design", "required");
+  expect_error(replace(kRun, "    min: 2.0", "    min: low"), 4, "variables[0].min", "expected a number");
+  expect_error(replace(kRun, "  generations: 5", "  generations: 5.5"), 15, "optimizer.generations",
+               "expected an integer");
+  expect_error(replace(kRun, "    goal: maximize", "    goal: maximise"), 9, "objectives[0].goal",
+               "did you mean 'maximize'");
+  expect_error(replace(kRun, "strategy: best/1", "strategy: best1"), 13, "optimizer.strategy",
+               "did you mean 'best/1'");
+}
+
+TEST(RunConfig, BadVariablesAreRefusedAtTheirLine) {
+  expect_error(replace(kRun, "path: frequency_hz", "path: frequency"), 3, "variables[0].path",
+               "frequency_hz");
+  expect_error(replace(kRun, "    max: 8.0", "    max: 1.0"), 5, "variables[0].max", "min < max");
+  // A bound that makes the design non-physical: zero frequency.
+  expect_error(replace(kRun, "    min: 2.0", "    min: 0.0"), 4, "variables[0].min",
+               "design is invalid");
+  expect_error(replace(kRun, "wings[0].kinematics.flap.amplitude_deg", "frequency_hz"), 6,
+               "variables[1].path", "already a variable");
+}
+
+TEST(RunConfig, BadConstraintsAndSettings) {
+  expect_error(replace(kRun, "{output: mean.lift_N, min: 0.1}", "{output: mean.lift_N, min: 0.1, max: 2}"),
+               11, "constraints[0].min", "exactly one of min");
+  expect_error(replace(kRun, "  population: 10", "  population: 3"), 14, "optimizer.population",
+               "population");
+  expect_error(replace(kRun, "  max_evaluations: 20", "  max_evaluations: 0"), 18,
+               "refinement.max_evaluations", "positive");
+  expect_error(replace(kRun, "  threads: 1", "  threads: -1"), 20, "evaluation.threads", "expected 0");
+  expect_error(replace(kRun, "  seed: 3", "  seed: 3\n  hypervolume_reference: [1, 2]"), 17,
+               "optimizer.hypervolume_reference", "expected 1 numbers");
+  expect_error(replace(kRun, "  generations: 5", "  generations: 0"), 15, "optimizer.generations",
+               "no stopping rule");
+  // Refinement is single-objective.
+  expect_error(replace(replace(kRun, "    goal: maximize\n",
+                               "    goal: maximize\n  - {output: mean.power_W, goal: minimize}\n"),
+                       "refinement:\n", "refinement:\n  enabled: true\n"),
+               19, "refinement.enabled", "single-objective");
+}
+
+TEST(RunConfig, ErrorsInTheDesignNameTheDesignFile) {
+  const std::string path = write_run(kRun);
+  std::ofstream(test::scratch_directory() / "design.yaml") << replace(kDesign, "root_chord: 0.05", "root_chord: -0.05");
+  try {
+    load_run_config(path);
+    ADD_FAILURE() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.file(), (test::scratch_directory() / "design.yaml").string()) << e.what();
+    EXPECT_EQ(e.line(), 7) << e.what();
+  }
+  expect_error(replace(kRun, "design: design.yaml", "design: missing.yaml"), 1, "design", "not found");
+}
+
+TEST(RunConfig, WrittenRunFileReadsBackTheSame) {
+  const RunConfig a = load_run_config(write_run(kRun));
+  write_run_config(a, "design.yaml", (test::scratch_directory() / "copy.yaml").string());
+  const RunConfig b = load_run_config((test::scratch_directory() / "copy.yaml").string());
+  ASSERT_EQ(a.variables.size(), b.variables.size());
+  for (std::size_t i = 0; i < a.variables.size(); ++i) {
+    EXPECT_EQ(a.variables[i].path, b.variables[i].path);
+    EXPECT_EQ(a.variables[i].lower, b.variables[i].lower);
+    EXPECT_EQ(a.variables[i].upper, b.variables[i].upper);
+  }
+  EXPECT_EQ(a.objectives[0].output, b.objectives[0].output);
+  EXPECT_EQ(a.constraints[0].bound, b.constraints[0].bound);
+  EXPECT_EQ(a.optimizer.strategy, b.optimizer.strategy);
+  EXPECT_EQ(a.optimizer.f, b.optimizer.f);
+  EXPECT_EQ(a.optimizer.seed, b.optimizer.seed);
+  EXPECT_EQ(a.refinement.max_evaluations, b.refinement.max_evaluations);
+  EXPECT_EQ(a.threads, b.threads);
+}
+
+TEST(RunConfig, ShippedRunFilesLoad) {
+  const std::string configs = std::string(FLAPIR_SOURCE_DIR) + "/configs";
+  std::vector<std::string> files = {configs + "/default.yaml"};
+  for (const auto& entry : fs::directory_iterator(configs + "/runs")) files.push_back(entry.path().string());
+  EXPECT_GE(files.size(), 3u);
+  for (const std::string& f : files) {
+    SCOPED_TRACE(f);
+    EXPECT_NO_THROW(load_run_config(f));
+  }
+}
+
+}  // namespace
+}  // namespace flapir::io
