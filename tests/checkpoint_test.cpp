@@ -141,10 +141,18 @@ TEST(Checkpoint, WritingKeepsThePreviousOne) {
   write_checkpoint(c, path, Durability::kUnsynced);
   EXPECT_EQ(read_checkpoint(path).state.generation, 18);
   EXPECT_EQ(read_checkpoint(path + ".prev").state.generation, 17);
-  // Only the two checkpoints remain (no temporary files).
-  int files = 0;
-  for (const auto& e : fs::directory_iterator(dir)) files += e.is_regular_file() ? 1 : 0;
+  // A third write drops the oldest; only two checkpoints and their links remain (no
+  // temporary files).
+  c.state.generation = 19;
+  write_checkpoint(c, path, Durability::kUnsynced);
+  EXPECT_EQ(read_checkpoint(path + ".prev").state.generation, 18);
+  int files = 0, links = 0;
+  for (const auto& e : fs::directory_iterator(dir)) {
+    links += e.is_symlink() ? 1 : 0;
+    files += !e.is_symlink() && e.is_regular_file() ? 1 : 0;
+  }
   EXPECT_EQ(files, 2);
+  EXPECT_EQ(links, 2);
   // A damaged file names itself.
   std::ofstream(path, std::ios::app) << "x";
   try {

@@ -20,6 +20,10 @@
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <stdexcept>
+
+#include <fcntl.h>
+#include <unistd.h>
 
 #include "flapir/io/atomic_file.hpp"
 #include "flapir/io/input_error.hpp"
@@ -261,14 +265,51 @@ Checkpoint read_checkpoint(const std::string& path) {
   return parse_checkpoint(text, path);
 }
 
+namespace {
+
+// Points `link` at `target` (a name in the same directory) atomically: a new symlink renamed
+// over the old one.
+void replace_symlink(const fs::path& link, const std::string& target) {
+  const fs::path tmp = link.string() + ".tmp." + std::to_string(::getpid());
+  fs::remove(tmp);
+  fs::create_symlink(target, tmp);
+  fs::rename(tmp, link);
+}
+
+std::string link_target(const fs::path& link) {
+  std::error_code ec;
+  const fs::path target = fs::read_symlink(link, ec);
+  return ec ? std::string() : target.string();
+}
+
+void sync_directory(const fs::path& dir) {
+  const int fd = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+  if (fd < 0 || ::fsync(fd) != 0) throw std::runtime_error("cannot sync " + dir.string());
+  ::close(fd);
+}
+
+}  // namespace
+
 void write_checkpoint(const Checkpoint& c, const std::string& path, Durability durability) {
-  if (fs::exists(path)) {
-    const std::string link = path + ".prev.tmp";
-    fs::remove(link);
-    fs::create_hard_link(path, link);
-    fs::rename(link, path + ".prev");
+  // The contents go to a new file named by their hash; `path` and `path`.prev are symlinks
+  // to the current and the previous file. Writing a new file and renaming a symlink avoids
+  // replacing a file's data by rename, which ext4 answers with an immediate flush (0.1-0.4 ms
+  // per generation, a quarter of the run loop's own time).
+  const fs::path link(path);
+  const fs::path dir = link.parent_path().empty() ? fs::path(".") : link.parent_path();
+  const fs::path prev_link = path + ".prev";
+  const std::string text = serialize_checkpoint(c);
+  const std::string name = link.filename().string() + "." + hash_text(text);
+  const std::string current = link_target(link), previous = link_target(prev_link);
+  if (!fs::is_symlink(link) && fs::exists(link))
+    throw std::runtime_error(path + " is not a checkpoint link written by FlapIR");
+  if (name != current) {
+    write_file_atomically((dir / name).string(), text, durability);
+    if (!current.empty()) replace_symlink(prev_link, current);
+    replace_symlink(link, name);
+    if (!previous.empty() && previous != current && previous != name) fs::remove(dir / previous);
   }
-  write_file_atomically(path, serialize_checkpoint(c), durability);
+  if (durability == Durability::kSynced) sync_directory(dir);
 }
 
 }  // namespace flapir::io

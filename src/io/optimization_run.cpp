@@ -3,10 +3,10 @@
 // Crash safety: after each generation the log rows are appended and flushed, then the
 // checkpoint (which records the logs' sizes) is replaced atomically. A run killed at any
 // moment resumes from the last checkpoint, truncating rows written after it, so the resumed
-// logs and results equal those of an uninterrupted run. At most once a second (and at the
-// end) logs and checkpoint are also fsynced, so the loss of the machine costs at most the
-// last second of generations; pareto.csv, best.yaml and status.yaml are rewritten then too.
-// (Syncing every generation cost 13 % of the default run's time.)
+// logs and results equal those of an uninterrupted run. Once a second (kDurableInterval), at
+// the end and on SIGINT/SIGTERM, logs and checkpoint are also fsynced, so the loss of the
+// machine costs at most the last second of generations; pareto.csv, best.yaml and status.yaml
+// are rewritten then too. (Syncing every generation cost 13 % of the default run's time.)
 #include "flapir/io/optimization_run.hpp"
 
 #include <fcntl.h>
@@ -39,6 +39,7 @@ namespace fs = std::filesystem;
 namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+constexpr double kDurableInterval = 1.0;  // s between fsyncs of logs and checkpoint
 
 std::string read_text(const fs::path& path) {
   std::ifstream in(path, std::ios::binary);
@@ -90,7 +91,7 @@ class AppendLog {
   std::FILE* file_;
 };
 
-// Makes a file written without fsync durable.
+// Makes a file (or a directory's entries) written without fsync durable.
 void sync_file(const fs::path& path) {
   const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
   if (fd < 0 || ::fsync(fd) != 0) throw std::runtime_error("cannot sync " + path.string());
@@ -454,7 +455,7 @@ RunOutcome run_optimization(const std::string& run_dir, const RunOptions& option
     ck.wall_time_s = wall_before + now;
     run.fix_reference(ck);
     const std::size_t best = de.best_index(ck.state);
-    const bool durable = now - last_durable >= 1.0 || !ck.state.stop_reason.empty();
+    const bool durable = now - last_durable >= kDurableInterval || !ck.state.stop_reason.empty();
     evaluations.write(run.evaluation_rows(std::to_string(ck.state.generation), record));
     fitness.write(run.fitness_row(ck, best));
     ck.evaluations_log_bytes = evaluations.sync(durable);
@@ -513,6 +514,7 @@ RunOutcome run_optimization(const std::string& run_dir, const RunOptions& option
       evaluations.sync(true);
       fitness.sync(true);
       sync_file(dir / "checkpoint");
+      sync_file(dir);  // the checkpoint links
       run.write_results(ck, de.best_index(ck.state), "interrupted");
       say("stopped at generation " + std::to_string(ck.state.generation) +
           "; continue with: flapir resume " + run_dir);

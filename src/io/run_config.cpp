@@ -192,6 +192,11 @@ RunConfig load_run_config(const std::string& path) {
         }
       }
     }
+    if (c.objectives.size() > 1 && de.max_generations == 0 && de.max_evaluations == 0)
+      throw InputError(path, s.has("generations") ? line_of(s.raw("generations")) : s.line(),
+                       s.key("generations"),
+                       "several objectives need a generation limit or an evaluation budget "
+                       "(the tolerance rule is single-objective)");
     const std::string error = de.validate();
     if (!error.empty()) {
       // Name the key the message starts with (settings use the file's key names).

@@ -38,8 +38,9 @@ std::string serialize_checkpoint(const Checkpoint& checkpoint);
 // malformed line.
 Checkpoint parse_checkpoint(const std::string& text, const std::string& file);
 
-// Writes `checkpoint` to `path` atomically, first keeping the current file as `path`.prev
-// (a hard link: no copy). `path` exists at every moment.
+// Writes `checkpoint` atomically: its text goes to a new file `path`.<hash of the text>, then
+// the symlink `path` is renamed to point at it and `path`.prev at the file it pointed at
+// before (older files are removed). `path` names a complete checkpoint at every moment.
 void write_checkpoint(const Checkpoint& checkpoint, const std::string& path,
                       Durability durability = Durability::kSynced);
 
