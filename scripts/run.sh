@@ -1,7 +1,10 @@
 #!/usr/bin/env bash
-# The main job: installs what is missing, builds, and runs the shipped default design.
-# Output: results/default_design/{history.csv, summary.yaml, design.yaml}.
+# The main job: installs what is missing, builds, and runs the shipped default optimisation
+# (configs/default.yaml, about 10 s on 2 cores) into results/default/, replacing an earlier
+# run there; then simulates its best design into results/default/best/.
+# Extra arguments go to flapir optimize (e.g. --threads 1).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/build.sh flapir
-exec build/flapir simulate configs/default_design.yaml -o results/default_design "$@"
+build/flapir optimize configs/default.yaml -o results/default --overwrite "$@"
+exec build/flapir simulate results/default/best.yaml -o results/default/best
