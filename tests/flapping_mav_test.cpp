@@ -188,6 +188,27 @@ TEST(FlappingMAV, PowerEqualsMinusAngularVelocityDotRootMoment) {
   }
 }
 
+// The history's spanwise lift, integrated over the strips of both wings, is the pair's lift
+// at every step (to rounding, 1e-12), with the flapping axis inclined.
+TEST(FlappingMAV, SpanwiseLiftIntegratesToThePairLift) {
+  Design d = flapping_design();
+  d.flight.axis_angle_deg = 8.0;
+  FlappingMAV mav(d);
+  History h;
+  mav.simulate(&h);
+  const std::size_t n = h.radii_m.size();
+  ASSERT_EQ(n, static_cast<std::size_t>(d.simulation.elements));
+  ASSERT_EQ(h.widths_m.size(), n);
+  ASSERT_EQ(h.lift_per_span.size(), n * h.rows());
+  const std::size_t lift = column(h, d.wings[0].name + ".lift_N");
+  for (std::size_t k = 0; k < h.rows(); ++k) {
+    double sum = 0.0;
+    for (std::size_t i = 0; i < n; ++i) sum += h.lift_per_span[k * n + i] * h.widths_m[i];
+    const double pair = h.values[k * h.columns.size() + lift];
+    EXPECT_NEAR(2.0 * sum, pair, 1e-12 * (std::abs(pair) + 1.0)) << "row " << k;
+  }
+}
+
 // Hover (V = 0): a sweeping, flipping wing runs, gives finite loads, uses the mean tip speed
 // as reference speed, produces lift, and reports no propulsive efficiency.
 TEST(FlappingMAV, HoverRunsWithTipSpeedReference) {

@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <map>
 
 #include "flapir/flapping_mav.hpp"
@@ -47,6 +48,12 @@ TEST(DesignPaths, SetTheNamedField) {
   ASSERT_EQ(d.wings[0].kinematics.flap.harmonics.size(), 2u);
   EXPECT_EQ(d.wings[0].kinematics.flap.harmonics[1].multiple, 2.0);
   EXPECT_EQ(d.simulation.elements, 12);
+  // Reading back what was set; absent harmonics read as their defaults.
+  EXPECT_EQ(design_value(d, "frequency_hz"), 7.5);
+  EXPECT_EQ(design_value(d, "wings[0].kinematics.flap.harmonics[1].amplitude_deg"), 5);
+  EXPECT_EQ(design_value(d, "simulation.elements"), 12);
+  EXPECT_EQ(design_value(d, "wings[0].kinematics.sweep.harmonics[1].multiple"), 2.0);
+  EXPECT_TRUE(std::isnan(design_value(d, "wings[0].geometry.spam")));
   EXPECT_TRUE(is_integer_field("simulation.elements"));
   EXPECT_FALSE(is_integer_field("frequency_hz"));
 }

@@ -145,7 +145,7 @@ TEST(Optimize, WritesARunDirectoryWhoseBestDesignSimulates) {
   const auto at = summary.find("thrust_N: ");
   ASSERT_NE(at, std::string::npos);
   const double thrust = std::stod(summary.substr(at + 10));
-  EXPECT_NEAR(thrust, cells[4], 1e-9 * std::abs(cells[4]));  // pareto.csv has 10 digits
+  EXPECT_NEAR(thrust, cells[4], 1e-9 * std::abs(cells[4]));  // summary.yaml has 10 digits
 }
 
 TEST(Optimize, AnExistingRunDirectoryIsRefusedUnlessOverwriting) {

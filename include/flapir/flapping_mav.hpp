@@ -69,10 +69,14 @@ std::vector<SummaryOutput> summary_outputs(const Summary& summary);
 // position (m, body axes), and the pair's Fx, Fz (N), My (N m), lift, thrust (N), power (W) and
 // torsional moment about the moment axis (N m); then the vehicle's totals and coefficients.
 // (Thesis Table 4.1 argument 0: loads and geometry logging.)
+// Also the spanwise lift distribution of the first wing pair's right wing at every step.
 struct History {
   std::vector<std::string> columns;
   std::vector<double> values;  // row-major, columns.size() per row
   std::size_t rows() const { return columns.empty() ? 0 : values.size() / columns.size(); }
+  std::vector<double> radii_m;        // the first wing's element radii from its root, m
+  std::vector<double> widths_m;       // and its strip widths, m
+  std::vector<double> lift_per_span;  // row-major, radii_m.size() per row: lift per unit span, N/m
 };
 
 class FlappingMAV {

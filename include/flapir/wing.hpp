@@ -46,10 +46,13 @@ class Wing {
   int elements() const { return static_cast<int>(r_.size()); }
   // Mean wing-tip speed over one cycle, relative to the body (m/s).
   double mean_tip_speed(double frequency_hz, int samples) const;
-  // Element radii (m from the root) and the last step's sectional loads per unit span along
-  // the wing's section normal (N/m), for spanwise distributions.
+  // Element radii (m from the root) and strip widths (m), and element i's sectional force per
+  // unit span in body axes at the last step (N/m), for spanwise distributions.
   const std::vector<double>& radii() const { return r_; }
-  const std::vector<double>& normal_force_per_span() const { return f_n_; }
+  const std::vector<double>& widths() const { return dr_; }
+  Eigen::Vector3d force_per_span(std::size_t i) const {
+    return f_c0_[i] * e_c0_ + f_n0_[i] * e_n0_;
+  }
   const LiftingLine& lifting_line() const { return lifting_line_; }
 
  private:
@@ -67,7 +70,9 @@ class Wing {
   std::vector<UnsteadySection> sections_;
   LiftingLine lifting_line_;
   // Work arrays (sized once).
-  std::vector<double> speed_, alpha_us_, alpha_i_, f_n_, section_rate_, cos_theta_, sin_theta_;
+  std::vector<double> speed_, alpha_us_, alpha_i_, section_rate_, cos_theta_, sin_theta_;
+  std::vector<double> f_c0_, f_n0_;               // last step's force per span, unpitched frame
+  Eigen::Vector3d e_c0_ = Eigen::Vector3d::UnitX(), e_n0_ = -Eigen::Vector3d::UnitZ();
 };
 
 }  // namespace flapir

@@ -15,6 +15,7 @@
 
 #include <charconv>
 #include <chrono>
+#include <ctime>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -28,9 +29,9 @@
 #include "flapir/io/checkpoint.hpp"
 #include "flapir/io/config_loader.hpp"
 #include "flapir/io/input_error.hpp"
-#include "flapir/io/run_config.hpp"
 #include "flapir/opt/pareto.hpp"
 #include "flapir/study/flapping_problem.hpp"
+#include "number_text.hpp"
 
 namespace flapir::io {
 
@@ -49,13 +50,7 @@ std::string read_text(const fs::path& path) {
   return os.str();
 }
 
-// A log value: 10 significant digits, "nan" for none (std::to_chars: no locale, fast).
-std::string number(double v) {
-  if (std::isnan(v)) return "nan";
-  char buf[32];
-  const auto end = std::to_chars(buf, buf + sizeof buf, v, std::chars_format::general, 10).ptr;
-  return std::string(buf, end);
-}
+using detail::number_text;
 
 std::string csv_text(const std::string& s) {
   if (s.find_first_of(",\"\n") == std::string::npos) return s;
@@ -153,14 +148,14 @@ class Run {
   std::string result_columns(const opt::Evaluation& e) const {
     std::string row;
     for (std::size_t k = 0; k < config_.objectives.size(); ++k)
-      row += "," + number(e.ok ? problem_.objective_value(k, e.objectives[k]) : kNaN);
+      row += "," + number_text(e.ok ? problem_.objective_value(k, e.objectives[k]) : kNaN);
     for (std::size_t k = 0; k < config_.constraints.size(); ++k)
-      row += "," + number(e.ok ? problem_.constraint_output(k, e.constraints[k]) : kNaN);
+      row += "," + number_text(e.ok ? problem_.constraint_output(k, e.constraints[k]) : kNaN);
     return row;
   }
   std::string variable_columns(const std::vector<double>& x) const {
     std::string row;
-    for (double v : x) row += "," + number(v);
+    for (double v : x) row += "," + number_text(v);
     return row;
   }
 
@@ -170,7 +165,7 @@ class Run {
       const opt::Evaluation& e = r.evaluations[i];
       out += generation + "," + std::to_string(i) + variable_columns(r.x[i]) +
              result_columns(e) + "," + (e.feasible() ? "1" : "0") + "," +
-             number(e.ok ? e.violation() : kNaN) + "," + number(r.seconds[i]) + "," +
+             number_text(e.ok ? e.violation() : kNaN) + "," + number_text(r.seconds[i]) + "," +
              csv_text(e.failure) + "\n";
     }
     return out;
@@ -232,7 +227,7 @@ class Run {
         }
         if (!std::isnan(b)) b = problem_.objective_value(k, b);
       }
-      row += "," + number(b);
+      row += "," + number_text(b);
     }
     int feasible = 0, failed = 0;
     double f_sum = 0.0, cr_sum = 0.0;
@@ -254,14 +249,14 @@ class Run {
       }
       const double mean = n > 0 ? sum / n : kNaN;
       const double var = n > 1 ? std::max(0.0, (sq - n * mean * mean) / (n - 1)) : kNaN;
-      row += "," + number(mean) + "," + number(std::sqrt(var));
+      row += "," + number_text(mean) + "," + number_text(std::sqrt(var));
     }
     const double pop = static_cast<double>(s.population.size());
     const opt::Evaluation& be = s.population[best].evaluation;
-    row += "," + number(be.ok ? be.violation() : kNaN) + "," + number(feasible / pop) + "," +
-           number(failed / pop) + "," + number(f_sum / pop) + "," + number(cr_sum / pop);
-    if (m > 1) row += "," + std::to_string(s.archive.size()) + "," + number(hypervolume(c));
-    return row + "," + number(c.wall_time_s) + "\n";
+    row += "," + number_text(be.ok ? be.violation() : kNaN) + "," + number_text(feasible / pop) + "," +
+           number_text(failed / pop) + "," + number_text(f_sum / pop) + "," + number_text(cr_sum / pop);
+    if (m > 1) row += "," + std::to_string(s.archive.size()) + "," + number_text(hypervolume(c));
+    return row + "," + number_text(c.wall_time_s) + "\n";
   }
 
   // The designs shown as the result: the single best (refined when that improved it), or the
@@ -307,26 +302,26 @@ class Run {
        << "evaluations: " << c.state.evaluations << "\n"
        << "max_evaluations: " << c.max_evaluations << "\n"
        << "sessions: " << c.sessions << "\n"
-       << "wall_time_s: " << number(c.wall_time_s) << "\n"
-       << "evaluations_per_second: " << number(static_cast<double>(c.state.evaluations) / std::max(c.wall_time_s, 1e-9))
+       << "wall_time_s: " << number_text(c.wall_time_s) << "\n"
+       << "evaluations_per_second: " << number_text(static_cast<double>(c.state.evaluations) / std::max(c.wall_time_s, 1e-9))
        << "\n"
        << "seed: " << config_.optimizer.seed << "\n";
-    if (config_.objectives.size() > 1) os << "hypervolume: " << number(hypervolume(c)) << "\n";
+    if (config_.objectives.size() > 1) os << "hypervolume: " << number_text(hypervolume(c)) << "\n";
     os << "best:\n  feasible: " << (best.evaluation.feasible() ? "true" : "false") << "\n";
     if (!best.evaluation.ok) os << "  failure: \"" << best.evaluation.failure << "\"\n";
     os << "  variables:\n";
     for (std::size_t i = 0; i < config_.variables.size(); ++i)
-      os << "    " << config_.variables[i].path << ": " << number(best.x[i]) << "\n";
+      os << "    " << config_.variables[i].path << ": " << number_text(best.x[i]) << "\n";
     os << "  objectives:\n";
     for (std::size_t k = 0; k < config_.objectives.size(); ++k)
       os << "    " << config_.objectives[k].output << ": "
-         << number(best.evaluation.ok ? problem_.objective_value(k, best.evaluation.objectives[k]) : kNaN)
+         << number_text(best.evaluation.ok ? problem_.objective_value(k, best.evaluation.objectives[k]) : kNaN)
          << "\n";
     if (!config_.constraints.empty()) {
       os << "  constraints:\n";
       for (std::size_t k = 0; k < config_.constraints.size(); ++k)
         os << "    " << config_.constraints[k].output << ": "
-           << number(best.evaluation.ok ? problem_.constraint_output(k, best.evaluation.constraints[k]) : kNaN)
+           << number_text(best.evaluation.ok ? problem_.constraint_output(k, best.evaluation.constraints[k]) : kNaN)
            << "\n";
     }
     if (c.refinement) {
@@ -336,9 +331,9 @@ class Run {
       };
       os << "refinement:\n  algorithm: " << r.algorithm << "\n  evaluations: " << r.evaluations
          << "\n  result: " << r.nlopt_result << "\n  improved: " << (r.improved ? "true" : "false")
-         << "\n  start_objective: " << number(value(r.start))
-         << "\n  refined_objective: " << number(value(r.best))
-         << "\n  gain: " << number(value(r.best) - value(r.start)) << "\n";
+         << "\n  start_objective: " << number_text(value(r.start))
+         << "\n  refined_objective: " << number_text(value(r.best))
+         << "\n  gain: " << number_text(value(r.best) - value(r.start)) << "\n";
     }
     write_file_atomically((dir_ / "status.yaml").string(), os.str());
   }
@@ -370,6 +365,54 @@ void create_run_directory(const std::string& run_file, const std::string& run_di
   const DirectoryLock lock(dir);
   write_design(config.base, (dir / "base_design.yaml").string());
   write_run_config(config, "base_design.yaml", (dir / "run.yaml").string());
+  const std::time_t now = std::time(nullptr);
+  char when[32];
+  std::strftime(when, sizeof when, "%Y-%m-%dT%H:%M:%SZ", std::gmtime(&now));
+  write_file_atomically((dir / "launch.yaml").string(),
+                        "# How this run was launched (flapir optimize).\nrun_file: \"" +
+                            fs::absolute(run_file).lexically_normal().string() +
+                            "\"\ndesign_file: \"" + config.design_file + "\"\nlaunched: " + when + "\n");
+}
+
+RunSnapshot read_run(const std::string& run_dir) {
+  const fs::path dir(run_dir);
+  if (!fs::is_directory(dir) || !fs::exists(dir / "run.yaml"))
+    throw InputError(run_dir, 0, "", "not a FlapIR run directory (no run.yaml)");
+  if (!fs::exists(dir / "checkpoint"))
+    throw InputError(run_dir, 0, "", "the run has no checkpoint yet (its first generation is still running)");
+  const Run run(dir);
+  RunSnapshot s;
+  s.config = run.config();
+  s.problem = std::make_shared<const study::FlappingProblem>(run.problem());
+  s.checkpoint = read_checkpoint((dir / "checkpoint").string());
+  opt::DeSettings settings = s.config.optimizer;
+  settings.max_generations = s.checkpoint.max_generations;
+  settings.max_evaluations = s.checkpoint.max_evaluations;
+  const opt::DifferentialEvolution de(*s.problem, settings);
+  s.designs = run.results(s.checkpoint, de.best_index(s.checkpoint.state), &s.chosen);
+  // State: status.yaml's, except that a "running" run nobody holds was killed.
+  std::istringstream status(fs::exists(dir / "status.yaml") ? read_text(dir / "status.yaml") : "");
+  for (std::string line; std::getline(status, line);)
+    if (line.rfind("state: ", 0) == 0) s.state = line.substr(7);
+  if (s.state.empty() || s.state == "running") {
+    try {
+      const DirectoryLock probe(dir);
+      s.state = "stopped";
+    } catch (const std::runtime_error&) {
+      s.state = "running";
+    }
+  }
+  std::istringstream launch(fs::exists(dir / "launch.yaml") ? read_text(dir / "launch.yaml") : "");
+  for (std::string line; std::getline(launch, line);) {
+    const auto value = [&](std::size_t from) {
+      std::string v = line.substr(from);
+      if (v.size() >= 2 && v.front() == '"') v = v.substr(1, v.size() - 2);
+      return v;
+    };
+    if (line.rfind("run_file: ", 0) == 0) s.run_file = value(10);
+    if (line.rfind("launched: ", 0) == 0) s.launched = value(10);
+  }
+  return s;
 }
 
 RunOutcome run_optimization(const std::string& run_dir, const RunOptions& options,

@@ -7,22 +7,11 @@
 #include <cstdio>
 #include <sstream>
 
+#include "number_text.hpp"
+
 namespace flapir::io {
 
 namespace {
-
-// Shortest decimal that reads back to the same double.
-std::string number(double v) {
-  if (std::isnan(v)) return "nan";
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.17g", v);
-  for (int precision = 6; precision < 17; ++precision) {
-    char tryb[32];
-    std::snprintf(tryb, sizeof tryb, "%.*g", precision, v);
-    if (std::strtod(tryb, nullptr) == v) return tryb;
-  }
-  return buf;
-}
 
 void emit_number(YAML::Emitter& e, double v) {
   if (std::isnan(v)) {
@@ -42,7 +31,7 @@ std::string history_csv(const History& h) {
   for (std::size_t r = 0; r < h.rows(); ++r) {
     for (std::size_t c = 0; c < cols; ++c) {
       if (c) out += ',';
-      out += number(h.values[r * cols + c]);
+      out += detail::number_text(h.values[r * cols + c]);
     }
     out += '\n';
   }

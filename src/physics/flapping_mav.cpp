@@ -124,6 +124,10 @@ Summary FlappingMAV::simulate(History* history) {
     for (const char* c : kTotalColumns) history->columns.push_back(c);
     history->values.clear();
     history->values.reserve(history->columns.size() * static_cast<std::size_t>(total - first_logged));
+    history->radii_m = wings_[0].radii();
+    history->widths_m = wings_[0].widths();
+    history->lift_per_span.clear();
+    history->lift_per_span.reserve(history->radii_m.size() * static_cast<std::size_t>(total - first_logged));
   }
 
   Summary s;
@@ -155,6 +159,11 @@ Summary FlappingMAV::simulate(History* history) {
         if (w == 0) {
           history->values.push_back(t);
           history->values.push_back(std::fmod(t * design_.frequency_hz, 1.0));
+          // Lift per span: the component perpendicular to the flight path (eq. 3.43).
+          for (std::size_t i = 0; i < history->radii_m.size(); ++i) {
+            const Eigen::Vector3d f = wings_[0].force_per_span(i);
+            history->lift_per_span.push_back(f.x() * std::sin(gamma) - f.z() * std::cos(gamma));
+          }
         }
         history->values.insert(history->values.end(), std::begin(row), std::end(row));
       }

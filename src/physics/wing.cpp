@@ -88,7 +88,8 @@ Wing::Wing(const WingDesign& design, const FlightCondition& flight, double frequ
   speed_.assign(n, 0.0);
   alpha_us_.assign(n, 0.0);
   alpha_i_.assign(n, 0.0);
-  f_n_.assign(n, 0.0);
+  f_c0_.assign(n, 0.0);
+  f_n0_.assign(n, 0.0);
   section_rate_.assign(n, 0.0);
   cos_theta_.assign(n, 1.0);
   sin_theta_.assign(n, 0.0);
@@ -197,7 +198,9 @@ WingStep Wing::evaluate(double t, double dt, bool first, bool finite_span) {
   for (std::size_t i = 0; i < n; ++i) {
     const SectionLoads s = sections_[i].loads(alpha_i_[i]);
     const double ct = cos_theta_[i], st = sin_theta_[i], dr = dr_[i];
-    const double f_c0 = (s.f_c * ct - s.f_n * st) * dr, f_n0 = (s.f_c * st + s.f_n * ct) * dr;
+    f_c0_[i] = s.f_c * ct - s.f_n * st;
+    f_n0_[i] = s.f_c * st + s.f_n * ct;
+    const double f_c0 = f_c0_[i] * dr, f_n0 = f_n0_[i] * dr;
     s_c += f_c0;
     s_n += f_n0;
     r_c += r_[i] * f_c0;
@@ -207,8 +210,9 @@ WingStep Wing::evaluate(double t, double dt, bool first, bool finite_span) {
     m_power += m * section_rate_[i];
     out.axis_moment += s.m_moment_axis * dr;
     out.out_of_range += s.out_of_range ? 1 : 0;
-    f_n_[i] = s.f_n;
   }
+  e_c0_ = e_c0;
+  e_n0_ = e_n0;
   out.force = s_c * e_c0 + s_n * e_n0;
   out.moment = root_.cross(out.force) + e_s.cross(r_c * e_c0 + r_n * e_n0) + m_sum * e_s;
   out.power = -(r_c * rate_c + r_n * rate_n) - m_power;

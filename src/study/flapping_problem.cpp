@@ -2,6 +2,7 @@
 #include "flapir/study/flapping_problem.hpp"
 
 #include <cmath>
+#include <limits>
 #include <map>
 #include <sstream>
 #include <stdexcept>
@@ -172,6 +173,14 @@ bool set_design_value(Design& d, const std::string& path, double value, std::str
   double* field = design_field(d, path, error);
   if (field) *field = value;
   return field != nullptr;
+}
+
+double design_value(const Design& design, const std::string& path) {
+  for (const IntField& f : kIntFields)
+    if (path == std::string("simulation.") + f.name) return design.simulation.*f.member;
+  Design copy = design;
+  const double* field = design_field(copy, path, nullptr);
+  return field ? *field : std::numeric_limits<double>::quiet_NaN();
 }
 
 namespace {

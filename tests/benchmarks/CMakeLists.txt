@@ -6,3 +6,10 @@ target_compile_definitions(solver_benchmark PRIVATE FLAPIR_SOURCE_DIR="${PROJECT
 add_executable(optimizer_benchmark optimizer_benchmark.cpp)
 target_link_libraries(optimizer_benchmark PRIVATE flapir_io benchmark::benchmark flapir_warnings)
 target_compile_definitions(optimizer_benchmark PRIVATE FLAPIR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# FlapIR's DE against pagmo2 (optional: libpagmo-dev, installed by scripts/compare_de.sh).
+find_package(Pagmo QUIET CONFIG)
+if(Pagmo_FOUND)
+  add_executable(de_comparison de_comparison.cpp)
+  target_link_libraries(de_comparison PRIVATE flapir_opt Pagmo::pagmo)
+endif()

@@ -3,6 +3,7 @@
 //
 // A run directory holds:
 //   run.yaml, base_design.yaml   the run file and its base design, as read at launch
+//   launch.yaml                  where they came from and when the run was launched
 //   checkpoint, checkpoint.prev  the state after the last and the previous generation
 //   fitness.csv                  one row per generation
 //   evaluations.csv              every design evaluated
@@ -13,7 +14,13 @@
 
 #include <atomic>
 #include <functional>
+#include <memory>
 #include <string>
+#include <vector>
+
+#include "flapir/io/checkpoint.hpp"
+#include "flapir/io/run_config.hpp"
+#include "flapir/study/flapping_problem.hpp"
 
 namespace flapir::io {
 
@@ -56,5 +63,21 @@ void create_run_directory(const std::string& run_file, const std::string& run_di
 // another process holds the run directory or files cannot be written.
 RunOutcome run_optimization(const std::string& run_dir, const RunOptions& options,
                             int extra_generations = 0, bool use_previous_checkpoint = false);
+
+// A run as it stands on disk (running, stopped, killed or finished), for reports.
+struct RunSnapshot {
+  RunConfig config;                                // run.yaml
+  std::shared_ptr<const study::FlappingProblem> problem;
+  Checkpoint checkpoint;                           // the latest
+  std::vector<opt::Individual> designs;            // the rows of pareto.csv, in order
+  std::size_t chosen = 0;                          // the one in best.yaml
+  std::string state;      // finished | interrupted | running | stopped (killed or crashed)
+  std::string run_file;   // the run file launched (launch.yaml; empty when unknown)
+  std::string launched;   // UTC time of the launch, ISO 8601
+};
+
+// Reads `run_dir` without changing it. Throws InputError when it is not a run directory or
+// has no readable checkpoint yet.
+RunSnapshot read_run(const std::string& run_dir);
 
 }  // namespace flapir::io

@@ -19,6 +19,11 @@ namespace flapir::study {
 bool set_design_value(Design& design, const std::string& path, double value,
                       std::string* error);
 
+// The value of the numeric field at `path` in `design` (as set_design_value addresses it; an
+// absent harmonic reads as its defaults: amplitude 0, phase 0, multiple k + 1). NaN when the
+// path does not exist.
+double design_value(const Design& design, const std::string& path);
+
 // True for paths of integer settings (simulation.steps_per_cycle, cycles, cycles_averaged,
 // elements).
 bool is_integer_field(const std::string& path);

@@ -1,0 +1,18 @@
+// Private to flapir_io: the one way FlapIR writes a number into a text output.
+#pragma once
+
+#include <charconv>
+#include <cmath>
+#include <string>
+
+namespace flapir::io::detail {
+
+// The shortest decimal that reads back to the same double ("nan" for NaN, "inf", "-inf").
+inline std::string number_text(double v) {
+  if (std::isnan(v)) return "nan";
+  char buf[32];
+  const auto end = std::to_chars(buf, buf + sizeof buf, v).ptr;
+  return std::string(buf, end);
+}
+
+}  // namespace flapir::io::detail
