@@ -74,9 +74,12 @@ add_library(flapir_io STATIC
   src/io/input_error.cpp
   src/io/run_config.cpp
   src/io/checkpoint.cpp
-  src/io/optimization_run.cpp)
+  src/io/optimization_run.cpp
+  src/io/report.cpp)
 target_include_directories(flapir_io PUBLIC include)
 target_link_libraries(flapir_io PUBLIC flapir_physics flapir_study PRIVATE yaml-cpp flapir_warnings)
+# flapir report draws its pictures with scripts/plot_report.py from the source tree.
+target_compile_definitions(flapir_io PRIVATE FLAPIR_SCRIPTS_DIR="${PROJECT_SOURCE_DIR}/scripts")
 
 add_executable(flapir src/cli/main.cpp)
 target_link_libraries(flapir PRIVATE flapir_io CLI11::CLI11 flapir_warnings)

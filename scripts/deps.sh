@@ -1,9 +1,10 @@
 #!/usr/bin/env bash
 # Installs FlapIR's build and run dependencies from Debian's packages when any is missing.
-# This list is the one place the dependencies are named.
+# This list is the one place the dependencies are named (python3-matplotlib draws the
+# pictures of flapir report).
 set -euo pipefail
 packages=(build-essential cmake libeigen3-dev libnlopt-cxx-dev libyaml-cpp-dev libgtest-dev
-          libbenchmark-dev libcli11-dev)
+          libbenchmark-dev libcli11-dev python3-matplotlib)
 missing=()
 for p in "${packages[@]}" "$@"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

@@ -2,12 +2,18 @@
 #pragma once
 
 #include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdio>
+#include <thread>
 
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include "test_support.hpp"
 
@@ -34,6 +40,108 @@ inline CommandResult flapir(const std::string& args) {
   const int status = std::system(cmd.c_str());
   const int code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
   return {code, slurp(dir / "out"), slurp(dir / "err")};
+}
+
+// Fixtures of optimisation runs.
+
+inline const std::string kSource = FLAPIR_SOURCE_DIR;
+
+// A cheap design (about 0.1 ms per evaluation).
+inline const std::string kSmallDesign = R"(flight: {speed: 11.0, density: 1.225}
+frequency_hz: 6.0
+simulation: {steps_per_cycle: 24, cycles: 2, elements: 6}
+wings:
+  - name: wing
+    airfoil: )" + kSource + R"(/configs/airfoils/naca8306_inviscid.pol
+    geometry: {span: 0.445, root_chord: 0.076}
+    kinematics:
+      flap: {amplitude_deg: 30}
+      pitch: {mean_deg: -3}
+      twist: {amplitude_deg: 20, phase_deg: 90}
+)";
+
+// A run file maximising thrust at 2 N of lift; `design` is a path.
+inline std::string run_text(const std::string& design, int generations, int population,
+                     const std::string& extra = "") {
+  return "design: " + design + R"(
+variables:
+  - {path: frequency_hz, min: 3.0, max: 10.0}
+  - {path: "wings[0].kinematics.flap.amplitude_deg", min: 10, max: 45}
+  - {path: "wings[0].kinematics.twist.amplitude_deg", min: 0, max: 40}
+objectives:
+  - {output: mean.thrust_N, goal: maximize}
+constraints:
+  - {output: mean.lift_N, min: 2.0}
+optimizer:
+  population: )" + std::to_string(population) + "\n  generations: " + std::to_string(generations) +
+         R"(
+  seed: 11
+refinement:
+  max_evaluations: 30
+)" + extra;
+}
+
+// Writes the small design and a run file into the scratch directory; returns the run file.
+inline std::string small_run(int generations = 6, int population = 10, const std::string& extra = "") {
+  const std::filesystem::path dir = scratch_directory();
+  std::ofstream(dir / "design.yaml") << kSmallDesign;
+  std::ofstream(dir / "run_file.yaml") << run_text("design.yaml", generations, population, extra);
+  return (dir / "run_file.yaml").string();
+}
+
+// Lines of a CSV file with the named column removed (timings differ between runs).
+inline std::string without_column(const std::filesystem::path& file, const std::string& column) {
+  std::istringstream in(slurp(file));
+  std::string line, out;
+  long drop = -1;
+  while (std::getline(in, line)) {
+    std::vector<std::string> cells;
+    std::string cell;
+    std::istringstream ls(line);
+    while (std::getline(ls, cell, ',')) cells.push_back(cell);
+    if (drop < 0) {
+      for (std::size_t i = 0; i < cells.size(); ++i)
+        if (cells[i] == column) drop = static_cast<long>(i);
+      EXPECT_GE(drop, 0) << column << " not in " << file;
+    }
+    for (std::size_t i = 0; i < cells.size(); ++i)
+      if (static_cast<long>(i) != drop) out += cells[i] + ",";
+    out += "\n";
+  }
+  return out;
+}
+
+// Number of lines of `file`.
+inline int count_lines(const std::filesystem::path& file) {
+  std::ifstream in(file);
+  int n = 0;
+  for (std::string line; std::getline(in, line);) ++n;
+  return n;
+}
+
+// Starts `flapir ARGS...` in the background; returns its pid.
+inline pid_t spawn(const std::vector<std::string>& args) {
+  const pid_t pid = fork();
+  if (pid == 0) {
+    std::vector<char*> argv;
+    std::string binary = FLAPIR_BINARY;
+    argv.push_back(binary.data());
+    std::vector<std::string> copy = args;
+    for (std::string& a : copy) argv.push_back(a.data());
+    argv.push_back(nullptr);
+    freopen("/dev/null", "w", stdout);
+    freopen("/dev/null", "w", stderr);
+    execv(FLAPIR_BINARY, argv.data());
+    _exit(127);
+  }
+  return pid;
+}
+
+// Waits until `file` has at least `lines` lines (or 60 s pass).
+inline void wait_for_lines(const std::filesystem::path& file, int lines) {
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+  while (count_lines(file) < lines && std::chrono::steady_clock::now() < deadline)
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
 }
 
 }  // namespace flapir::test

@@ -16,6 +16,7 @@
 #include "flapir/io/config_loader.hpp"
 #include "flapir/io/input_error.hpp"
 #include "flapir/io/optimization_run.hpp"
+#include "flapir/io/report.hpp"
 #include "flapir/io/results_writer.hpp"
 
 namespace fs = std::filesystem;
@@ -140,6 +141,11 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(1, 1024));
   resume->add_flag("--use-previous-checkpoint", use_previous,
                    "resume from checkpoint.prev (when the latest checkpoint is damaged)");
+  int point = -1;
+  CLI::App* report = app.add_subcommand("report", "write RUN_DIR/report/ (report.html, report.md, pictures)");
+  report->add_option("run_dir", run_dir, "run directory")->required();
+  report->add_option("--point", point, "row of pareto.csv to report (0-based; default: best.yaml's)")
+      ->check(CLI::NonNegativeNumber);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -157,6 +163,15 @@ int main(int argc, char** argv) {
       return run_optimization(run_dir, threads, 0, false);
     }
     if (*resume) return run_optimization(run_dir, threads, extra_generations, use_previous);
+    if (*report) {
+      flapir::io::ReportOptions options;
+      options.point = point;
+      const flapir::io::ReportResult r = flapir::io::write_report(run_dir, options);
+      if (!r.missing.empty())
+        std::fprintf(stderr, "warning: %zu pictures not drawn: %s\n", r.missing.size(), r.plot_error.c_str());
+      std::printf("wrote %s/report.html and report.md (%zu pictures)\n", r.directory.c_str(), r.pictures.size());
+      return 0;
+    }
   } catch (const flapir::io::InputError& e) {
     std::fprintf(stderr, "flapir: %s\n", e.what());
     return kExitBadInput;

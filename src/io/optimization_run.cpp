@@ -402,6 +402,7 @@ RunSnapshot read_run(const std::string& run_dir) {
       s.state = "running";
     }
   }
+  s.design_file = s.config.design_file;
   std::istringstream launch(fs::exists(dir / "launch.yaml") ? read_text(dir / "launch.yaml") : "");
   for (std::string line; std::getline(launch, line);) {
     const auto value = [&](std::size_t from) {
@@ -410,6 +411,7 @@ RunSnapshot read_run(const std::string& run_dir) {
       return v;
     };
     if (line.rfind("run_file: ", 0) == 0) s.run_file = value(10);
+    if (line.rfind("design_file: ", 0) == 0) s.design_file = value(13);
     if (line.rfind("launched: ", 0) == 0) s.launched = value(10);
   }
   return s;

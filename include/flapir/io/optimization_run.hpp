@@ -73,6 +73,7 @@ struct RunSnapshot {
   std::size_t chosen = 0;                          // the one in best.yaml
   std::string state;      // finished | interrupted | running | stopped (killed or crashed)
   std::string run_file;   // the run file launched (launch.yaml; empty when unknown)
+  std::string design_file;  // the base design it named (launch.yaml; else run.yaml's copy)
   std::string launched;   // UTC time of the launch, ISO 8601
 };
 

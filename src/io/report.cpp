@@ -1,0 +1,494 @@
+// The best-design report (see report.hpp). The content is built once as a list of blocks
+// (headings, paragraphs, tables, pictures) and rendered twice, as Markdown and as HTML.
+// Numbers are shown to 6 significant digits (display()); the logs hold them exactly.
+#include "flapir/io/report.hpp"
+
+#include <sys/wait.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "flapir/flapping_mav.hpp"
+#include "flapir/io/atomic_file.hpp"
+#include "flapir/io/input_error.hpp"
+#include "flapir/io/optimization_run.hpp"
+#include "flapir/io/results_writer.hpp"
+#include "number_text.hpp"
+
+namespace flapir::io {
+
+namespace fs = std::filesystem;
+using detail::number_text;
+
+namespace {
+
+// A number for people: 6 significant digits ("nan" when undefined).
+std::string display(double v) {
+  if (std::isnan(v)) return "nan";
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.6g", v);
+  return buf;
+}
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+struct Block {
+  enum Kind { kHeading, kParagraph, kTable, kPicture } kind;
+  std::string text;                           // heading / paragraph / picture caption
+  std::vector<std::vector<std::string>> rows; // table, first row the header
+  std::string file;                           // picture file name in the report directory
+  int level = 2;
+};
+
+class Document {
+ public:
+  void heading(const std::string& t, int level = 2) { blocks_.push_back({Block::kHeading, t, {}, "", level}); }
+  void paragraph(const std::string& t) { blocks_.push_back({Block::kParagraph, t, {}, "", 0}); }
+  void table(std::vector<std::vector<std::string>> rows) {
+    blocks_.push_back({Block::kTable, "", std::move(rows), "", 0});
+  }
+  void picture(const std::string& file, const std::string& caption) {
+    blocks_.push_back({Block::kPicture, caption, {}, file, 0});
+  }
+
+  std::string markdown(const fs::path& dir) const {
+    std::ostringstream os;
+    for (const Block& b : blocks_) {
+      switch (b.kind) {
+        case Block::kHeading: os << std::string(b.level, '#') << ' ' << b.text << "\n\n"; break;
+        case Block::kParagraph: os << b.text << "\n\n"; break;
+        case Block::kTable:
+          for (std::size_t r = 0; r < b.rows.size(); ++r) {
+            os << '|';
+            for (const std::string& c : b.rows[r]) os << ' ' << c << " |";
+            os << '\n';
+            if (r == 0) {
+              os << '|';
+              for (std::size_t c = 0; c < b.rows[0].size(); ++c) os << "---|";
+              os << '\n';
+            }
+          }
+          os << '\n';
+          break;
+        case Block::kPicture:
+          if (fs::exists(dir / b.file))
+            os << "![" << b.text << "](" << b.file << ")\n\n*" << b.text << "*\n\n";
+          else
+            os << "> **Picture not drawn:** " << b.text << " (" << missing_note_ << ")\n\n";
+          break;
+      }
+    }
+    return os.str();
+  }
+
+  std::string html(const fs::path& dir, const std::string& title) const {
+    std::ostringstream os;
+    os << "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">\n<title>"
+       << escape(title) << "</title>\n<style>\n"
+       << "body{font-family:system-ui,-apple-system,'Segoe UI',Roboto,Arial,sans-serif;"
+          "max-width:1000px;margin:2em auto;padding:0 1em;color:#1b1b1b;line-height:1.45}\n"
+       << "h1{font-size:1.7em;border-bottom:2px solid #2b5d8a;padding-bottom:.2em}"
+          "h2{font-size:1.3em;margin-top:1.8em;color:#2b5d8a}\n"
+       << "table{border-collapse:collapse;margin:.6em 0 1.2em;font-size:.92em}"
+          "th,td{border:1px solid #c8ced6;padding:.3em .7em;text-align:left}"
+          "th{background:#eef2f6}td.num{text-align:right;font-variant-numeric:tabular-nums}\n"
+       << "tr:nth-child(even) td{background:#f8fafc}"
+          "figure{margin:1em 0}img{max-width:100%;border:1px solid #dde}"
+          "figcaption{font-size:.9em;color:#555}\n"
+       << ".note{background:#fff4e5;border-left:4px solid #e69500;padding:.6em 1em}\n"
+       << "</style></head><body>\n";
+    for (const Block& b : blocks_) {
+      switch (b.kind) {
+        case Block::kHeading:
+          os << "<h" << b.level << ">" << escape(b.text) << "</h" << b.level << ">\n";
+          break;
+        case Block::kParagraph: os << "<p>" << inline_html(b.text) << "</p>\n"; break;
+        case Block::kTable:
+          os << "<table>\n";
+          for (std::size_t r = 0; r < b.rows.size(); ++r) {
+            os << "<tr>";
+            for (const std::string& c : b.rows[r]) {
+              const bool numeric = r > 0 && looks_numeric(c);
+              os << (r == 0 ? "<th>" : numeric ? "<td class=\"num\">" : "<td>") << inline_html(c)
+                 << (r == 0 ? "</th>" : "</td>");
+            }
+            os << "</tr>\n";
+          }
+          os << "</table>\n";
+          break;
+        case Block::kPicture:
+          if (fs::exists(dir / b.file)) {
+            os << "<figure><img alt=\"" << escape(b.text) << "\" src=\"data:image/png;base64,"
+               << base64(read_binary(dir / b.file)) << "\"><figcaption>" << escape(b.text)
+               << "</figcaption></figure>\n";
+          } else {
+            os << "<p class=\"note\"><b>Picture not drawn:</b> " << escape(b.text) << " ("
+               << escape(missing_note_) << ")</p>\n";
+          }
+          break;
+      }
+    }
+    os << "</body></html>\n";
+    return os.str();
+  }
+
+  void set_missing_note(const std::string& note) { missing_note_ = note; }
+
+ private:
+  static std::string escape(const std::string& s) {
+    std::string out;
+    for (char c : s) {
+      switch (c) {
+        case '&': out += "&amp;"; break;
+        case '<': out += "&lt;"; break;
+        case '>': out += "&gt;"; break;
+        case '"': out += "&quot;"; break;
+        default: out += c;
+      }
+    }
+    return out;
+  }
+  // `code` spans and **bold** of the Markdown text, as HTML.
+  static std::string inline_html(const std::string& s) {
+    std::string e = escape(s), out;
+    bool code = false, bold = false;
+    for (std::size_t i = 0; i < e.size(); ++i) {
+      if (e[i] == '`') {
+        out += code ? "</code>" : "<code>";
+        code = !code;
+      } else if (!code && e.compare(i, 2, "**") == 0) {
+        out += bold ? "</b>" : "<b>";
+        bold = !bold;
+        ++i;
+      } else {
+        out += e[i];
+      }
+    }
+    return out;
+  }
+  static bool looks_numeric(const std::string& s) {
+    if (s.empty()) return false;
+    char* end = nullptr;
+    std::strtod(s.c_str(), &end);
+    return end && *end == '\0';
+  }
+  static std::string read_binary(const fs::path& p) {
+    std::ifstream in(p, std::ios::binary);
+    std::ostringstream os;
+    os << in.rdbuf();
+    return os.str();
+  }
+  static std::string base64(const std::string& data) {
+    static const char* k = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+    std::string out;
+    std::size_t i = 0;
+    for (; i + 2 < data.size(); i += 3) {
+      const unsigned v = (static_cast<unsigned char>(data[i]) << 16) |
+                         (static_cast<unsigned char>(data[i + 1]) << 8) |
+                         static_cast<unsigned char>(data[i + 2]);
+      out += k[v >> 18];
+      out += k[(v >> 12) & 63];
+      out += k[(v >> 6) & 63];
+      out += k[v & 63];
+    }
+    if (i < data.size()) {
+      unsigned v = static_cast<unsigned char>(data[i]) << 16;
+      if (i + 1 < data.size()) v |= static_cast<unsigned char>(data[i + 1]) << 8;
+      out += k[v >> 18];
+      out += k[(v >> 12) & 63];
+      out += i + 1 < data.size() ? k[(v >> 6) & 63] : '=';
+      out += '=';
+    }
+    return out;
+  }
+
+  std::vector<Block> blocks_;
+  std::string missing_note_;
+};
+
+std::string strategy_name(const opt::DeSettings& s) {
+  const char* m = s.strategy == opt::Strategy::kRand1           ? "rand/1"
+                  : s.strategy == opt::Strategy::kBest1         ? "best/1"
+                  : s.strategy == opt::Strategy::kCurrentToBest1 ? "current-to-best/1"
+                                                                : "rand/2";
+  return std::string(m) + (s.crossover == opt::Crossover::kBinomial ? "/bin" : "/exp");
+}
+
+// Index of the middle step of the longest run of steps with the flap angle falling (sign -1)
+// or rising (+1) in one periodic cycle of `flap`; -1 when there is none.
+long mid_stroke(const std::vector<double>& flap, int sign) {
+  const long n = static_cast<long>(flap.size());
+  if (n < 3) return -1;
+  std::vector<int> moving(static_cast<std::size_t>(n));
+  for (long k = 0; k < n; ++k) {
+    const double d = flap[static_cast<std::size_t>((k + 1) % n)] - flap[static_cast<std::size_t>((k + n - 1) % n)];
+    moving[static_cast<std::size_t>(k)] = sign * d > 1e-12 ? 1 : 0;
+  }
+  long best_start = -1, best_length = 0;
+  for (long start = 0; start < n; ++start) {
+    if (!moving[static_cast<std::size_t>(start)] || moving[static_cast<std::size_t>((start + n - 1) % n)]) continue;
+    long length = 0;
+    while (length < n && moving[static_cast<std::size_t>((start + length) % n)]) ++length;
+    if (length > best_length) {
+      best_length = length;
+      best_start = start;
+    }
+  }
+  if (best_start < 0) return std::count(moving.begin(), moving.end(), 1) == n ? 0 : -1;
+  return (best_start + best_length / 2) % n;
+}
+
+struct Simulated {
+  Summary summary;
+  History history;
+};
+
+Simulated simulate(const Design& d) {
+  Simulated s;
+  FlappingMAV mav(d);
+  s.summary = mav.simulate(&s.history);
+  return s;
+}
+
+std::size_t column(const History& h, const std::string& name) {
+  for (std::size_t c = 0; c < h.columns.size(); ++c)
+    if (h.columns[c] == name) return c;
+  throw std::runtime_error("history has no column " + name);
+}
+
+// Runs the plotting script; returns "" or why it could not draw.
+std::string run_plots(const ReportOptions& o, const fs::path& run_dir, const fs::path& report_dir) {
+  const std::string script = o.plot_script.empty()
+                                 ? (fs::path(FLAPIR_SCRIPTS_DIR) / "plot_report.py").string()
+                                 : o.plot_script;
+  if (!fs::exists(o.python)) return "the plotting tool " + o.python + " is not installed (apt-get install python3-matplotlib)";
+  if (!fs::exists(script)) return "the plotting script " + script + " is missing";
+  const fs::path log = report_dir / "data" / "plot_log.txt";
+  const std::string cmd = "'" + o.python + "' '" + script + "' '" + run_dir.string() + "' '" +
+                          report_dir.string() + "' > '" + log.string() + "' 2>&1";
+  const int status = std::system(cmd.c_str());
+  if (status != 0) {
+    std::ifstream in(log);
+    std::string last, line;
+    while (std::getline(in, line))
+      if (!line.empty()) last = line;
+    return "the plotting script failed: " + (last.empty() ? "exit status " + std::to_string(status) : last);
+  }
+  return "";
+}
+
+}  // namespace
+
+ReportResult write_report(const std::string& run_dir_text, const ReportOptions& options) {
+  const fs::path run_dir(run_dir_text);
+  const RunSnapshot run = read_run(run_dir_text);
+  const RunConfig& cfg = run.config;
+  const study::FlappingProblem& problem = *run.problem;
+  const Checkpoint& ck = run.checkpoint;
+  if (options.point >= static_cast<int>(run.designs.size()))
+    throw InputError((run_dir / "pareto.csv").string(), 0, "--point",
+                     "there are " + std::to_string(run.designs.size()) + " designs (0 to " +
+                         std::to_string(run.designs.size() - 1) + ")");
+  const std::size_t point = options.point >= 0 ? static_cast<std::size_t>(options.point) : run.chosen;
+  const opt::Individual& best = run.designs[point];
+  const bool multi = cfg.objectives.size() > 1;
+
+  const fs::path dir = run_dir / "report", data = dir / "data";
+  fs::create_directories(data);
+  for (const auto& entry : fs::directory_iterator(dir))  // pictures of an earlier report
+    if (entry.path().extension() == ".png") fs::remove(entry.path());
+
+  // The base design as a design vector, and both designs simulated for their histories.
+  std::vector<double> base_x;
+  for (const auto& v : cfg.variables) base_x.push_back(study::design_value(cfg.base, v.path));
+  const opt::Evaluation base_eval = opt::evaluate_safely(problem, base_x);
+  const Design best_design = problem.design_at(best.x);
+  const Simulated sb = simulate(best_design), s0 = simulate(cfg.base);
+  write_file_atomically((data / "best_history.csv").string(), history_csv(sb.history));
+  write_file_atomically((data / "base_history.csv").string(), history_csv(s0.history));
+
+  // Spanwise lift at mid-downstroke and mid-upstroke of the last cycle.
+  const std::string wing = cfg.base.wings[0].name;
+  std::string phases;
+  {
+    std::ostringstream csv;
+    csv << "r_m";
+    std::vector<std::vector<double>> cols;
+    for (const auto* s : {&sb, &s0}) {
+      const History& h = s->history;
+      const std::size_t per_cycle = static_cast<std::size_t>(
+          (s == &sb ? best_design : cfg.base).simulation.steps_per_cycle);
+      const std::size_t first = h.rows() - per_cycle, fc = column(h, wing + ".flap_deg");
+      std::vector<double> flap;
+      for (std::size_t k = first; k < h.rows(); ++k) flap.push_back(h.values[k * h.columns.size() + fc]);
+      for (const int sign : {-1, 1}) {
+        long k = mid_stroke(flap, sign);
+        if (k < 0) k = static_cast<long>(per_cycle) * (sign < 0 ? 1 : 3) / 4;  // no flapping
+        const std::size_t row = first + static_cast<std::size_t>(k);
+        const double phase = h.values[row * h.columns.size() + 1];
+        std::vector<double> c;
+        for (std::size_t i = 0; i < h.radii_m.size(); ++i) c.push_back(h.lift_per_span[row * h.radii_m.size() + i]);
+        cols.push_back(c);
+        phases += (phases.empty() ? "" : ", ") + std::string(s == &sb ? "best " : "base ") +
+                  (sign < 0 ? "mid-downstroke" : "mid-upstroke") + " at phase " + display(phase);
+      }
+    }
+    csv << ",best_downstroke_N_per_m,best_upstroke_N_per_m,base_downstroke_N_per_m,base_upstroke_N_per_m\n";
+    // Best and base share the element layout when the element count is not a variable.
+    const std::vector<double>& r = sb.history.radii_m;
+    const bool same = s0.history.radii_m == r;
+    for (std::size_t i = 0; i < r.size(); ++i) {
+      csv << number_text(r[i]) << ',' << number_text(cols[0][i]) << ',' << number_text(cols[1][i]) << ','
+          << (same ? number_text(cols[2][i]) : "nan") << ',' << (same ? number_text(cols[3][i]) : "nan") << '\n';
+    }
+    write_file_atomically((data / "spanwise.csv").string(), csv.str());
+  }
+  {
+    std::ostringstream js;
+    js << "{\"wing\": \"" << wing << "\", \"point\": " << point << ", \"objectives\": [";
+    for (std::size_t k = 0; k < cfg.objectives.size(); ++k)
+      js << (k ? ", " : "") << "{\"output\": \"" << cfg.objectives[k].output << "\", \"goal\": \""
+         << (cfg.objectives[k].maximize ? "maximize" : "minimize") << "\"}";
+    js << "], \"phases\": \"" << phases << "\"}\n";
+    write_file_atomically((data / "plot.json").string(), js.str());
+  }
+
+  ReportResult result;
+  result.directory = dir.string();
+  result.plot_error = run_plots(options, run_dir, dir);
+
+  // The document.
+  Document doc;
+  const std::string title = "FlapIR optimisation report: " + run_dir.filename().string();
+  doc.heading(title, 1);
+  const int refine_evals = ck.refinement ? ck.refinement->evaluations : 0;
+  const double rate = static_cast<double>(ck.state.evaluations + refine_evals) / std::max(ck.wall_time_s, 1e-9);
+  std::string state = run.state;
+  if (state == "running") state = "still running (this report is of generation " + std::to_string(ck.state.generation) + ")";
+  if (state == "stopped") state = "stopped without finishing (killed or crashed); `flapir resume` continues it";
+  if (state == "interrupted") state = "interrupted (SIGINT/SIGTERM); `flapir resume` continues it";
+  doc.paragraph("Run directory `" + run_dir.string() + "`, reported from its checkpoint after generation " +
+                std::to_string(ck.state.generation) + " and its logs.");
+  doc.heading("Run");
+  const opt::DeSettings& de = cfg.optimizer;
+  const std::string algorithm =
+      std::string(multi ? "GDE3 (Pareto-based DE), " : "Differential Evolution ") + strategy_name(de) +
+      (de.self_adaptive ? ", self-adaptive F and CR (jDE; initial F " + display(de.f) + ", CR " + display(de.cr) + ")"
+                        : ", F " + display(de.f) + ", CR " + display(de.cr)) +
+      ", population " + std::to_string(ck.state.population.size()) +
+      (multi ? ", archive of " + std::to_string(ck.state.archive.size()) + " designs" : "");
+  std::string limits;
+  if (ck.max_generations > 0) limits += std::to_string(ck.max_generations) + " generations";
+  if (ck.max_evaluations > 0) limits += (limits.empty() ? "" : ", ") + std::to_string(ck.max_evaluations) + " evaluations";
+  if (de.tolerance > 0) limits += (limits.empty() ? "" : ", ") + std::string("tolerance ") + display(de.tolerance);
+  doc.table({{"item", "value"},
+             {"run file", run.run_file.empty() ? "(unknown)" : "`" + run.run_file + "`"},
+             {"base design", "`" + run.design_file + "`"},
+             {"launched (UTC)", run.launched.empty() ? "(unknown)" : run.launched},
+             {"state", state},
+             {"stop reason", ck.state.stop_reason.empty() ? "none yet" : ck.state.stop_reason},
+             {"algorithm", algorithm},
+             {"seed", std::to_string(de.seed)},
+             {"limits", limits},
+             {"generations done", std::to_string(ck.state.generation)},
+             {"evaluations (DE)", std::to_string(ck.state.evaluations)},
+             {"evaluations (refinement)", std::to_string(refine_evals)},
+             {"wall time (s)", display(ck.wall_time_s)},
+             {"evaluations per second", display(rate)},
+             {"sessions", std::to_string(ck.sessions) + (ck.sessions > 1 ? " (resumed " + std::to_string(ck.sessions - 1) + " times)" : " (never resumed)")}});
+
+  doc.heading(multi ? "Chosen Pareto design (" + std::to_string(point) + " of " +
+                          std::to_string(run.designs.size()) + " in pareto.csv)"
+                    : "Best design");
+  if (!best.evaluation.feasible())
+    doc.paragraph(best.evaluation.ok
+                      ? "**No feasible design was found.** The design shown violates the constraints least (total scaled violation " +
+                            display(best.evaluation.violation()) + ")."
+                      : "**No design could be evaluated:** " + best.evaluation.failure);
+  std::vector<std::vector<std::string>> vars = {{"variable", "lower bound", "best", "upper bound", "base design", "note"}};
+  for (std::size_t i = 0; i < cfg.variables.size(); ++i) {
+    const auto& v = cfg.variables[i];
+    const double span = v.upper - v.lower, x = best.x[i];
+    std::string note;
+    if (x - v.lower <= 1e-3 * span) note = "**at the lower bound**";
+    if (v.upper - x <= 1e-3 * span) note = "**at the upper bound**";
+    vars.push_back({"`" + v.path + "`", display(v.lower), display(x), display(v.upper),
+                    display(base_x[i]), note});
+  }
+  doc.table(vars);
+  const auto value = [&](const opt::Evaluation& e, std::size_t k) {
+    return e.ok ? problem.objective_value(k, e.objectives[k]) : kNaN;
+  };
+  std::vector<std::vector<std::string>> objs = {{"objective", "goal", "best", "base design", "change"}};
+  for (std::size_t k = 0; k < cfg.objectives.size(); ++k)
+    objs.push_back({"`" + cfg.objectives[k].output + "`", cfg.objectives[k].maximize ? "maximize" : "minimize",
+                    display(value(best.evaluation, k)), display(value(base_eval, k)),
+                    display(value(best.evaluation, k) - value(base_eval, k))});
+  doc.table(objs);
+  if (!cfg.constraints.empty()) {
+    const auto output = [&](const opt::Evaluation& e, std::size_t k) {
+      return e.ok ? problem.constraint_output(k, e.constraints[k]) : kNaN;
+    };
+    std::vector<std::vector<std::string>> cons = {{"constraint", "bound", "best", "margin", "base design", "base margin"}};
+    for (std::size_t k = 0; k < cfg.constraints.size(); ++k) {
+      const auto& c = cfg.constraints[k];
+      const double b = output(best.evaluation, k), o = output(base_eval, k);
+      const auto margin = [&](double v) { return c.is_lower_bound ? v - c.bound : c.bound - v; };
+      cons.push_back({"`" + c.output + "`", std::string(c.is_lower_bound ? ">= " : "<= ") + display(c.bound),
+                      display(b), display(margin(b)), display(o), display(margin(o))});
+    }
+    doc.table(cons);
+    doc.paragraph("A margin is how far the output is inside its bound (negative: violated).");
+  }
+  if (!base_eval.ok) doc.paragraph("The base design could not be evaluated: " + base_eval.failure);
+  doc.paragraph("`best.yaml` in the run directory is this design as a design file (`flapir simulate` runs it as it is).");
+
+  doc.heading("NLopt refinement");
+  if (ck.refinement) {
+    const opt::RefinementResult& r = *ck.refinement;
+    doc.table({{"item", "value"},
+               {"algorithm", r.algorithm},
+               {"evaluations", std::to_string(r.evaluations)},
+               {"NLopt result", r.nlopt_result},
+               {"objective before", display(value(r.start, 0))},
+               {"objective after", display(value(r.best, 0))},
+               {"gain", display(value(r.best, 0) - value(r.start, 0))},
+               {"improved", r.improved ? "yes" : "no (the DE's best stands)"}});
+  } else {
+    doc.paragraph(multi ? "Not applicable: refinement is for single-objective runs."
+                  : cfg.refine ? "Not run yet: it follows the last generation."
+                               : "Disabled in the run file.");
+  }
+
+  doc.heading("Convergence");
+  doc.picture("convergence.png", "Best and population mean of each objective against evaluations, and the feasible fraction of the population");
+  doc.heading("Pareto front");
+  if (multi) {
+    doc.picture("pareto.png", "The archive's non-dominated designs, every pair of objectives; the reported design is marked");
+  } else {
+    doc.paragraph("One objective: the front is the single best design.");
+  }
+  doc.heading("Kinematics over one cycle");
+  doc.picture("kinematics.png", "Flap, sweep, root pitch and tip pitch of the reported design over its last simulated cycle, against the base design");
+  doc.heading("Loads over one cycle");
+  doc.picture("loads.png", "Lift, thrust and aerodynamic power of the vehicle (both wings) over one cycle, reported design against base design");
+  doc.heading("Spanwise lift");
+  doc.picture("spanwise.png", "Lift per unit span of the right wing at mid-downstroke and mid-upstroke (" + phases + ")");
+  doc.heading("Files");
+  doc.paragraph("Data behind the pictures: `report/data/` (`best_history.csv`, `base_history.csv`, `spanwise.csv`); "
+                "logs: `fitness.csv`, `evaluations.csv`, `pareto.csv`, `status.yaml` in the run directory.");
+  doc.set_missing_note(result.plot_error.empty() ? "the plotting script did not write it" : result.plot_error);
+
+  for (const char* p : {"convergence.png", "pareto.png", "kinematics.png", "loads.png", "spanwise.png"}) {
+    if (!multi && std::string(p) == "pareto.png") continue;
+    (fs::exists(dir / p) ? result.pictures : result.missing).push_back(p);
+  }
+  write_file_atomically((dir / "report.md").string(), doc.markdown(dir));
+  write_file_atomically((dir / "report.html").string(), doc.html(dir, title));
+  return result;
+}
+
+}  // namespace flapir::io
