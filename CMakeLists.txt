@@ -91,3 +91,7 @@ endif()
 if(FLAPIR_BUILD_BENCHMARKS)
   add_subdirectory(tests/benchmarks)
 endif()
+# The validation gallery's data generator (scripts/validate.sh).
+add_executable(validation_gallery EXCLUDE_FROM_ALL tests/gallery/validation_gallery.cpp)
+target_link_libraries(validation_gallery PRIVATE flapir_io flapir_warnings)
+target_compile_definitions(validation_gallery PRIVATE FLAPIR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

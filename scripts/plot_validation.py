@@ -1,0 +1,220 @@
+#!/usr/bin/python3
+"""The validation gallery's pictures and table (scripts/validate.sh).
+
+Usage: plot_validation.py DATA_DIR OUT_DIR
+Reads the CSV files of tests/gallery/validation_gallery from DATA_DIR and writes one picture
+per comparison and README.md (the table of errors) into OUT_DIR.
+"""
+import csv
+import math
+import os
+import sys
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+
+FLAPIR, REF, REF2 = "#1f5f99", "#222222", "#c2571a"
+plt.rcParams.update({"font.size": 10, "axes.grid": True, "grid.alpha": 0.3, "figure.dpi": 110,
+                     "savefig.bbox": "tight"})
+
+
+def read(data, name):
+    with open(os.path.join(data, name), newline="") as f:
+        rows = list(csv.DictReader(f))
+    out = {}
+    for key in rows[0]:
+        values = []
+        for r in rows:
+            try:
+                values.append(float(r[key]))
+            except ValueError:
+                values.append(r[key])
+        out[key] = values
+    return out
+
+
+def select(table, key, value):
+    keep = [i for i, v in enumerate(table[key]) if v == value]
+    return {k: [v[i] for i in keep] for k, v in table.items()}
+
+
+def save(fig, out, name):
+    fig.savefig(os.path.join(out, name))
+    plt.close(fig)
+    return name
+
+
+def main():
+    data, out = sys.argv[1], sys.argv[2]
+    os.makedirs(out, exist_ok=True)
+    rows = []  # (comparison, reference, error, picture)
+
+    w = read(data, "wagner.csv")
+    fig, ax = plt.subplots(figsize=(8, 4.2))
+    ax.plot(w["s"], w["jones_tilted"], color=REF, lw=3, alpha=0.35, label="Wagner (Jones), 2-D")
+    ax.plot(w["s"], w["flapir_2d_CL_over_2pi_alpha"], color=FLAPIR, lw=1.2, label="FlapIR, 2-D strips")
+    ax.plot(w["s"], w["flapir_ar8_CL_over_2pi_alpha"], color=REF2, lw=1.2, label="FlapIR, AR 8 (mirror lifting line)")
+    ax.axhline(w["glauert_ar8_steady"][0], color=REF2, ls="--", lw=1, label="AR 8 steady (Glauert)")
+    ax.set_xlabel("distance travelled s = 2 V t / c (semichords)")
+    ax.set_ylabel("C_L / (2 pi alpha)")
+    ax.set_xlim(0, 60)
+    ax.set_title("Impulsive start at 5 deg, V dt / c = 1/16 (Katz & Plotkin)")
+    ax.legend(fontsize=8, loc="lower right")
+    pic = save(fig, out, "wagner.png")
+    err = max(abs(a / b - 1) for a, b in zip(w["flapir_2d_CL_over_2pi_alpha"], w["jones_tilted"]))
+    rows.append(("impulsive start at 5 deg, 2-D, lift at every step to s = %.0f" % w["s"][-1],
+                 "Wagner (Jones's form), turned by the wake-induced angle",
+                 "< 1e-12" if err < 1e-12 else "%.1e" % err, pic))
+    err8 = abs(w["flapir_ar8_CL_over_2pi_alpha"][-1] / w["glauert_ar8_steady"][0] - 1)
+    rows.append(("same, AR 8 wing, lift at s = %.0f" % w["s"][-1],
+                 "Glauert steady lift (5 deg: includes the model's cos(alpha_i) tilt)", "%.1e" % err8, pic))
+
+    t = read(data, "theodorsen.csv")
+    for motion, axis, name in [("pitch", 0.25, "pitch about the quarter chord"),
+                               ("pitch", 0.37, "pitch about 37 % chord (Halfman)"),
+                               ("plunge", 0.25, "plunge (one flapping element, beta0 = h0 / r)")]:
+        s = select(select(t, "motion", motion), "pitch_axis", axis)
+        fig, axes = plt.subplots(1, 2, figsize=(10, 3.8))
+        axes[0].semilogx(s["k"], s["lift_mag_ratio_exact"], "o-", color=FLAPIR, label="lift vs exact C(k)")
+        axes[0].semilogx(s["k"], s["lift_mag_ratio_jones"], "s--", color=REF2, ms=4, label="lift vs Jones C(k)")
+        if motion == "pitch" and axis != 0.25:
+            axes[0].semilogx(s["k"], s["moment_mag_ratio_exact"], "^-", color="#2a8a4a", ms=4, label="moment vs exact")
+        axes[0].axhline(1.0, color=REF, lw=0.8)
+        axes[0].set_xlabel("reduced frequency k = omega b / U")
+        axes[0].set_ylabel("|FlapIR| / |Theodorsen|")
+        axes[0].legend(fontsize=8)
+        axes[1].semilogx(s["k"], s["lift_phase_deg"], "o-", color=FLAPIR, label="FlapIR lift")
+        axes[1].semilogx(s["k"], s["theodorsen_lift_phase_deg"], color=REF, lw=3, alpha=0.35, label="Theodorsen (exact C)")
+        axes[1].set_xlabel("reduced frequency k")
+        axes[1].set_ylabel("lift phase (deg)")
+        axes[1].legend(fontsize=8)
+        fig.suptitle("Harmonic %s: lift against Theodorsen" % name)
+        pic = save(fig, out, "theodorsen_%s_%02d.png" % (motion, int(axis * 100)))
+        mag = max(abs(v - 1) for v in s["lift_mag_ratio_exact"])
+        ph = max(abs(v) for v in s["lift_phase_error_deg_exact"])
+        mag_j = max(abs(v - 1) for v in s["lift_mag_ratio_jones"])
+        rows.append(("harmonic %s, lift, k = 0.02-1, 256 steps/cycle" % name, "Theodorsen, exact C(k)",
+                     "%.2g %% in magnitude, %.2g deg in phase" % (100 * mag, ph), pic))
+        rows.append(("same", "Theodorsen with Jones's C(k) (what the method reproduces)", "%.1e" % mag_j, pic))
+        if motion == "pitch" and axis != 0.25:
+            mm = max(abs(v - 1) for v in s["moment_mag_ratio_exact"])
+            rows.append(("same, moment about the axis", "Theodorsen, exact C(k)", "%.2g %%" % (100 * mm), pic))
+        if motion == "plunge":
+            fig, ax = plt.subplots(figsize=(7, 4))
+            ax.loglog(s["k"], s["ct"], "o-", color=FLAPIR, label="FlapIR mean thrust")
+            ax.loglog(s["k"], s["garrick_ct_exact"], color=REF, lw=3, alpha=0.35, label="Garrick (exact C)")
+            ax.loglog(s["k"], s["garrick_ct_jones"], "--", color=REF2, label="Garrick (Jones C)")
+            ax.set_xlabel("reduced frequency k")
+            ax.set_ylabel("mean thrust coefficient T / (q c)")
+            ax.set_title("Plunging plate, k h0 / b = 1e-3: mean thrust against Garrick")
+            ax.legend(fontsize=8)
+            gpic = save(fig, out, "garrick.png")
+            ge = max(abs(a / b - 1) for a, b in zip(s["ct"], s["garrick_ct_exact"]))
+            gj = max(abs(a / b - 1) for a, b in zip(s["ct"], s["garrick_ct_jones"]))
+            rows.append(("plunging plate mean thrust, k = 0.02-1", "Garrick, exact C(k)", "%.2g %%" % (100 * ge), gpic))
+            rows.append(("same", "Garrick with Jones's C(k)", "%.1e" % gj, gpic))
+
+    ll = read(data, "lifting_line.csv")
+    fig, ax = plt.subplots(figsize=(8, 4.4))
+    for planform, marker, theory in [("elliptic", "o", "Prandtl"), ("rectangular", "s", "Glauert")]:
+        s = select(ll, "planform", planform)
+        ax.plot(s["aspect_ratio"], s["theory_slope"], color=REF, lw=3, alpha=0.3)
+        ax.plot(s["aspect_ratio"], s["mirror_slope"], marker + "-", color=FLAPIR, ms=5,
+                label="%s, mirror wing (FlapIR default)" % planform)
+        ax.plot(s["aspect_ratio"], s["half_span_slope"], marker + "--", color=REF2, ms=5,
+                label="%s, half span only (thesis)" % planform)
+        em = max(abs(a / b - 1) for a, b in zip(s["mirror_slope"], s["theory_slope"]))
+        eh = max(abs(a / b - 1) for a, b in zip(s["half_span_slope"], s["theory_slope"]))
+        rows.append(("%s wing lift slope, AR 2-20, 80 strips, mirror wing" % planform, theory, "%.1e" % em, "lifting_line.png"))
+        rows.append(("same, half-span-only lifting line (the thesis's)", theory, "%.0f %%" % (100 * eh), "lifting_line.png"))
+    ax.plot([], [], color=REF, lw=3, alpha=0.3, label="Prandtl / Glauert")
+    ax.set_xlabel("aspect ratio")
+    ax.set_ylabel("lift slope dC_L/d alpha (1/rad)")
+    ax.set_title("Steady planar wings against lifting-line theory")
+    ax.legend(fontsize=8)
+    save(fig, out, "lifting_line.png")
+
+    cases = [("fejtek_nehera", "Fejtek & Nehera, NACA 8318, beta0 45 deg, 3.3 Hz"),
+             ("neef_hummel", "Neef & Hummel, NACA 0012, k 0.1, 4 deg tip twist"),
+             ("fritz_long_gull", "Fritz & Long gull wing, NACA 8306"),
+             ("halfman_pitch", "Halfman pitching wing"), ("halfman_plunge", "Halfman plunging wing")]
+    fig, axes = plt.subplots(len(cases), 3, figsize=(11, 2.3 * len(cases)), sharex=True)
+    case_rows = []
+    for (name, title), ax in zip(cases, axes):
+        c = read(data, "case_%s.csv" % name)
+        for a, col, label in zip(ax, ["lift_N", "thrust_N", "power_W"], ["lift (N)", "thrust (N)", "power (W)"]):
+            a.plot(c["phase"], c[col], color=FLAPIR)
+            a.axhline(0, color=REF, lw=0.6)
+            a.set_ylabel(label)
+        ax[0].set_title(title, loc="left", fontsize=9)
+        n = len(c["phase"])
+        case_rows.append((title, sum(c["lift_N"]) / n, sum(c["thrust_N"]) / n, sum(c["power_W"]) / n,
+                          sum(c["CL"]) / n, sum(c["CT"]) / n))
+    for a in axes[-1]:
+        a.set_xlabel("phase")
+    save(fig, out, "thesis_cases.png")
+
+    fj = read(data, "sweep_fejtek_nehera.csv")
+    fig, axes = plt.subplots(1, 2, figsize=(10, 3.8))
+    for delta, style in [(0.0, "o-"), (15.0, "s-"), (30.0, "^-")]:
+        s = select(fj, "axis_angle_deg", delta)
+        axes[0].plot(s["advance_ratio"], s["mean_lift_N"], style, ms=4, label="axis %g deg" % delta)
+        axes[1].plot(s["advance_ratio"], s["mean_thrust_N"], style, ms=4, label="axis %g deg" % delta)
+    axes[0].set_ylabel("mean lift (N)")
+    axes[1].set_ylabel("mean thrust (N)")
+    for a in axes:
+        a.set_xlabel("advance ratio V / (2 pi f beta0 b)")
+        a.legend(fontsize=8)
+    fig.suptitle("Fejtek & Nehera sweep (thesis Figs. 5.11-5.18)")
+    save(fig, out, "sweep_fejtek_nehera.png")
+    ll_failures = (int(sum(fj["lifting_line_failures"])), int(sum(fj["averaged_steps"])))
+
+    fl = read(data, "sweep_fritz_long.csv")
+    fig, axes = plt.subplots(3, 3, figsize=(11, 8))
+    for col, (parameter, label) in enumerate([("tip_twist_deg", "tip twist amplitude (deg)"),
+                                              ("flap_amplitude_deg", "flap amplitude (deg)"),
+                                              ("omega_rad_s", "flapping frequency omega (rad/s)")]):
+        s = select(fl, "parameter", parameter)
+        for row, (key, ylabel) in enumerate([("mean_lift_N", "mean lift (N)"), ("mean_thrust_N", "mean thrust (N)"),
+                                             ("propulsive_efficiency", "propulsive efficiency")]):
+            axes[row][col].plot(s["value"], s[key], "o-", color=FLAPIR, ms=4)
+            axes[row][col].set_ylabel(ylabel)
+        axes[-1][col].set_xlabel(label)
+    fig.suptitle("Fritz & Long gull-wing sweeps (thesis Figs. 5.21-5.26)")
+    save(fig, out, "sweep_fritz_long.png")
+
+    with open(os.path.join(out, "README.md"), "w") as f:
+        f.write("# FlapIR validation gallery\n\n"
+                "Generated by `scripts/validate.sh` from the solver as a user runs it (`FlappingMAV`, the thin-airfoil\n"
+                "polar, the vehicle's totals); the unit tests in `tests/` check the same references with stated\n"
+                "tolerances. Errors are the largest over the range shown.\n\n")
+        f.write("| comparison | reference | largest error | picture |\n|---|---|---|---|\n")
+        for comparison, reference, error, picture in rows:
+            f.write("| %s | %s | %s | [%s](%s) |\n" % (comparison, reference, error, picture, picture))
+        f.write("\nThe deviations from Theodorsen and Garrick with the exact C(k) are those of Jones's two-term\n"
+                "approximation of Wagner's function, which the indicial method uses; against Theodorsen with Jones's\n"
+                "C(k) the error is the time step's (second order).\n\n")
+        f.write("## Thesis validation cases (model.md §5)\n\n"
+                "The thesis's figures lost their data points in extraction, so these cases are shown, not scored:\n"
+                "one averaged cycle of each shipped case (`configs/cases/`), and the parameter sweeps. The\n"
+                "Halfman cases are 2-D strips 50 m long (one element, as the thesis modelled the plunge): read\n"
+                "their coefficients, not their newtons.\n\n"
+                "| case | mean lift (N) | mean thrust (N) | mean power (W) | mean C_L | mean C_T |\n"
+                "|---|---|---|---|---|---|\n")
+        for title, lift, thrust, power, cl, ct in case_rows:
+            f.write("| %s | %.4g | %.4g | %.4g | %.4g | %.4g |\n" % (title, lift, thrust, power, cl, ct))
+        f.write("\n![thesis cases](thesis_cases.png)\n\n![Fejtek & Nehera sweep](sweep_fejtek_nehera.png)\n\n"
+                "Fejtek & Nehera sweep: the lifting line did not converge on %d of its %d averaged steps (the\n"
+                "low-Reynolds XFOIL polar of NACA 8318 has negative slopes past stall; `summary.yaml` reports\n"
+                "such steps as `lifting_line_failures`).\n\n"
+                "![Fritz & Long sweeps](sweep_fritz_long.png)\n\n"
+                "Pictures of the analytical comparisons: [Wagner](wagner.png), "
+                "[Theodorsen pitch](theodorsen_pitch_25.png), [Theodorsen pitch 37 %%](theodorsen_pitch_37.png), "
+                "[Theodorsen plunge](theodorsen_plunge_25.png), [Garrick](garrick.png), "
+                "[lifting line](lifting_line.png).\n" % ll_failures)
+
+
+if __name__ == "__main__":
+    main()
