@@ -41,14 +41,17 @@ struct Block {
   std::vector<std::vector<std::string>> rows; // table, first row the header
   std::string file;                           // picture file name in the report directory
   int level = 2;
+  bool align_numbers = true;                  // table: numbers right-aligned (HTML)
 };
 
 class Document {
  public:
   void heading(const std::string& t, int level = 2) { blocks_.push_back({Block::kHeading, t, {}, "", level}); }
   void paragraph(const std::string& t) { blocks_.push_back({Block::kParagraph, t, {}, "", 0}); }
-  void table(std::vector<std::vector<std::string>> rows) {
-    blocks_.push_back({Block::kTable, "", std::move(rows), "", 0});
+  // A table, first row the header. `align_numbers`: right-align numeric cells (columns of
+  // numbers); false for item/value lists.
+  void table(std::vector<std::vector<std::string>> rows, bool align_numbers = true) {
+    blocks_.push_back({Block::kTable, "", std::move(rows), "", 0, align_numbers});
   }
   void picture(const std::string& file, const std::string& caption) {
     blocks_.push_back({Block::kPicture, caption, {}, file, 0});
@@ -111,7 +114,7 @@ class Document {
           for (std::size_t r = 0; r < b.rows.size(); ++r) {
             os << "<tr>";
             for (const std::string& c : b.rows[r]) {
-              const bool numeric = r > 0 && looks_numeric(c);
+              const bool numeric = r > 0 && b.align_numbers && looks_numeric(c);
               os << (r == 0 ? "<th>" : numeric ? "<td class=\"num\">" : "<td>") << inline_html(c)
                  << (r == 0 ? "</th>" : "</td>");
             }
@@ -328,7 +331,8 @@ ReportResult write_report(const std::string& run_dir_text, const ReportOptions& 
         long k = mid_stroke(flap, sign);
         if (k < 0) k = static_cast<long>(per_cycle) * (sign < 0 ? 1 : 3) / 4;  // no flapping
         const std::size_t row = first + static_cast<std::size_t>(k);
-        const double phase = h.values[row * h.columns.size() + 1];
+        // Phase to 3 decimals, 1 read as 0 (the same instant of the cycle).
+        const double phase = std::fmod(std::round(h.values[row * h.columns.size() + 1] * 1000.0) / 1000.0, 1.0);
         std::vector<double> c;
         for (std::size_t i = 0; i < h.radii_m.size(); ++i) c.push_back(h.lift_per_span[row * h.radii_m.size() + i]);
         cols.push_back(c);
@@ -398,7 +402,8 @@ ReportResult write_report(const std::string& run_dir_text, const ReportOptions& 
              {"evaluations (refinement)", std::to_string(refine_evals)},
              {"wall time (s)", display(ck.wall_time_s)},
              {"evaluations per second", display(rate)},
-             {"sessions", std::to_string(ck.sessions) + (ck.sessions > 1 ? " (resumed " + std::to_string(ck.sessions - 1) + " times)" : " (never resumed)")}});
+             {"sessions", std::to_string(ck.sessions) + (ck.sessions > 1 ? " (resumed " + std::to_string(ck.sessions - 1) + " times)" : " (never resumed)")}},
+            false);
 
   doc.heading(multi ? "Chosen Pareto design (" + std::to_string(point) + " of " +
                           std::to_string(run.designs.size()) + " in pareto.csv)"
@@ -456,7 +461,8 @@ ReportResult write_report(const std::string& run_dir_text, const ReportOptions& 
                {"objective before", display(value(r.start, 0))},
                {"objective after", display(value(r.best, 0))},
                {"gain", display(value(r.best, 0) - value(r.start, 0))},
-               {"improved", r.improved ? "yes" : "no (the DE's best stands)"}});
+               {"improved", r.improved ? "yes" : "no (the DE's best stands)"}},
+              false);
   } else {
     doc.paragraph(multi ? "Not applicable: refinement is for single-objective runs."
                   : cfg.refine ? "Not run yet: it follows the last generation."
