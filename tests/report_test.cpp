@@ -125,7 +125,8 @@ TEST(Report, TwoObjectivesShowTheFrontAndTheChosenPoint) {
   expect_sections_and_pictures(run, {"convergence.png", "pareto.png", "kinematics.png", "loads.png", "spanwise.png"});
   const std::string md = slurp(run / "report" / "report.md");
   const int designs = count_lines(run / "pareto.csv") - 1;
-  EXPECT_NE(md.find(" of " + std::to_string(designs) + " in pareto.csv)"), std::string::npos) << md;
+  EXPECT_NE(md.find("of pareto.csv (" + std::to_string(designs) + " designs, rows from 0)"), std::string::npos) << md;
+  EXPECT_NE(md.find("The compromise point"), std::string::npos);
   EXPECT_NE(md.find("Not applicable: refinement is for single-objective runs."), std::string::npos);
   EXPECT_NE(md.find("GDE3"), std::string::npos);
   // Another point of the front on request.

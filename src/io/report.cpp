@@ -405,15 +405,19 @@ ReportResult write_report(const std::string& run_dir_text, const ReportOptions& 
              {"sessions", std::to_string(ck.sessions) + (ck.sessions > 1 ? " (resumed " + std::to_string(ck.sessions - 1) + " times)" : " (never resumed)")}},
             false);
 
-  doc.heading(multi ? "Chosen Pareto design (" + std::to_string(point) + " of " +
-                          std::to_string(run.designs.size()) + " in pareto.csv)"
+  doc.heading(multi ? "Chosen Pareto design: row " + std::to_string(point) + " of pareto.csv (" +
+                          std::to_string(run.designs.size()) + " designs, rows from 0)"
                     : "Best design");
+  if (multi)
+    doc.paragraph(options.point >= 0 ? "Chosen with `--point`."
+                                     : "The compromise point: nearest the ideal point with each objective scaled over the front (best.yaml).");
+  const std::string best_label = multi ? "chosen" : "best";
   if (!best.evaluation.feasible())
     doc.paragraph(best.evaluation.ok
                       ? "**No feasible design was found.** The design shown violates the constraints least (total scaled violation " +
                             display(best.evaluation.violation()) + ")."
                       : "**No design could be evaluated:** " + best.evaluation.failure);
-  std::vector<std::vector<std::string>> vars = {{"variable", "lower bound", "best", "upper bound", "base design", "note"}};
+  std::vector<std::vector<std::string>> vars = {{"variable", "lower bound", best_label, "upper bound", "base design", "note"}};
   for (std::size_t i = 0; i < cfg.variables.size(); ++i) {
     const auto& v = cfg.variables[i];
     const double span = v.upper - v.lower, x = best.x[i];
@@ -427,7 +431,7 @@ ReportResult write_report(const std::string& run_dir_text, const ReportOptions& 
   const auto value = [&](const opt::Evaluation& e, std::size_t k) {
     return e.ok ? problem.objective_value(k, e.objectives[k]) : kNaN;
   };
-  std::vector<std::vector<std::string>> objs = {{"objective", "goal", "best", "base design", "change"}};
+  std::vector<std::vector<std::string>> objs = {{"objective", "goal", best_label, "base design", "change"}};
   for (std::size_t k = 0; k < cfg.objectives.size(); ++k)
     objs.push_back({"`" + cfg.objectives[k].output + "`", cfg.objectives[k].maximize ? "maximize" : "minimize",
                     display(value(best.evaluation, k)), display(value(base_eval, k)),
@@ -437,7 +441,7 @@ ReportResult write_report(const std::string& run_dir_text, const ReportOptions& 
     const auto output = [&](const opt::Evaluation& e, std::size_t k) {
       return e.ok ? problem.constraint_output(k, e.constraints[k]) : kNaN;
     };
-    std::vector<std::vector<std::string>> cons = {{"constraint", "bound", "best", "margin", "base design", "base margin"}};
+    std::vector<std::vector<std::string>> cons = {{"constraint", "bound", best_label, "margin", "base design", "base margin"}};
     for (std::size_t k = 0; k < cfg.constraints.size(); ++k) {
       const auto& c = cfg.constraints[k];
       const double b = output(best.evaluation, k), o = output(base_eval, k);
