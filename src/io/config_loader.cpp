@@ -210,16 +210,7 @@ WingDesign read_wing(const Section& s, const std::string& base_dir, std::size_t 
 }  // namespace
 
 LoadedDesign load_design(const std::string& path) {
-  if (!fs::exists(path)) throw InputError(path, 0, "", "design file not found");
-  YAML::Node root;
-  try {
-    root = YAML::LoadFile(path);
-  } catch (const YAML::ParserException& e) {
-    throw InputError(path, e.mark.line + 1, "", "YAML syntax error: " + e.msg);
-  } catch (const YAML::Exception& e) {
-    throw InputError(path, 0, "", std::string("cannot read: ") + e.what());
-  }
-  if (!root || root.IsNull()) throw InputError(path, 0, "", "the design file is empty");
+  const YAML::Node root = detail::load_yaml_file(path, "design file");
   const std::string base_dir = fs::path(path).parent_path().string();
   std::map<std::string, int> lines;
   LoadedDesign out;

@@ -71,16 +71,7 @@ std::vector<Section> items(const Section& top, const std::string& key, const std
 }  // namespace
 
 RunConfig load_run_config(const std::string& path) {
-  if (!fs::exists(path)) throw InputError(path, 0, "", "run file not found");
-  YAML::Node root;
-  try {
-    root = YAML::LoadFile(path);
-  } catch (const YAML::ParserException& e) {
-    throw InputError(path, e.mark.line + 1, "", "YAML syntax error: " + e.msg);
-  } catch (const YAML::Exception& e) {
-    throw InputError(path, 0, "", std::string("cannot read: ") + e.what());
-  }
-  if (!root || root.IsNull()) throw InputError(path, 0, "", "the run file is empty");
+  const YAML::Node root = detail::load_yaml_file(path, "run file");
   std::map<std::string, int> lines;
   const Section top(root, "", path, lines);
   top.only({"design", "variables", "objectives", "constraints", "optimizer", "refinement",

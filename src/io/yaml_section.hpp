@@ -174,4 +174,20 @@ inline std::string resolve(const std::string& base_dir, const std::string& name)
   return p.is_absolute() ? name : (std::filesystem::path(base_dir) / p).lexically_normal().string();
 }
 
+// The YAML document of the file at `path` (`what` names it in messages, e.g. "run file"):
+// InputError for a missing file, a syntax error (with its line) or an empty document.
+inline YAML::Node load_yaml_file(const std::string& path, const std::string& what) {
+  if (!std::filesystem::exists(path)) throw InputError(path, 0, "", what + " not found");
+  YAML::Node root;
+  try {
+    root = YAML::LoadFile(path);
+  } catch (const YAML::ParserException& e) {
+    throw InputError(path, e.mark.line + 1, "", "YAML syntax error: " + e.msg);
+  } catch (const YAML::Exception& e) {
+    throw InputError(path, 0, "", std::string("cannot read: ") + e.what());
+  }
+  if (!root || root.IsNull()) throw InputError(path, 0, "", "the " + what + " is empty");
+  return root;
+}
+
 }  // namespace flapir::io::detail
