@@ -129,6 +129,8 @@ TEST(RunConfig, BadConstraintsAndSettings) {
                11, "constraints[0].min", "exactly one of min");
   expect_error(replace(kRun, "  population: 10", "  population: 3"), 14, "optimizer.population",
                "population");
+  expect_error(replace(kRun, "  population: 10", "  population: 2000000000"), 14, "optimizer.population",
+               "at most 100000 (memory)");
   expect_error(replace(kRun, "  max_evaluations: 20", "  max_evaluations: 0"), 18,
                "refinement.max_evaluations", "positive");
   expect_error(replace(kRun, "  threads: 1", "  threads: -1"), 20, "evaluation.threads", "expected 0");

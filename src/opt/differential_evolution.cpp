@@ -41,6 +41,8 @@ bool better(const Evaluation& a, const Evaluation& b) {
 
 std::string DeSettings::validate() const {
   if (population != 0 && population < 6) return "population must be 0 (automatic) or >= 6";
+  if (population > kMaxPopulation)
+    return "population must be at most " + std::to_string(kMaxPopulation) + " (memory)";
   if (!(f > 0.0 && f <= 2.0)) return "F must be in (0, 2]";
   if (!(cr >= 0.0 && cr <= 1.0)) return "CR must be in [0, 1]";
   if (max_generations < 0) return "max_generations must be >= 0";
@@ -49,6 +51,8 @@ std::string DeSettings::validate() const {
     return "no stopping rule: set a generation limit, an evaluation budget or a tolerance";
   if (!(tolerance >= 0.0)) return "tolerance must be >= 0";
   if (archive_capacity < 0) return "archive_capacity must be >= 0";
+  if (archive_capacity > kMaxPopulation)
+    return "archive_capacity must be at most " + std::to_string(kMaxPopulation) + " (memory)";
   return "";
 }
 

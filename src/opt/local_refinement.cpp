@@ -14,6 +14,7 @@ namespace flapir::opt {
 
 std::string RefinementSettings::validate() const {
   if (max_evaluations <= 0) return "max_evaluations must be positive";
+  if (max_evaluations > 1000000) return "max_evaluations must be at most 1000000 (every one is logged)";
   if (!(relative_tolerance >= 0.0 && std::isfinite(relative_tolerance)))
     return "relative_tolerance must be a finite number >= 0";
   if (!(initial_step > 0.0 && initial_step <= 0.5)) return "initial_step must lie in (0, 0.5]";

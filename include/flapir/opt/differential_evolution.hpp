@@ -35,6 +35,9 @@ enum class Strategy {
 };
 enum class Crossover { kBinomial, kExponential };
 
+// Largest population or archive accepted (a million members would take gigabytes).
+inline constexpr int kMaxPopulation = 100000;
+
 // Settings with defaults; validate() says what is wrong.
 struct DeSettings {
   Strategy strategy = Strategy::kRand1;
