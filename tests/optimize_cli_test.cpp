@@ -157,9 +157,12 @@ TEST(Optimize, ResumeAddsGenerationsToAFinishedRun) {
   EXPECT_EQ(checkpoint_state(extended), checkpoint_state(longer));
   EXPECT_EQ(slurp(extended / "best.yaml"), slurp(longer / "best.yaml"));
   // Resuming a finished run without more generations changes nothing.
-  const std::string before = slurp(extended / "evaluations.csv");
-  ASSERT_EQ(flapir("resume " + extended.string()).code, 0);
+  const std::string before = slurp(extended / "evaluations.csv"), status = slurp(extended / "status.yaml");
+  const CommandResult again = flapir("resume " + extended.string());
+  ASSERT_EQ(again.code, 0);
+  EXPECT_NE(again.err.find("nothing to do"), std::string::npos) << again.err;
   EXPECT_EQ(slurp(extended / "evaluations.csv"), before);
+  EXPECT_EQ(slurp(extended / "status.yaml"), status);
 }
 
 TEST(Optimize, ADamagedCheckpointIsRefusedAndThePreviousOneResumes) {
@@ -171,6 +174,7 @@ TEST(Optimize, ADamagedCheckpointIsRefusedAndThePreviousOneResumes) {
   const CommandResult bad = flapir("resume " + run.string() + " --generations 2");
   EXPECT_EQ(bad.code, 2);
   EXPECT_NE(bad.err.find("checksum mismatch"), std::string::npos) << bad.err;
+  EXPECT_NE(bad.err.find("previous checkpoint (generation 5) is intact"), std::string::npos) << bad.err;
   EXPECT_NE(bad.err.find("--use-previous-checkpoint"), std::string::npos) << bad.err;
   // A truncated one too.
   std::ofstream(run / "checkpoint", std::ios::binary) << text.substr(0, text.size() / 3);

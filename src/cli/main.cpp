@@ -109,6 +109,7 @@ int run_optimization(const std::string& run_dir, int threads, int extra_generati
   const flapir::io::RunOutcome outcome =
       flapir::io::run_optimization(run_dir, options, extra_generations, use_previous);
   if (outcome == flapir::io::RunOutcome::kInterrupted) return 128 + g_stop_signal.load();
+  if (outcome == flapir::io::RunOutcome::kAlreadyFinished) return 0;
   std::printf("wrote %s/{fitness.csv, evaluations.csv, pareto.csv, best.yaml, status.yaml}\n",
               run_dir.c_str());
   return 0;

@@ -442,9 +442,16 @@ RunOutcome run_optimization(const std::string& run_dir, const RunOptions& option
       ck = read_checkpoint(checkpoint_path.string());
     } catch (const InputError& e) {
       if (use_previous_checkpoint || !fs::exists(dir / "checkpoint.prev")) throw;
+      int previous = -1;
+      try {
+        previous = read_checkpoint((dir / "checkpoint.prev").string()).state.generation;
+      } catch (const InputError&) {
+        throw e;  // both damaged: nothing to offer
+      }
       throw InputError(e.file(), e.line(), e.key(),
-                       e.message() + "; the previous generation's checkpoint is intact: resume "
-                                     "from it with --use-previous-checkpoint");
+                       e.message() + "; the previous checkpoint (generation " +
+                           std::to_string(previous) +
+                           ") is intact: resume from it with --use-previous-checkpoint");
     }
     if (ck.config_hash != run.config_hash())
       throw InputError((dir / "run.yaml").string(), 0, "",
@@ -457,6 +464,13 @@ RunOutcome run_optimization(const std::string& run_dir, const RunOptions& option
                          "the log is shorter than the checkpoint records (" +
                              std::to_string(size) + " bytes): it was truncated or replaced");
       fs::resize_file(path, size);  // drop rows written after the checkpoint
+    }
+    const bool refined = ck.refinement.has_value() || !cfg.refine;
+    if (extra_generations == 0 && !ck.state.stop_reason.empty() && refined) {
+      say("the run finished (" + ck.state.stop_reason + " after generation " +
+          std::to_string(ck.state.generation) +
+          "); nothing to do: flapir resume RUN_DIR --generations N extends it");
+      return RunOutcome::kAlreadyFinished;
     }
     ++ck.sessions;
     if (extra_generations > 0) {

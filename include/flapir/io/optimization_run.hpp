@@ -46,7 +46,8 @@ struct RunOptions {
   std::function<void(const std::string&)> on_message;     // notes for the user; may be empty
 };
 
-enum class RunOutcome { kFinished, kInterrupted };
+// kAlreadyFinished: resumed a finished run without more generations; nothing was written.
+enum class RunOutcome { kFinished, kInterrupted, kAlreadyFinished };
 
 // Reads and checks `run_file` (InputError on bad input, before anything is written) and
 // creates `run_dir` holding run.yaml and base_design.yaml. An existing directory is refused
