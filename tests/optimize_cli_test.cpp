@@ -142,6 +142,22 @@ TEST(Optimize, SigintStopsAtAGenerationAndTheRunResumes) {
   expect_same_results(whole, stopped);
 }
 
+TEST(Optimize, SigtermStopsTooWithItsOwnExitCode) {
+  const std::string file = default_run(40);
+  const fs::path stopped = scratch_directory() / "stopped";
+  const pid_t pid = spawn({"optimize", file, "-o", stopped.string()});
+  wait_for_lines(stopped / "fitness.csv", 1 + 5);
+  ASSERT_EQ(kill(pid, SIGTERM), 0);
+  int status = 0;
+  waitpid(pid, &status, 0);
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 143);  // 128 + SIGTERM
+  EXPECT_NE(slurp(stopped / "status.yaml").find("state: interrupted"), std::string::npos);
+  const CommandResult r = flapir("resume " + stopped.string());
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(slurp(stopped / "status.yaml").find("state: finished"), std::string::npos);
+}
+
 TEST(Optimize, ResumeAddsGenerationsToAFinishedRun) {
   const fs::path dir = scratch_directory();
   const std::string short_file = small_run(4, 10);

@@ -590,6 +590,13 @@ RunOutcome run_optimization(const std::string& run_dir, const RunOptions& option
     say("refining the best design with NLopt (" + std::to_string(cfg.refinement.max_evaluations) +
         " evaluations at most)");
     ck.refinement = opt::refine(run.problem(), b.x, b.evaluation, cfg.refinement);
+    const opt::RefinementResult& r = *ck.refinement;
+    const auto objective = [&](const opt::Evaluation& e) {
+      return e.ok ? number_text(run.problem().objective_value(0, e.objectives[0])) : std::string("failed");
+    };
+    say("refinement (" + r.algorithm + ", " + std::to_string(r.evaluations) + " evaluations, " +
+        r.nlopt_result + "): " + cfg.objectives[0].output + " " + objective(r.start) + " -> " +
+        objective(r.best) + (r.improved ? "" : " (no gain: the DE's best stands)"));
     ck.wall_time_s = wall_before + elapsed();
     // Refinement evaluations are logged under the generation number "refine".
     evaluations.write(run.evaluation_rows("refine", ck.refinement->trace));
