@@ -26,8 +26,17 @@ Loads& Loads::operator*=(double s) {
 namespace {
 constexpr double kDeg = std::numbers::pi / 180.0;
 
-// Loads of a wing and its mirror image, with lift and thrust (eqs. 3.43-3.44).
-Loads pair_loads(const WingStep& w, double gamma) {
+// Lift (perpendicular to the flight path, up) and thrust (along it) of a body-axes force
+// (x forward, z down) when the flapping axis is inclined by gamma nose-up (eqs. 3.43-3.44).
+struct FlightPath {
+  explicit FlightPath(double gamma) : sin_g(std::sin(gamma)), cos_g(std::cos(gamma)) {}
+  double lift(double fx, double fz) const { return fx * sin_g - fz * cos_g; }
+  double thrust(double fx, double fz) const { return fx * cos_g + fz * sin_g; }
+  double sin_g, cos_g;
+};
+
+// Loads of a wing and its mirror image, with lift and thrust.
+Loads pair_loads(const WingStep& w, const FlightPath& path) {
   Loads l;
   l.fx = 2.0 * w.force.x();
   l.fy = 0.0;
@@ -36,8 +45,8 @@ Loads pair_loads(const WingStep& w, double gamma) {
   l.my = 2.0 * w.moment.y();
   l.mz = 0.0;
   l.power = 2.0 * w.power;
-  l.lift = l.fx * std::sin(gamma) - l.fz * std::cos(gamma);
-  l.thrust = l.fx * std::cos(gamma) + l.fz * std::sin(gamma);
+  l.lift = path.lift(l.fx, l.fz);
+  l.thrust = path.thrust(l.fx, l.fz);
   return l;
 }
 
@@ -114,7 +123,7 @@ Summary FlappingMAV::simulate(History* history) {
   const int total = sim.steps_per_cycle * sim.cycles;
   const int first_logged = sim.steps_per_cycle * (sim.cycles - sim.cycles_averaged);
   const double dt = 1.0 / (design_.frequency_hz * sim.steps_per_cycle);
-  const double gamma = design_.flight.axis_angle_deg * kDeg;
+  const FlightPath path(design_.flight.axis_angle_deg * kDeg);
   const std::size_t n_wings = wings_.size();
 
   if (history) {
@@ -145,7 +154,7 @@ Summary FlappingMAV::simulate(History* history) {
     for (std::size_t w = 0; w < n_wings; ++w) {
       const WingStep ws = k == 0 ? wings_[w].start(logged) : wings_[w].advance(t, dt, logged);
       if (!logged) continue;
-      const Loads pair = pair_loads(ws, gamma);
+      const Loads pair = pair_loads(ws, path);
       total_loads += pair;
       if (w == 0) flap_rate = ws.flap_rate;
       out_of_range += ws.out_of_range;
@@ -159,10 +168,9 @@ Summary FlappingMAV::simulate(History* history) {
         if (w == 0) {
           history->values.push_back(t);
           history->values.push_back(std::fmod(t * design_.frequency_hz, 1.0));
-          // Lift per span: the component perpendicular to the flight path (eq. 3.43).
           for (std::size_t i = 0; i < history->radii_m.size(); ++i) {
             const Eigen::Vector3d f = wings_[0].force_per_span(i);
-            history->lift_per_span.push_back(f.x() * std::sin(gamma) - f.z() * std::cos(gamma));
+            history->lift_per_span.push_back(path.lift(f.x(), f.z()));
           }
         }
         history->values.insert(history->values.end(), std::begin(row), std::end(row));
