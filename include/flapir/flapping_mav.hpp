@@ -64,6 +64,9 @@ struct SummaryOutput {
 // All named results of `summary`, in the order above (the summary file's order).
 std::vector<SummaryOutput> summary_outputs(const Summary& summary);
 
+// Their names, in the same order (the index of a name is its place in summary_outputs()).
+std::vector<std::string> summary_output_names();
+
 // Time history of the averaged cycles: one row per step, columns named with units. Per wing
 // pair "<name>.<column>": flap, sweep, root and tip pitch angles (deg), the right wing's tip
 // position (m, body axes), and the pair's Fx, Fz (N), My (N m), lift, thrust (N), power (W) and

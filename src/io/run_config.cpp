@@ -19,12 +19,6 @@ using detail::line_of;
 using detail::nearest;
 using detail::Section;
 
-std::vector<std::string> output_names() {
-  std::vector<std::string> names;
-  for (const SummaryOutput& o : summary_outputs(Summary{})) names.push_back(o.name);
-  return names;
-}
-
 namespace {
 
 const std::vector<std::pair<std::string, opt::Strategy>> kStrategies = {
@@ -49,7 +43,7 @@ std::string name_of(Enum value, const std::vector<std::pair<std::string, Enum>>&
 std::string checked_output(const Section& s, const std::string& key) {
   s.require(key, "a solver output, e.g. mean.lift_N or propulsive_efficiency");
   const std::string name = s.text(key, "");
-  const std::vector<std::string> names = output_names();
+  const std::vector<std::string> names = summary_output_names();
   if (std::find(names.begin(), names.end(), name) == names.end())
     throw InputError(s.file(), line_of(s.raw(key)), s.key(key),
                      "unknown output '" + name + "'; did you mean '" + nearest(name, names) +

@@ -3,7 +3,6 @@
 #include "flapir/opt/batch_evaluator.hpp"
 
 #include <atomic>
-#include <chrono>
 #include <stdexcept>
 #include <thread>
 
@@ -20,11 +19,8 @@ std::vector<Evaluation> BatchEvaluator::evaluate(const std::vector<std::vector<d
   std::vector<double> times(xs.size(), 0.0);
   std::atomic<std::size_t> next{0};
   auto work = [&] {
-    for (std::size_t i = next++; i < xs.size(); i = next++) {
-      const auto t0 = std::chrono::steady_clock::now();
-      out[i] = evaluate_safely(problem_, xs[i]);
-      times[i] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    }
+    for (std::size_t i = next++; i < xs.size(); i = next++)
+      out[i] = evaluate_safely(problem_, xs[i], &times[i]);
   };
   const std::size_t helpers =
       std::min<std::size_t>(static_cast<std::size_t>(threads_ - 1), xs.size() > 0 ? xs.size() - 1 : 0);

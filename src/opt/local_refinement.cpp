@@ -4,11 +4,8 @@
 #include <nlopt.hpp>
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <stdexcept>
-
-#include "flapir/opt/differential_evolution.hpp"
 
 namespace flapir::opt {
 
@@ -50,8 +47,7 @@ struct Context {
   std::vector<std::size_t> free;
   bool penalise = false;  // BOBYQA with constraints: objective + kPenalty * violation
   double failed_objective = 0.0;
-  int evaluations = 0;
-  GenerationRecord trace;
+  GenerationRecord trace;  // every evaluation, in order
   std::vector<double> cached_z;
   Evaluation cached;
   std::vector<double> best_x;
@@ -66,13 +62,11 @@ struct Context {
       // Clip: NLopt may step a rounding error outside [0, 1].
       x[i] = std::clamp(lo[i] + std::clamp(z[k], 0.0, 1.0) * (hi[i] - lo[i]), lo[i], hi[i]);
     }
-    const auto t0 = std::chrono::steady_clock::now();
-    cached = evaluate_safely(problem, x);
-    trace.seconds.push_back(
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+    double seconds = 0.0;
+    cached = evaluate_safely(problem, x, &seconds);
+    trace.seconds.push_back(seconds);
     trace.x.push_back(x);
     trace.evaluations.push_back(cached);
-    ++evaluations;
     if (better(cached, best)) {
       best = cached;
       best_x = x;
@@ -164,7 +158,7 @@ RefinementResult refine(const Problem& problem, const std::vector<double>& x,
   // Whatever NLopt returned, the answer is the best point seen.
   out.x = c.best_x;
   out.best = c.best;
-  out.evaluations = c.evaluations;
+  out.evaluations = static_cast<int>(c.trace.x.size());
   out.trace = std::move(c.trace);
   out.improved = better(c.best, start);
   return out;

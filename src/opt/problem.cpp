@@ -1,6 +1,7 @@
 // Evaluation bookkeeping shared by all problems.
 #include "flapir/opt/problem.hpp"
 
+#include <chrono>
 #include <cmath>
 #include <exception>
 #include <limits>
@@ -16,7 +17,9 @@ double Evaluation::violation() const {
   return v;
 }
 
-Evaluation evaluate_safely(const Problem& problem, const std::vector<double>& x) {
+Evaluation evaluate_safely(const Problem& problem, const std::vector<double>& x,
+                           double* seconds) {
+  const auto start = std::chrono::steady_clock::now();
   Evaluation e;
   try {
     e = problem.evaluate(x);
@@ -44,6 +47,8 @@ Evaluation evaluate_safely(const Problem& problem, const std::vector<double>& x)
     e.objectives.assign(problem.objectives(), std::numeric_limits<double>::infinity());
     e.constraints.assign(problem.constraints(), std::numeric_limits<double>::infinity());
   }
+  if (seconds)
+    *seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return e;
 }
 

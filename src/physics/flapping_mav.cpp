@@ -117,6 +117,12 @@ std::vector<SummaryOutput> summary_outputs(const Summary& s) {
   return out;
 }
 
+std::vector<std::string> summary_output_names() {
+  std::vector<std::string> names;
+  for (const SummaryOutput& o : summary_outputs(Summary{})) names.push_back(o.name);
+  return names;
+}
+
 Summary FlappingMAV::simulate(History* history) {
   const auto clock_start = std::chrono::steady_clock::now();
   const SimulationSettings& sim = design_.simulation;

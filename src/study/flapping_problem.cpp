@@ -1,9 +1,9 @@
 // The flapping-wing design problem (see flapping_problem.hpp).
 #include "flapir/study/flapping_problem.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
-#include <map>
 #include <sstream>
 #include <stdexcept>
 
@@ -21,6 +21,13 @@ constexpr IntField kIntFields[] = {{"steps_per_cycle", &SimulationSettings::step
                                    {"cycles", &SimulationSettings::cycles},
                                    {"cycles_averaged", &SimulationSettings::cycles_averaged},
                                    {"elements", &SimulationSettings::elements}};
+
+// The integer setting at `path` ("simulation.<name>"), or nullptr.
+const IntField* integer_field(const std::string& path) {
+  for (const IntField& f : kIntFields)
+    if (path == std::string("simulation.") + f.name) return &f;
+  return nullptr;
+}
 
 // Splits "a.b[2].c" into {"a", "b", "[2]", "c"}.
 std::vector<std::string> split_path(const std::string& path) {
@@ -100,11 +107,7 @@ double* motion_field(AngleMotion& m, const std::vector<std::string>& parts, std:
 
 }  // namespace
 
-bool is_integer_field(const std::string& path) {
-  for (const IntField& f : kIntFields)
-    if (path == std::string("simulation.") + f.name) return true;
-  return false;
-}
+bool is_integer_field(const std::string& path) { return integer_field(path) != nullptr; }
 
 namespace {
 
@@ -164,11 +167,9 @@ double* design_field(Design& d, const std::string& path, std::string* error) {
 }  // namespace
 
 bool set_design_value(Design& d, const std::string& path, double value, std::string* error) {
-  for (const IntField& f : kIntFields) {
-    if (path == std::string("simulation.") + f.name) {
-      d.simulation.*f.member = static_cast<int>(std::lround(value));
-      return true;
-    }
+  if (const IntField* f = integer_field(path)) {
+    d.simulation.*f->member = static_cast<int>(std::lround(value));
+    return true;
   }
   double* field = design_field(d, path, error);
   if (field) *field = value;
@@ -176,8 +177,7 @@ bool set_design_value(Design& d, const std::string& path, double value, std::str
 }
 
 double design_value(const Design& design, const std::string& path) {
-  for (const IntField& f : kIntFields)
-    if (path == std::string("simulation.") + f.name) return design.simulation.*f.member;
+  if (const IntField* f = integer_field(path)) return design.simulation.*f->member;
   Design copy = design;
   const double* field = design_field(copy, path, nullptr);
   return field ? *field : std::numeric_limits<double>::quiet_NaN();
@@ -185,11 +185,14 @@ double design_value(const Design& design, const std::string& path) {
 
 namespace {
 
-bool output_exists(const std::string& name) {
-  for (const SummaryOutput& o : summary_outputs(Summary{}))
-    if (o.name == name) return true;
-  return false;
+// Place of output `name` in summary_outputs(); std::invalid_argument when there is none.
+std::size_t output_place(const std::string& name) {
+  const std::vector<std::string> names = summary_output_names();
+  const auto it = std::find(names.begin(), names.end(), name);
+  if (it == names.end()) throw std::invalid_argument("unknown output '" + name + "'");
+  return static_cast<std::size_t>(it - names.begin());
 }
+
 }  // namespace
 
 FlappingProblem::FlappingProblem(Design base, std::vector<DesignVariable> variables,
@@ -209,10 +212,8 @@ FlappingProblem::FlappingProblem(Design base, std::vector<DesignVariable> variab
     if (!(v.lower < v.upper))
       throw std::invalid_argument(v.path + ": the lower bound must be below the upper bound");
   }
-  for (const Objective& o : objectives_)
-    if (!output_exists(o.output)) throw std::invalid_argument("unknown output '" + o.output + "'");
-  for (const Constraint& c : constraints_)
-    if (!output_exists(c.output)) throw std::invalid_argument("unknown output '" + c.output + "'");
+  for (const Objective& o : objectives_) objective_output_.push_back(output_place(o.output));
+  for (const Constraint& c : constraints_) constraint_output_.push_back(output_place(c.output));
 }
 
 std::vector<double> FlappingProblem::lower_bounds() const {
@@ -237,48 +238,49 @@ Design FlappingProblem::design_at(const std::vector<double>& x) const {
   return d;
 }
 
+double FlappingProblem::constraint_scale(std::size_t k) const {
+  const double bound = constraints_[k].bound;
+  return bound != 0.0 ? std::abs(bound) : 1.0;
+}
+
 double FlappingProblem::constraint_output(std::size_t k, double g) const {
   const Constraint& c = constraints_[k];
-  const double scale = c.bound != 0.0 ? std::abs(c.bound) : 1.0;
-  return c.is_lower_bound ? c.bound - g * scale : c.bound + g * scale;
+  return c.is_lower_bound ? c.bound - g * constraint_scale(k) : c.bound + g * constraint_scale(k);
 }
 
 opt::Evaluation FlappingProblem::evaluate(const std::vector<double>& x) const {
   opt::Evaluation e;
-  const Design d = design_at(x);
-  const std::string invalid = validate(d);
-  if (!invalid.empty()) {
-    e.ok = false;
-    e.failure = "invalid design: " + invalid;
+  e.ok = false;
+  Summary s;
+  try {
+    s = FlappingMAV(design_at(x)).simulate();  // the constructor validates the design
+  } catch (const std::invalid_argument& invalid) {
+    e.failure = std::string("invalid design: ") + invalid.what();
     return e;
   }
-  const Summary s = FlappingMAV(d).simulate();
   if (!s.finite) {
-    e.ok = false;
     e.failure = "non-finite loads";
     return e;
   }
   if (s.lifting_line_failures > 0) {
-    e.ok = false;
     e.failure = "lifting line did not converge on " + std::to_string(s.lifting_line_failures) + " steps";
     return e;
   }
   if (s.out_of_range_fraction > max_out_of_polar_) {
-    e.ok = false;
     e.failure = "angle of attack outside the polar on " +
                 std::to_string(100.0 * s.out_of_range_fraction) + " % of element-steps";
     return e;
   }
-  std::map<std::string, double> values;
-  for (const SummaryOutput& o : summary_outputs(s)) values[o.name] = o.value;
-  for (const Objective& o : objectives_) {
-    const double v = values[o.output];
-    e.objectives.push_back(o.maximize ? -v : v);
+  e.ok = true;
+  const std::vector<SummaryOutput> outputs = summary_outputs(s);
+  for (std::size_t k = 0; k < objectives_.size(); ++k) {
+    const double v = outputs[objective_output_[k]].value;
+    e.objectives.push_back(objectives_[k].maximize ? -v : v);
   }
-  for (const Constraint& c : constraints_) {
-    const double v = values[c.output];
-    const double scale = c.bound != 0.0 ? std::abs(c.bound) : 1.0;
-    e.constraints.push_back(c.is_lower_bound ? (c.bound - v) / scale : (v - c.bound) / scale);
+  for (std::size_t k = 0; k < constraints_.size(); ++k) {
+    const Constraint& c = constraints_[k];
+    const double v = outputs[constraint_output_[k]].value;
+    e.constraints.push_back((c.is_lower_bound ? c.bound - v : v - c.bound) / constraint_scale(k));
   }
   return e;
 }

@@ -39,7 +39,4 @@ RunConfig load_run_config(const std::string& path);
 void write_run_config(const RunConfig& config, const std::string& design_file,
                       const std::string& path);
 
-// The output names objectives and constraints may use (SummaryOutput names).
-std::vector<std::string> output_names();
-
 }  // namespace flapir::io

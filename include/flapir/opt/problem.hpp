@@ -44,7 +44,9 @@ class Problem {
 };
 
 // Evaluates `problem` at `x`, turning exceptions and non-finite values into a failed
-// Evaluation with the reason. Never throws.
-Evaluation evaluate_safely(const Problem& problem, const std::vector<double>& x);
+// Evaluation with the reason; when `seconds` is given it receives the wall time taken. Never
+// throws.
+Evaluation evaluate_safely(const Problem& problem, const std::vector<double>& x,
+                           double* seconds = nullptr);
 
 }  // namespace flapir::opt

@@ -76,6 +76,8 @@ class FlappingProblem : public opt::Problem {
   }
   // Output value of constraint k from g.
   double constraint_output(std::size_t k, double g) const;
+  // The scale of constraint k's g: |bound|, or 1 for a zero bound.
+  double constraint_scale(std::size_t k) const;
   const std::vector<DesignVariable>& variables() const { return variables_; }
   const std::vector<Objective>& objective_list() const { return objectives_; }
   const std::vector<Constraint>& constraint_list() const { return constraints_; }
@@ -87,6 +89,8 @@ class FlappingProblem : public opt::Problem {
   std::vector<Objective> objectives_;
   std::vector<Constraint> constraints_;
   double max_out_of_polar_;
+  // Places of the objectives' and constraints' outputs in summary_outputs().
+  std::vector<std::size_t> objective_output_, constraint_output_;
 };
 
 }  // namespace flapir::study
