@@ -1,4 +1,4 @@
-// Atomic replacement of a file (temporary + optional fsync + rename).
+// Whole-file output, reading and syncing (see atomic_file.hpp).
 #include "flapir/io/atomic_file.hpp"
 
 #include <fcntl.h>
@@ -6,6 +6,8 @@
 
 #include <cerrno>
 #include <cstring>
+#include <fstream>
+#include <sstream>
 #include <stdexcept>
 
 namespace flapir::io {
@@ -36,6 +38,24 @@ void write_file_atomically(const std::string& path, const std::string& contents,
     ::unlink(tmp.c_str());
     throw std::runtime_error("cannot write " + path + ": " + why);
   }
+}
+
+std::optional<std::string> read_file(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return std::nullopt;
+  std::ostringstream os;
+  os << in.rdbuf();
+  return os.str();
+}
+
+void sync_path(const std::string& path) {
+  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd < 0 || ::fsync(fd) != 0) {
+    const std::string why = std::strerror(errno);
+    if (fd >= 0) ::close(fd);
+    throw std::runtime_error("cannot sync " + path + ": " + why);
+  }
+  ::close(fd);
 }
 
 }  // namespace flapir::io

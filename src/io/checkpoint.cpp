@@ -18,11 +18,9 @@
 #include <limits>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
 #include <sstream>
 #include <stdexcept>
 
-#include <fcntl.h>
 #include <unistd.h>
 
 #include "flapir/io/atomic_file.hpp"
@@ -248,21 +246,10 @@ Checkpoint parse_checkpoint(const std::string& text, const std::string& file) {
   return c;
 }
 
-namespace {
-bool read_text(const std::string& path, std::string& text) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return false;
-  std::ostringstream os;
-  os << in.rdbuf();
-  text = os.str();
-  return true;
-}
-}  // namespace
-
 Checkpoint read_checkpoint(const std::string& path) {
-  std::string text;
-  if (!read_text(path, text)) throw InputError(path, 0, "", "checkpoint not found");
-  return parse_checkpoint(text, path);
+  const std::optional<std::string> text = read_file(path);
+  if (!text) throw InputError(path, 0, "", "checkpoint not found");
+  return parse_checkpoint(*text, path);
 }
 
 namespace {
@@ -280,12 +267,6 @@ std::string link_target(const fs::path& link) {
   std::error_code ec;
   const fs::path target = fs::read_symlink(link, ec);
   return ec ? std::string() : target.string();
-}
-
-void sync_directory(const fs::path& dir) {
-  const int fd = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
-  if (fd < 0 || ::fsync(fd) != 0) throw std::runtime_error("cannot sync " + dir.string());
-  ::close(fd);
 }
 
 }  // namespace
@@ -309,7 +290,7 @@ void write_checkpoint(const Checkpoint& c, const std::string& path, Durability d
     replace_symlink(link, name);
     if (!previous.empty() && previous != current && previous != name) fs::remove(dir / previous);
   }
-  if (durability == Durability::kSynced) sync_directory(dir);
+  if (durability == Durability::kSynced) sync_path(dir.string());
 }
 
 }  // namespace flapir::io

@@ -19,7 +19,6 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
 #include <limits>
 #include <sstream>
 #include <stdexcept>
@@ -43,11 +42,9 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr double kDurableInterval = 1.0;  // s between fsyncs of logs and checkpoint
 
 std::string read_text(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path.string(), 0, "", "cannot read the file");
-  std::ostringstream os;
-  os << in.rdbuf();
-  return os.str();
+  std::optional<std::string> text = read_file(path.string());
+  if (!text) throw InputError(path.string(), 0, "", "cannot read the file");
+  return std::move(*text);
 }
 
 using detail::number_text;
@@ -86,13 +83,6 @@ class AppendLog {
   std::FILE* file_;
 };
 
-// Makes a file (or a directory's entries) written without fsync durable.
-void sync_file(const fs::path& path) {
-  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
-  if (fd < 0 || ::fsync(fd) != 0) throw std::runtime_error("cannot sync " + path.string());
-  ::close(fd);
-}
-
 // An exclusive lock on the run directory for the lifetime of the object.
 class DirectoryLock {
  public:
@@ -124,6 +114,13 @@ class Run {
 
   const RunConfig& config() const { return config_; }
   const study::FlappingProblem& problem() const { return problem_; }
+  // The run file's optimiser settings with the limits the checkpoint holds (resume can extend).
+  opt::DeSettings settings(const Checkpoint& c) const {
+    opt::DeSettings s = config_.optimizer;
+    s.max_generations = c.max_generations;
+    s.max_evaluations = c.max_evaluations;
+    return s;
+  }
   std::string config_hash() const {
     return hash_text(read_text(dir_ / "run.yaml") + read_text(dir_ / "base_design.yaml"));
   }
@@ -148,9 +145,9 @@ class Run {
   std::string result_columns(const opt::Evaluation& e) const {
     std::string row;
     for (std::size_t k = 0; k < config_.objectives.size(); ++k)
-      row += "," + number_text(e.ok ? problem_.objective_value(k, e.objectives[k]) : kNaN);
+      row += "," + number_text(problem_.objective_value(k, e));
     for (std::size_t k = 0; k < config_.constraints.size(); ++k)
-      row += "," + number_text(e.ok ? problem_.constraint_output(k, e.constraints[k]) : kNaN);
+      row += "," + number_text(problem_.constraint_output(k, e));
     return row;
   }
   std::string variable_columns(const std::vector<double>& x) const {
@@ -209,35 +206,32 @@ class Run {
     return opt::hypervolume(front(c.state), c.hypervolume_reference);
   }
 
-  std::string fitness_row(const Checkpoint& c, std::size_t best) const {
+  // What fitness.csv and the progress line report of a generation, in user units.
+  struct GenerationStats {
+    std::vector<double> best;       // per objective; NaN when nothing is feasible
+    std::vector<double> mean, std;  // per objective, over the evaluated population
+    double best_violation = 0.0, feasible = 0.0, failed = 0.0, f_mean = 0.0, cr_mean = 0.0;
+    double hypervolume = kNaN;      // several objectives
+  };
+
+  // Best: the best member by the feasibility rules (one objective) or the best archived value
+  // of each objective (several).
+  GenerationStats statistics(const Checkpoint& c, std::size_t best) const {
     const opt::DeState& s = c.state;
     const std::size_t m = config_.objectives.size();
-    std::string row = std::to_string(s.generation) + "," + std::to_string(s.evaluations);
-    // Best: the best member by the feasibility rules (one objective) or the best archived
-    // value of each objective (several); NaN when nothing is feasible.
+    GenerationStats g;
     for (std::size_t k = 0; k < m; ++k) {
       double b = kNaN;
       if (m == 1) {
         const opt::Evaluation& e = s.population[best].evaluation;
-        if (e.feasible()) b = problem_.objective_value(0, e.objectives[0]);
+        if (e.feasible()) b = e.objectives[0];
       } else {
         for (const opt::Individual& ind : s.archive) {
           const double v = ind.evaluation.objectives[k];
           if (std::isnan(b) || v < b) b = v;
         }
-        if (!std::isnan(b)) b = problem_.objective_value(k, b);
       }
-      row += "," + number_text(b);
-    }
-    int feasible = 0, failed = 0;
-    double f_sum = 0.0, cr_sum = 0.0;
-    for (const opt::Individual& ind : s.population) {
-      feasible += ind.evaluation.feasible() ? 1 : 0;
-      failed += ind.evaluation.ok ? 0 : 1;
-      f_sum += ind.f;
-      cr_sum += ind.cr;
-    }
-    for (std::size_t k = 0; k < m; ++k) {
+      g.best.push_back(std::isnan(b) ? b : problem_.objective_value(k, b));
       double sum = 0.0, sq = 0.0;
       int n = 0;
       for (const opt::Individual& ind : s.population) {
@@ -249,15 +243,40 @@ class Run {
       }
       const double mean = n > 0 ? sum / n : kNaN;
       const double var = n > 1 ? std::max(0.0, (sq - n * mean * mean) / (n - 1)) : kNaN;
-      row += "," + number_text(mean) + "," + number_text(std::sqrt(var));
+      g.mean.push_back(mean);
+      g.std.push_back(std::sqrt(var));
     }
     const double pop = static_cast<double>(s.population.size());
+    int feasible = 0, failed = 0;
+    double f_sum = 0.0, cr_sum = 0.0;
+    for (const opt::Individual& ind : s.population) {
+      feasible += ind.evaluation.feasible() ? 1 : 0;
+      failed += ind.evaluation.ok ? 0 : 1;
+      f_sum += ind.f;
+      cr_sum += ind.cr;
+    }
+    g.feasible = feasible / pop;
+    g.failed = failed / pop;
+    g.f_mean = f_sum / pop;
+    g.cr_mean = cr_sum / pop;
     const opt::Evaluation& be = s.population[best].evaluation;
-    row += "," + number_text(be.ok ? be.violation() : kNaN) + "," + number_text(feasible / pop) + "," +
-           number_text(failed / pop) + "," + number_text(f_sum / pop) + "," + number_text(cr_sum / pop);
-    if (m > 1) row += "," + std::to_string(s.archive.size()) + "," + number_text(hypervolume(c));
+    g.best_violation = be.ok ? be.violation() : kNaN;
+    g.hypervolume = hypervolume(c);
+    return g;
+  }
+
+  std::string fitness_row(const Checkpoint& c, const GenerationStats& g) const {
+    const opt::DeState& s = c.state;
+    std::string row = std::to_string(s.generation) + "," + std::to_string(s.evaluations);
+    for (double b : g.best) row += "," + number_text(b);
+    for (std::size_t k = 0; k < g.mean.size(); ++k)
+      row += "," + number_text(g.mean[k]) + "," + number_text(g.std[k]);
+    row += "," + number_text(g.best_violation) + "," + number_text(g.feasible) + "," +
+           number_text(g.failed) + "," + number_text(g.f_mean) + "," + number_text(g.cr_mean);
+    if (g.best.size() > 1) row += "," + std::to_string(s.archive.size()) + "," + number_text(g.hypervolume);
     return row + "," + number_text(c.wall_time_s) + "\n";
   }
+
 
   // The designs shown as the result: the single best (refined when that improved it), or the
   // archive. Returns the index of the chosen one (best.yaml).
@@ -315,20 +334,18 @@ class Run {
     os << "  objectives:\n";
     for (std::size_t k = 0; k < config_.objectives.size(); ++k)
       os << "    " << config_.objectives[k].output << ": "
-         << number_text(best.evaluation.ok ? problem_.objective_value(k, best.evaluation.objectives[k]) : kNaN)
+         << number_text(problem_.objective_value(k, best.evaluation))
          << "\n";
     if (!config_.constraints.empty()) {
       os << "  constraints:\n";
       for (std::size_t k = 0; k < config_.constraints.size(); ++k)
         os << "    " << config_.constraints[k].output << ": "
-           << number_text(best.evaluation.ok ? problem_.constraint_output(k, best.evaluation.constraints[k]) : kNaN)
+           << number_text(problem_.constraint_output(k, best.evaluation))
            << "\n";
     }
     if (c.refinement) {
       const opt::RefinementResult& r = *c.refinement;
-      const auto value = [&](const opt::Evaluation& e) {
-        return e.ok ? problem_.objective_value(0, e.objectives[0]) : kNaN;
-      };
+      const auto value = [&](const opt::Evaluation& e) { return problem_.objective_value(0, e); };
       os << "refinement:\n  algorithm: " << r.algorithm << "\n  evaluations: " << r.evaluations
          << "\n  result: " << r.nlopt_result << "\n  improved: " << (r.improved ? "true" : "false")
          << "\n  start_objective: " << number_text(value(r.start))
@@ -385,13 +402,10 @@ RunSnapshot read_run(const std::string& run_dir) {
   s.config = run.config();
   s.problem = std::make_shared<const study::FlappingProblem>(run.problem());
   s.checkpoint = read_checkpoint((dir / "checkpoint").string());
-  opt::DeSettings settings = s.config.optimizer;
-  settings.max_generations = s.checkpoint.max_generations;
-  settings.max_evaluations = s.checkpoint.max_evaluations;
-  const opt::DifferentialEvolution de(*s.problem, settings);
+  const opt::DifferentialEvolution de(*s.problem, run.settings(s.checkpoint));
   s.designs = run.results(s.checkpoint, de.best_index(s.checkpoint.state), &s.chosen);
   // State: status.yaml's, except that a "running" run nobody holds was killed.
-  std::istringstream status(fs::exists(dir / "status.yaml") ? read_text(dir / "status.yaml") : "");
+  std::istringstream status(read_file((dir / "status.yaml").string()).value_or(""));
   for (std::string line; std::getline(status, line);)
     if (line.rfind("state: ", 0) == 0) s.state = line.substr(7);
   if (s.state.empty() || s.state == "running") {
@@ -403,7 +417,7 @@ RunSnapshot read_run(const std::string& run_dir) {
     }
   }
   s.design_file = s.config.design_file;
-  std::istringstream launch(fs::exists(dir / "launch.yaml") ? read_text(dir / "launch.yaml") : "");
+  std::istringstream launch(read_file((dir / "launch.yaml").string()).value_or(""));
   for (std::string line; std::getline(launch, line);) {
     const auto value = [&](std::size_t from) {
       std::string v = line.substr(from);
@@ -491,10 +505,7 @@ RunOutcome run_optimization(const std::string& run_dir, const RunOptions& option
     write_file_atomically(evaluations_path.string(), run.evaluations_header());
   }
 
-  opt::DeSettings settings = cfg.optimizer;
-  settings.max_generations = ck.max_generations;
-  settings.max_evaluations = ck.max_evaluations;
-  const opt::DifferentialEvolution de(run.problem(), settings);
+  const opt::DifferentialEvolution de(run.problem(), run.settings(ck));
   const int threads = options.threads > 0 ? options.threads
                       : cfg.threads > 0   ? cfg.threads
                                           : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
@@ -516,7 +527,8 @@ RunOutcome run_optimization(const std::string& run_dir, const RunOptions& option
     const std::size_t best = de.best_index(ck.state);
     const bool durable = now - last_durable >= kDurableInterval || !ck.state.stop_reason.empty();
     evaluations.write(run.evaluation_rows(std::to_string(ck.state.generation), record));
-    fitness.write(run.fitness_row(ck, best));
+    const auto stats = run.statistics(ck, best);
+    fitness.write(run.fitness_row(ck, stats));
     ck.evaluations_log_bytes = evaluations.sync(durable);
     ck.fitness_log_bytes = fitness.sync(durable);
     write_checkpoint(ck, (dir / "checkpoint").string(),
@@ -533,19 +545,9 @@ RunOutcome run_optimization(const std::string& run_dir, const RunOptions& option
       p.evaluations = ck.state.evaluations;
       p.max_evaluations = ck.max_evaluations;
       p.objective = cfg.objectives[0].output;
-      const opt::Evaluation& e = ck.state.population[best].evaluation;
-      p.best = kNaN;
-      if (cfg.objectives.size() == 1 && e.feasible()) {
-        p.best = run.problem().objective_value(0, e.objectives[0]);
-      } else if (cfg.objectives.size() > 1) {
-        for (const opt::Individual& ind : ck.state.archive)
-          if (std::isnan(p.best) || ind.evaluation.objectives[0] < p.best) p.best = ind.evaluation.objectives[0];
-        if (!std::isnan(p.best)) p.best = run.problem().objective_value(0, p.best);
-      }
-      int feasible = 0;
-      for (const opt::Individual& ind : ck.state.population) feasible += ind.evaluation.feasible();
-      p.feasible_fraction = feasible / static_cast<double>(ck.state.population.size());
-      p.hypervolume = run.hypervolume(ck);
+      p.best = stats.best[0];
+      p.feasible_fraction = stats.feasible;
+      p.hypervolume = stats.hypervolume;
       const double t = elapsed();
       p.evaluations_per_second = static_cast<double>(session_evaluations) / std::max(t, 1e-9);
       const double rate = std::max(p.evaluations_per_second, 1e-9);
@@ -572,8 +574,8 @@ RunOutcome run_optimization(const std::string& run_dir, const RunOptions& option
     if (stop_requested()) {
       evaluations.sync(true);
       fitness.sync(true);
-      sync_file(dir / "checkpoint");
-      sync_file(dir);  // the checkpoint links
+      sync_path((dir / "checkpoint").string());
+      sync_path(dir.string());  // the checkpoint links
       run.write_results(ck, de.best_index(ck.state), "interrupted");
       say("stopped at generation " + std::to_string(ck.state.generation) +
           "; continue with: flapir resume " + run_dir);
@@ -592,7 +594,7 @@ RunOutcome run_optimization(const std::string& run_dir, const RunOptions& option
     ck.refinement = opt::refine(run.problem(), b.x, b.evaluation, cfg.refinement);
     const opt::RefinementResult& r = *ck.refinement;
     const auto objective = [&](const opt::Evaluation& e) {
-      return e.ok ? number_text(run.problem().objective_value(0, e.objectives[0])) : std::string("failed");
+      return number_text(run.problem().objective_value(0, e));
     };
     say("refinement (" + r.algorithm + ", " + std::to_string(r.evaluations) + " evaluations, " +
         r.nlopt_result + "): " + cfg.objectives[0].output + " " + objective(r.start) + " -> " +

@@ -125,7 +125,7 @@ class Document {
         case Block::kPicture:
           if (fs::exists(dir / b.file)) {
             os << "<figure><img alt=\"" << escape(b.text) << "\" src=\"data:image/png;base64,"
-               << base64(read_binary(dir / b.file)) << "\"><figcaption>" << escape(b.text)
+               << base64(read_file((dir / b.file).string()).value_or("")) << "\"><figcaption>" << escape(b.text)
                << "</figcaption></figure>\n";
           } else {
             os << "<p class=\"note\"><b>Picture not drawn:</b> " << escape(b.text) << " ("
@@ -177,12 +177,6 @@ class Document {
     char* end = nullptr;
     std::strtod(s.c_str(), &end);
     return end && *end == '\0';
-  }
-  static std::string read_binary(const fs::path& p) {
-    std::ifstream in(p, std::ios::binary);
-    std::ostringstream os;
-    os << in.rdbuf();
-    return os.str();
   }
   static std::string base64(const std::string& data) {
     static const char* k = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
@@ -428,23 +422,17 @@ ReportResult write_report(const std::string& run_dir_text, const ReportOptions& 
                     display(base_x[i]), note});
   }
   doc.table(vars);
-  const auto value = [&](const opt::Evaluation& e, std::size_t k) {
-    return e.ok ? problem.objective_value(k, e.objectives[k]) : kNaN;
-  };
   std::vector<std::vector<std::string>> objs = {{"objective", "goal", best_label, "base design", "change"}};
   for (std::size_t k = 0; k < cfg.objectives.size(); ++k)
     objs.push_back({"`" + cfg.objectives[k].output + "`", cfg.objectives[k].maximize ? "maximize" : "minimize",
-                    display(value(best.evaluation, k)), display(value(base_eval, k)),
-                    display(value(best.evaluation, k) - value(base_eval, k))});
+                    display(problem.objective_value(k, best.evaluation)), display(problem.objective_value(k, base_eval)),
+                    display(problem.objective_value(k, best.evaluation) - problem.objective_value(k, base_eval))});
   doc.table(objs);
   if (!cfg.constraints.empty()) {
-    const auto output = [&](const opt::Evaluation& e, std::size_t k) {
-      return e.ok ? problem.constraint_output(k, e.constraints[k]) : kNaN;
-    };
     std::vector<std::vector<std::string>> cons = {{"constraint", "bound", best_label, "margin", "base design", "base margin"}};
     for (std::size_t k = 0; k < cfg.constraints.size(); ++k) {
       const auto& c = cfg.constraints[k];
-      const double b = output(best.evaluation, k), o = output(base_eval, k);
+      const double b = problem.constraint_output(k, best.evaluation), o = problem.constraint_output(k, base_eval);
       const auto margin = [&](double v) { return c.is_lower_bound ? v - c.bound : c.bound - v; };
       cons.push_back({"`" + c.output + "`", std::string(c.is_lower_bound ? ">= " : "<= ") + display(c.bound),
                       display(b), display(margin(b)), display(o), display(margin(o))});
@@ -462,9 +450,9 @@ ReportResult write_report(const std::string& run_dir_text, const ReportOptions& 
                {"algorithm", r.algorithm},
                {"evaluations", std::to_string(r.evaluations)},
                {"NLopt result", r.nlopt_result},
-               {"objective before", display(value(r.start, 0))},
-               {"objective after", display(value(r.best, 0))},
-               {"gain", display(value(r.best, 0) - value(r.start, 0))},
+               {"objective before", display(problem.objective_value(0, r.start))},
+               {"objective after", display(problem.objective_value(0, r.best))},
+               {"gain", display(problem.objective_value(0, r.best) - problem.objective_value(0, r.start))},
                {"improved", r.improved ? "yes" : "no (the DE's best stands)"}},
               false);
   } else {

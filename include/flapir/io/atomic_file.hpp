@@ -1,6 +1,8 @@
-// Atomic file output: write to a temporary file beside the target, flush, fsync, rename.
+// Whole files: atomic output (write to a temporary file beside the target, flush, fsync,
+// rename), reading, and syncing.
 #pragma once
 
+#include <optional>
 #include <string>
 
 namespace flapir::io {
@@ -14,5 +16,12 @@ enum class Durability { kSynced, kUnsynced };
 // a partial write. Throws std::runtime_error naming the path on failure (the old file stays).
 void write_file_atomically(const std::string& path, const std::string& contents,
                            Durability durability = Durability::kSynced);
+
+// The contents of the file at `path`, or nullopt when it cannot be opened.
+std::optional<std::string> read_file(const std::string& path);
+
+// Makes what was written to the file or directory `path` (a directory: its entries, e.g.
+// renames) reach the disk. Throws std::runtime_error naming the path on failure.
+void sync_path(const std::string& path);
 
 }  // namespace flapir::io

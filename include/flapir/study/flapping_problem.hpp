@@ -2,6 +2,7 @@
 // path, objectives and constraints are named averaged results of FlappingMAV (model.md §4).
 #pragma once
 
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -76,6 +77,13 @@ class FlappingProblem : public opt::Problem {
   }
   // Output value of constraint k from g.
   double constraint_output(std::size_t k, double g) const;
+  // The same from an evaluation, in the outputs' units; NaN for a failed evaluation.
+  double objective_value(std::size_t k, const opt::Evaluation& e) const {
+    return e.ok ? objective_value(k, e.objectives[k]) : std::numeric_limits<double>::quiet_NaN();
+  }
+  double constraint_output(std::size_t k, const opt::Evaluation& e) const {
+    return e.ok ? constraint_output(k, e.constraints[k]) : std::numeric_limits<double>::quiet_NaN();
+  }
   // The scale of constraint k's g: |bound|, or 1 for a zero bound.
   double constraint_scale(std::size_t k) const;
   const std::vector<DesignVariable>& variables() const { return variables_; }
