@@ -68,7 +68,8 @@ std::vector<SummaryOutput> summary_outputs(const Summary& summary);
 std::vector<std::string> summary_output_names();
 
 // Time history of the averaged cycles: one row per step, columns named with units. Per wing
-// pair "<name>.<column>": flap, sweep, root and tip pitch angles (deg), the right wing's tip
+// pair "<name>.<column>": flap angle (deg) and rate (deg/s; downstroke < 0), sweep, root and
+// tip pitch angles (deg), the right wing's tip
 // position (m, body axes), and the pair's Fx, Fz (N), My (N m), lift, thrust (N), power (W) and
 // torsional moment about the moment axis (N m); then the vehicle's totals and coefficients.
 // (Thesis Table 4.1 argument 0: loads and geometry logging.)
@@ -77,6 +78,8 @@ struct History {
   std::vector<std::string> columns;
   std::vector<double> values;  // row-major, columns.size() per row
   std::size_t rows() const { return columns.empty() ? 0 : values.size() / columns.size(); }
+  // The values of the column named `name`, one per row; std::out_of_range when there is none.
+  std::vector<double> column(const std::string& name) const;
   std::vector<double> radii_m;        // the first wing's element radii from its root, m
   std::vector<double> widths_m;       // and its strip widths, m
   std::vector<double> lift_per_span;  // row-major, radii_m.size() per row: lift per unit span, N/m

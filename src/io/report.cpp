@@ -8,7 +8,6 @@
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
-#include <fstream>
 #include <sstream>
 
 #include "flapir/flapping_mav.hpp"
@@ -214,16 +213,13 @@ std::string strategy_name(const opt::DeSettings& s) {
   return std::string(m) + (s.crossover == opt::Crossover::kBinomial ? "/bin" : "/exp");
 }
 
-// Index of the middle step of the longest run of steps with the flap angle falling (sign -1)
-// or rising (+1) in one periodic cycle of `flap`; -1 when there is none.
-long mid_stroke(const std::vector<double>& flap, int sign) {
-  const long n = static_cast<long>(flap.size());
-  if (n < 3) return -1;
+// Index of the middle step of the longest run of steps in one periodic cycle whose flap rate
+// has sign `sign` (-1: downstroke, the solver's d(flap)/dt < 0; +1: upstroke); -1 when there
+// is none.
+long mid_stroke(const std::vector<double>& flap_rate, int sign) {
+  const long n = static_cast<long>(flap_rate.size());
   std::vector<int> moving(static_cast<std::size_t>(n));
-  for (long k = 0; k < n; ++k) {
-    const double d = flap[static_cast<std::size_t>((k + 1) % n)] - flap[static_cast<std::size_t>((k + n - 1) % n)];
-    moving[static_cast<std::size_t>(k)] = sign * d > 1e-12 ? 1 : 0;
-  }
+  for (long k = 0; k < n; ++k) moving[static_cast<std::size_t>(k)] = sign * flap_rate[static_cast<std::size_t>(k)] > 0.0 ? 1 : 0;
   long best_start = -1, best_length = 0;
   for (long start = 0; start < n; ++start) {
     if (!moving[static_cast<std::size_t>(start)] || moving[static_cast<std::size_t>((start + n - 1) % n)]) continue;
@@ -234,7 +230,7 @@ long mid_stroke(const std::vector<double>& flap, int sign) {
       best_start = start;
     }
   }
-  if (best_start < 0) return std::count(moving.begin(), moving.end(), 1) == n ? 0 : -1;
+  if (best_start < 0) return n > 0 && std::count(moving.begin(), moving.end(), 1) == n ? 0 : -1;
   return (best_start + best_length / 2) % n;
 }
 
@@ -250,11 +246,6 @@ Simulated simulate(const Design& d) {
   return s;
 }
 
-std::size_t column(const History& h, const std::string& name) {
-  for (std::size_t c = 0; c < h.columns.size(); ++c)
-    if (h.columns[c] == name) return c;
-  throw std::runtime_error("history has no column " + name);
-}
 
 // Runs the plotting script; returns "" or why it could not draw.
 std::string run_plots(const ReportOptions& o, const fs::path& run_dir, const fs::path& report_dir) {
@@ -268,7 +259,7 @@ std::string run_plots(const ReportOptions& o, const fs::path& run_dir, const fs:
                           report_dir.string() + "' > '" + log.string() + "' 2>&1";
   const int status = std::system(cmd.c_str());
   if (status != 0) {
-    std::ifstream in(log);
+    std::istringstream in(read_file(log.string()).value_or(""));
     std::string last, line;
     while (std::getline(in, line))
       if (!line.empty()) last = line;
@@ -301,9 +292,9 @@ ReportResult write_report(const std::string& run_dir_text, const ReportOptions& 
   // The base design as a design vector, and both designs simulated for their histories.
   std::vector<double> base_x;
   for (const auto& v : cfg.variables) base_x.push_back(study::design_value(cfg.base, v.path));
-  const opt::Evaluation base_eval = opt::evaluate_safely(problem, base_x);
   const Design best_design = problem.design_at(best.x);
   const Simulated sb = simulate(best_design), s0 = simulate(cfg.base);
+  const opt::Evaluation base_eval = problem.evaluation_of(s0.summary);
   write_file_atomically((data / "best_history.csv").string(), history_csv(sb.history));
   write_file_atomically((data / "base_history.csv").string(), history_csv(s0.history));
 
@@ -318,15 +309,15 @@ ReportResult write_report(const std::string& run_dir_text, const ReportOptions& 
       const History& h = s->history;
       const std::size_t per_cycle = static_cast<std::size_t>(
           (s == &sb ? best_design : cfg.base).simulation.steps_per_cycle);
-      const std::size_t first = h.rows() - per_cycle, fc = column(h, wing + ".flap_deg");
-      std::vector<double> flap;
-      for (std::size_t k = first; k < h.rows(); ++k) flap.push_back(h.values[k * h.columns.size() + fc]);
+      const std::size_t first = h.rows() - per_cycle;
+      const std::vector<double> rate = h.column(wing + ".flap_rate_deg_s"), phase_of = h.column("phase");
+      const std::vector<double> cycle_rate(rate.begin() + static_cast<long>(first), rate.end());
       for (const int sign : {-1, 1}) {
-        long k = mid_stroke(flap, sign);
+        long k = mid_stroke(cycle_rate, sign);
         if (k < 0) k = static_cast<long>(per_cycle) * (sign < 0 ? 1 : 3) / 4;  // no flapping
         const std::size_t row = first + static_cast<std::size_t>(k);
         // Phase to 3 decimals, 1 read as 0 (the same instant of the cycle).
-        const double phase = std::fmod(std::round(h.values[row * h.columns.size() + 1] * 1000.0) / 1000.0, 1.0);
+        const double phase = std::fmod(std::round(phase_of[row] * 1000.0) / 1000.0, 1.0);
         std::vector<double> c;
         for (std::size_t i = 0; i < h.radii_m.size(); ++i) c.push_back(h.lift_per_span[row * h.radii_m.size() + i]);
         cols.push_back(c);

@@ -1,6 +1,7 @@
 // FlappingMAV: the time loop, mirror-wing totals, averages and coefficients (model.md §4).
 #include "flapir/flapping_mav.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <limits>
@@ -57,8 +58,9 @@ bool all_finite(const Loads& l) {
 }
 
 constexpr const char* kWingColumns[] = {
-    "flap_deg", "sweep_deg", "pitch_root_deg", "pitch_tip_deg", "tip_x_m", "tip_y_m", "tip_z_m",
-    "Fx_N", "Fz_N", "My_Nm", "lift_N", "thrust_N", "power_W", "axis_moment_Nm"};
+    "flap_deg", "flap_rate_deg_s", "sweep_deg", "pitch_root_deg", "pitch_tip_deg", "tip_x_m",
+    "tip_y_m", "tip_z_m", "Fx_N", "Fz_N", "My_Nm", "lift_N", "thrust_N", "power_W",
+    "axis_moment_Nm"};
 constexpr const char* kTotalColumns[] = {"Fx_N", "Fy_N", "Fz_N", "Mx_Nm", "My_Nm", "Mz_Nm",
                                          "lift_N", "thrust_N", "power_W", "CL", "CT", "CFx",
                                          "CFz", "CMy", "CP"};
@@ -117,6 +119,15 @@ std::vector<SummaryOutput> summary_outputs(const Summary& s) {
   return out;
 }
 
+std::vector<double> History::column(const std::string& name) const {
+  const auto it = std::find(columns.begin(), columns.end(), name);
+  if (it == columns.end()) throw std::out_of_range("the history has no column '" + name + "'");
+  const std::size_t c = static_cast<std::size_t>(it - columns.begin());
+  std::vector<double> out;
+  for (std::size_t r = 0; r < rows(); ++r) out.push_back(values[r * columns.size() + c]);
+  return out;
+}
+
 std::vector<std::string> summary_output_names() {
   std::vector<std::string> names;
   for (const SummaryOutput& o : summary_outputs(Summary{})) names.push_back(o.name);
@@ -167,10 +178,10 @@ Summary FlappingMAV::simulate(History* history) {
       ll_iterations += ws.lifting_line_iterations;
       if (!ws.lifting_line_converged) ++s.lifting_line_failures;
       if (history) {
-        const double row[] = {ws.flap_deg,  ws.sweep_deg, ws.pitch_root_deg, ws.pitch_tip_deg,
-                              ws.tip.x(),   ws.tip.y(),   ws.tip.z(),        pair.fx,
-                              pair.fz,      pair.my,      pair.lift,         pair.thrust,
-                              pair.power,   2.0 * ws.axis_moment};
+        const double row[] = {ws.flap_deg,  ws.flap_rate / kDeg, ws.sweep_deg, ws.pitch_root_deg,
+                              ws.pitch_tip_deg, ws.tip.x(), ws.tip.y(),  ws.tip.z(),
+                              pair.fx,      pair.fz,     pair.my,     pair.lift,
+                              pair.thrust,  pair.power,  2.0 * ws.axis_moment};
         if (w == 0) {
           history->values.push_back(t);
           history->values.push_back(std::fmod(t * design_.frequency_hz, 1.0));

@@ -249,15 +249,19 @@ double FlappingProblem::constraint_output(std::size_t k, double g) const {
 }
 
 opt::Evaluation FlappingProblem::evaluate(const std::vector<double>& x) const {
-  opt::Evaluation e;
-  e.ok = false;
-  Summary s;
   try {
-    s = FlappingMAV(design_at(x)).simulate();  // the constructor validates the design
+    return evaluation_of(FlappingMAV(design_at(x)).simulate());  // FlappingMAV validates
   } catch (const std::invalid_argument& invalid) {
+    opt::Evaluation e;
+    e.ok = false;
     e.failure = std::string("invalid design: ") + invalid.what();
     return e;
   }
+}
+
+opt::Evaluation FlappingProblem::evaluation_of(const Summary& s) const {
+  opt::Evaluation e;
+  e.ok = false;
   if (!s.finite) {
     e.failure = "non-finite loads";
     return e;

@@ -40,14 +40,6 @@ Design strip_wing(double v, double span, double chord) {
   return d;
 }
 
-std::vector<double> column(const History& h, const std::string& name) {
-  std::size_t c = 0;
-  while (c < h.columns.size() && h.columns[c] != name) ++c;
-  if (c == h.columns.size()) throw std::runtime_error("no column " + name);
-  std::vector<double> out;
-  for (std::size_t r = 0; r < h.rows(); ++r) out.push_back(h.values[r * h.columns.size() + c]);
-  return out;
-}
 
 // First harmonic A of samples x_k = Re(A e^{i 2 pi k / n}) over the last n samples.
 cd first_harmonic(const std::vector<double>& x, std::size_t n) {
@@ -81,7 +73,7 @@ void wagner(const fs::path& out) {
   History h2, h8;
   flapir::FlappingMAV(d2).simulate(&h2);
   flapir::FlappingMAV(d).simulate(&h8);
-  const auto t = column(h2, "time_s"), cl2 = column(h2, "CL"), cl8 = column(h8, "CL");
+  const auto t = h2.column("time_s"), cl2 = h2.column("CL"), cl8 = h8.column("CL");
   const double glauert = flapir::theory::glauert_rectangular_slope(8.0, 2.0 * kPi) / (2.0 * kPi);
   for (std::size_t k = 1; k < t.size(); ++k) {
     const double s = 2.0 * 10.0 * t[k] / 0.1;
@@ -126,8 +118,8 @@ void theodorsen(const fs::path& out) {
         History h;
         flapir::FlappingMAV(d).simulate(&h);
         const double per_span = 1.0 / (2.0 * 1.0);  // both wings of span 1
-        std::vector<double> lift = column(h, "lift_N"), moment = column(h, "wing.axis_moment_Nm"),
-                            thrust = column(h, "thrust_N");
+        std::vector<double> lift = h.column("lift_N"), moment = h.column("wing.axis_moment_Nm"),
+                            thrust = h.column("thrust_N");
         for (double& x : lift) x *= per_span;
         for (double& x : moment) x *= per_span;
         const cd l = first_harmonic(lift, n), m = first_harmonic(moment, n);
@@ -190,8 +182,8 @@ void thesis_cases(const fs::path& out, const fs::path& configs) {
     flapir::FlappingMAV(loaded.design).simulate(&h);
     auto f = open(out, std::string("case_") + name + ".csv");
     f << "phase,lift_N,thrust_N,power_W,CL,CT\n";
-    const auto p = column(h, "phase"), l = column(h, "lift_N"), t = column(h, "thrust_N"), w = column(h, "power_W"),
-               cl = column(h, "CL"), ct = column(h, "CT");
+    const auto p = h.column("phase"), l = h.column("lift_N"), t = h.column("thrust_N"), w = h.column("power_W"),
+               cl = h.column("CL"), ct = h.column("CT");
     const std::size_t n = static_cast<std::size_t>(loaded.design.simulation.steps_per_cycle);
     for (std::size_t k = p.size() - n; k < p.size(); ++k)
       f << p[k] << ',' << l[k] << ',' << t[k] << ',' << w[k] << ',' << cl[k] << ',' << ct[k] << '\n';

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "flapir/design.hpp"
+#include "flapir/flapping_mav.hpp"
 #include "flapir/opt/problem.hpp"
 
 namespace flapir::study {
@@ -68,6 +69,8 @@ class FlappingProblem : public opt::Problem {
   // lifting-line failures or more than the allowed fraction of polar lookups out of range is
   // a failed evaluation with that reason.
   opt::Evaluation evaluate(const std::vector<double>& x) const override;
+  // The evaluation of a design already simulated to `summary` (the rules of evaluate()).
+  opt::Evaluation evaluation_of(const Summary& summary) const;
 
   // The base design with x applied.
   Design design_at(const std::vector<double>& x) const;
