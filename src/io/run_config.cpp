@@ -28,6 +28,9 @@ const std::vector<std::pair<std::string, opt::Strategy>> kStrategies = {
     {"rand/2", opt::Strategy::kRand2}};
 const std::vector<std::pair<std::string, opt::Crossover>> kCrossovers = {
     {"binomial", opt::Crossover::kBinomial}, {"exponential", opt::Crossover::kExponential}};
+// DeSettings fields whose run-file key differs (the others are named alike).
+constexpr std::pair<const char*, const char*> kDeSettingKeys[] = {
+    {"max_generations", "generations"}, {"archive_capacity", "archive"}};
 const std::vector<std::pair<std::string, opt::LocalAlgorithm>> kLocalAlgorithms = {
     {"auto", opt::LocalAlgorithm::kAuto},
     {"bobyqa", opt::LocalAlgorithm::kBobyqa},
@@ -182,13 +185,13 @@ RunConfig load_run_config(const std::string& path) {
                        s.key("generations"),
                        "several objectives need a generation limit or an evaluation budget "
                        "(the tolerance rule is single-objective)");
-    const std::string error = de.validate();
+    std::string error = de.validate();
     if (!error.empty()) {
-      // Name the key the message starts with (settings use the file's key names).
-      const std::string first = error.substr(0, error.find(' '));
-      const std::string key = first == "max_generations" ? "generations"
-                              : first == "archive_capacity" ? "archive"
-                              : first == "no" ? "generations" : first;
+      // validate() starts with the DeSettings field at fault: name it by its file key.
+      std::string key = error.substr(0, error.find_first_of(" ,"));
+      for (const auto& [field, file_key] : kDeSettingKeys)
+        if (key == field) key = file_key;
+      error = key + error.substr(error.find_first_of(" ,"));
       throw InputError(path, s.has(key) ? line_of(s.raw(key)) : s.line(), s.key(key), error);
     }
   }

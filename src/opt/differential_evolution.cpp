@@ -48,7 +48,8 @@ std::string DeSettings::validate() const {
   if (max_generations < 0) return "max_generations must be >= 0";
   if (max_evaluations < 0) return "max_evaluations must be >= 0";
   if (max_generations == 0 && max_evaluations == 0 && !(tolerance > 0.0))
-    return "no stopping rule: set a generation limit, an evaluation budget or a tolerance";
+    return "max_generations, max_evaluations and tolerance are all 0: no stopping rule (set a "
+           "generation limit, an evaluation budget or a tolerance)";
   if (!(tolerance >= 0.0)) return "tolerance must be >= 0";
   if (archive_capacity < 0) return "archive_capacity must be >= 0";
   if (archive_capacity > kMaxPopulation)

@@ -53,7 +53,7 @@ struct DeSettings {
   std::uint64_t seed = 1;
   int archive_capacity = 0;  // several objectives: non-dominated archive size (0: 2 x population)
 
-  // Empty when valid, else a message naming the setting.
+  // Empty when valid, else a message that starts with the field at fault (e.g. "population").
   std::string validate() const;
 };
 
