@@ -1,6 +1,7 @@
 // Running the flapir executable from tests, as a user runs it.
 #pragma once
 
+#include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -119,29 +120,30 @@ inline int count_lines(const std::filesystem::path& file) {
   return n;
 }
 
-// Starts `flapir ARGS...` in the background; returns its pid.
-inline pid_t spawn(const std::vector<std::string>& args) {
+// Starts `flapir optimize RUN_FILE -o RUN_DIR` in the background, waits until its fitness.csv
+// has `generations` rows (or 60 s pass) and `delay` more, sends it `signal`, and returns its
+// wait status.
+inline int optimize_then_signal(const std::string& run_file, const std::filesystem::path& run_dir,
+                                int generations, int signal,
+                                std::chrono::microseconds delay = std::chrono::microseconds(0)) {
   const pid_t pid = fork();
   if (pid == 0) {
-    std::vector<char*> argv;
-    std::string binary = FLAPIR_BINARY;
-    argv.push_back(binary.data());
-    std::vector<std::string> copy = args;
-    for (std::string& a : copy) argv.push_back(a.data());
-    argv.push_back(nullptr);
+    std::string binary = FLAPIR_BINARY, command = "optimize", file = run_file, flag = "-o",
+                dir = run_dir.string();
+    char* argv[] = {binary.data(), command.data(), file.data(), flag.data(), dir.data(), nullptr};
     freopen("/dev/null", "w", stdout);
     freopen("/dev/null", "w", stderr);
-    execv(FLAPIR_BINARY, argv.data());
+    execv(FLAPIR_BINARY, argv);
     _exit(127);
   }
-  return pid;
-}
-
-// Waits until `file` has at least `lines` lines (or 60 s pass).
-inline void wait_for_lines(const std::filesystem::path& file, int lines) {
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
-  while (count_lines(file) < lines && std::chrono::steady_clock::now() < deadline)
+  while (count_lines(run_dir / "fitness.csv") < 1 + generations && std::chrono::steady_clock::now() < deadline)
     std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  std::this_thread::sleep_for(delay);
+  EXPECT_EQ(kill(pid, signal), 0);
+  int status = 0;
+  waitpid(pid, &status, 0);
+  return status;
 }
 
 }  // namespace flapir::test

@@ -109,12 +109,8 @@ TEST(Optimize, ARunKilledMidGenerationResumesToTheUninterruptedResult) {
   const fs::path whole = scratch_directory() / "whole", killed = scratch_directory() / "killed";
   ASSERT_EQ(flapir("optimize " + file + " -o " + whole.string()).code, 0);
 
-  const pid_t pid = spawn({"optimize", file, "-o", killed.string()});
-  wait_for_lines(killed / "fitness.csv", 1 + 12);  // 12 generations logged
-  std::this_thread::sleep_for(std::chrono::microseconds(3500));  // into the next one
-  ASSERT_EQ(kill(pid, SIGKILL), 0);
-  int status = 0;
-  waitpid(pid, &status, 0);
+  // 12 generations logged, then 3.5 ms into the next one.
+  const int status = optimize_then_signal(file, killed, 12, SIGKILL, std::chrono::microseconds(3500));
   ASSERT_TRUE(WIFSIGNALED(status)) << "the run finished before it was killed";
   const int logged = count_lines(killed / "fitness.csv") - 1;
   EXPECT_LT(logged, 41);
@@ -130,11 +126,7 @@ TEST(Optimize, SigintStopsAtAGenerationAndTheRunResumes) {
   const std::string file = default_run(40);
   const fs::path whole = scratch_directory() / "whole", stopped = scratch_directory() / "stopped";
   ASSERT_EQ(flapir("optimize " + file + " -o " + whole.string()).code, 0);
-  const pid_t pid = spawn({"optimize", file, "-o", stopped.string()});
-  wait_for_lines(stopped / "fitness.csv", 1 + 8);
-  ASSERT_EQ(kill(pid, SIGINT), 0);
-  int status = 0;
-  waitpid(pid, &status, 0);
+  const int status = optimize_then_signal(file, stopped, 8, SIGINT);
   ASSERT_TRUE(WIFEXITED(status));
   EXPECT_EQ(WEXITSTATUS(status), 130);  // 128 + SIGINT
   EXPECT_NE(slurp(stopped / "status.yaml").find("state: interrupted"), std::string::npos);
@@ -145,11 +137,7 @@ TEST(Optimize, SigintStopsAtAGenerationAndTheRunResumes) {
 TEST(Optimize, SigtermStopsTooWithItsOwnExitCode) {
   const std::string file = default_run(40);
   const fs::path stopped = scratch_directory() / "stopped";
-  const pid_t pid = spawn({"optimize", file, "-o", stopped.string()});
-  wait_for_lines(stopped / "fitness.csv", 1 + 5);
-  ASSERT_EQ(kill(pid, SIGTERM), 0);
-  int status = 0;
-  waitpid(pid, &status, 0);
+  const int status = optimize_then_signal(file, stopped, 5, SIGTERM);
   ASSERT_TRUE(WIFEXITED(status));
   EXPECT_EQ(WEXITSTATUS(status), 143);  // 128 + SIGTERM
   EXPECT_NE(slurp(stopped / "status.yaml").find("state: interrupted"), std::string::npos);

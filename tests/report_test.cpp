@@ -163,11 +163,7 @@ TEST(Report, NoFeasibleDesignIsSaidPlainly) {
 TEST(Report, AKilledRunIsReportedFromItsCheckpoint) {
   const fs::path dir = scratch_directory(), run = dir / "run";
   std::ofstream(dir / "run_file.yaml") << run_text(kSource + "/configs/default_design.yaml", 60, 12);
-  const pid_t pid = spawn({"optimize", (dir / "run_file.yaml").string(), "-o", run.string()});
-  wait_for_lines(run / "fitness.csv", 1 + 6);
-  ASSERT_EQ(kill(pid, SIGKILL), 0);
-  int status = 0;
-  waitpid(pid, &status, 0);
+  const int status = optimize_then_signal((dir / "run_file.yaml").string(), run, 6, SIGKILL);
   ASSERT_TRUE(WIFSIGNALED(status)) << "the run finished before it was killed";
   const CommandResult r = flapir("report " + run.string());
   ASSERT_EQ(r.code, 0) << r.err;
