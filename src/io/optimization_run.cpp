@@ -552,12 +552,13 @@ RunOutcome run_optimization(const std::string& run_dir, const RunOptions& option
       p.evaluations_per_second = static_cast<double>(session_evaluations) / std::max(t, 1e-9);
       const double rate = std::max(p.evaluations_per_second, 1e-9);
       const double per_generation = static_cast<double>(ck.state.population.size()) / rate;
+      // The nearer of the limits set (NaN when none is: a tolerance stop cannot be foreseen).
       p.seconds_left = kNaN;
       if (ck.max_generations > 0)
         p.seconds_left = (ck.max_generations - ck.state.generation) * per_generation;
       if (ck.max_evaluations > 0)
-        p.seconds_left = std::min(std::isnan(p.seconds_left) ? 1e300 : p.seconds_left,
-                                  static_cast<double>(ck.max_evaluations - ck.state.evaluations) / rate);
+        p.seconds_left = std::fmin(p.seconds_left,
+                                   static_cast<double>(ck.max_evaluations - ck.state.evaluations) / rate);
       options.on_generation(p);
     }
   };
