@@ -79,9 +79,15 @@ std::string clock_text(double seconds) {
   return buf;
 }
 
+// Whether stderr is a terminal (progress is then rewritten in place).
+bool live_terminal() {
+  static const bool live = isatty(STDERR_FILENO) != 0;
+  return live;
+}
+
 // One progress line per generation on stderr; on a terminal the line is rewritten in place.
 void print_progress(const flapir::io::RunProgress& p) {
-  static const bool live = isatty(STDERR_FILENO) != 0;
+  const bool live = live_terminal();
   char generations[32];
   if (p.max_generations > 0)
     std::snprintf(generations, sizeof generations, "%d/%d", p.generation, p.max_generations);
@@ -102,9 +108,8 @@ int run_optimization(const std::string& run_dir, int threads, int extra_generati
   options.threads = threads;
   options.stop_requested = &g_stop_signal;
   options.on_generation = print_progress;
-  const bool live = isatty(STDERR_FILENO) != 0;
-  options.on_message = [live](const std::string& m) {
-    std::fprintf(stderr, "%s%s\n", live ? "\n" : "", m.c_str());
+  options.on_message = [](const std::string& m) {
+    std::fprintf(stderr, "%s%s\n", live_terminal() ? "\n" : "", m.c_str());
   };
   const flapir::io::RunOutcome outcome =
       flapir::io::run_optimization(run_dir, options, extra_generations, use_previous);
