@@ -33,8 +33,11 @@ endif()
 add_library(flapir_warnings INTERFACE)
 target_compile_options(flapir_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wconversion
   -Wno-sign-conversion $<$<BOOL:${FLAPIR_WERROR}>:-Werror>)
-# Results identical across builds: no fused multiply-add contraction.
-target_compile_options(flapir_warnings INTERFACE -ffp-contract=off)
+# Results identical across builds: no fused multiply-add contraction. The element loops are
+# vectorised through `omp simd` (no OpenMP runtime) and need sqrt without errno and selects
+# between values that may be inf or NaN (no floating-point traps: IEEE results unchanged).
+target_compile_options(flapir_warnings INTERFACE -ffp-contract=off -fopenmp-simd
+  -fno-math-errno -fno-trapping-math)
 if(FLAPIR_SANITIZE)
   target_compile_options(flapir_warnings INTERFACE -fsanitize=address,undefined -fno-omit-frame-pointer)
   target_link_options(flapir_warnings INTERFACE -fsanitize=address,undefined)

@@ -42,6 +42,28 @@ TEST(Cli, SimulateWritesHistorySummaryAndDesign) {
     EXPECT_EQ(e.path().string().find(".tmp."), std::string::npos) << "left behind " << e.path();
 }
 
+// The element loops run as AVX2 code when the processor has it; FLAPIR_NO_AVX2 selects the
+// baseline (SSE2) build of the same loops. Both give the same history to the last bit
+// (shortest round-trip numbers): forward flight with the lifting line, and hover.
+TEST(Cli, Avx2AndBaselineLoopsGiveTheSameHistoryBitForBit) {
+  if (!__builtin_cpu_supports("avx2")) GTEST_SKIP() << "no AVX2 here: only the baseline runs";
+  for (const std::string& design :
+       {kDefault, flapir::test::kSource + "/configs/cases/hover_sweeping.yaml"}) {
+    const fs::path dir = flapir::test::scratch_directory();
+    fs::remove_all(dir / "avx2");
+    fs::remove_all(dir / "baseline");
+    const CommandResult fast = flapir("simulate " + design + " -o " + (dir / "avx2").string());
+    setenv("FLAPIR_NO_AVX2", "1", 1);  // inherited by the flapir process
+    const CommandResult base = flapir("simulate " + design + " -o " + (dir / "baseline").string());
+    unsetenv("FLAPIR_NO_AVX2");
+    ASSERT_EQ(fast.code, 0) << fast.err;
+    ASSERT_EQ(base.code, 0) << base.err;
+    const std::string history = slurp(dir / "avx2" / "history.csv");
+    EXPECT_GT(history.size(), 10000u);
+    EXPECT_TRUE(history == slurp(dir / "baseline" / "history.csv")) << design;
+  }
+}
+
 TEST(Cli, BadInputExitsWithCode2AndOneMessageNamingFileLineKey) {
   const fs::path cfg = flapir::test::scratch_directory() / "bad.yaml";
   fs::create_directories(flapir::test::scratch_directory());

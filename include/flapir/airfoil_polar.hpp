@@ -27,6 +27,19 @@ struct PolarRow {
   double cm = 0.0;
 };
 
+// The tables of an AirfoilPolar as raw arrays, for lookups inside vectorised element loops
+// (copied into locals there, so that nothing is reloaded per element). Valid while the polar
+// lives.
+struct PolarTable {
+  const double *alpha, *cl, *cd, *cm, *slope;  // rows (rad), and c_l slope per segment
+  const int* bucket;                           // segment at the start of each bucket
+  double bucket_origin, bucket_inv_width;
+  int last_bucket, last_segment, last_row;
+
+  // Linear interpolation at alpha (rad): AirfoilPolar::lookup's contract. Branch-free.
+  PolarPoint lookup(double alpha) const;
+};
+
 class AirfoilPolar {
  public:
   // Builds a polar from rows in any order. Rows with equal angles are merged (coefficients
@@ -39,7 +52,9 @@ class AirfoilPolar {
 
   // Linear interpolation at alpha (rad). O(1): a uniform bucket index locates the segment.
   // Allocates nothing.
-  PolarPoint lookup(double alpha_rad) const;
+  PolarPoint lookup(double alpha_rad) const { return table().lookup(alpha_rad); }
+  // The tables as raw arrays (for vectorised loops).
+  PolarTable table() const;
 
   const std::string& name() const { return name_; }
   double alpha_min_rad() const { return alpha_.front(); }
@@ -57,7 +72,41 @@ class AirfoilPolar {
   std::vector<double> alpha_, cl_, cd_, cm_, slope_;
   std::vector<int> bucket_;  // segment index at the start of each uniform bucket
   double bucket_origin_ = 0.0, bucket_inv_width_ = 0.0;
+  int last_bucket_ = 0, last_segment_ = 0;
   std::vector<std::string> notes_;
 };
+
+inline PolarTable AirfoilPolar::table() const {
+  return {alpha_.data(),
+          cl_.data(),
+          cd_.data(),
+          cm_.data(),
+          slope_.data(),
+          bucket_.data(),
+          bucket_origin_,
+          bucket_inv_width_,
+          last_bucket_,
+          last_segment_,
+          static_cast<int>(alpha_.size()) - 1};
+}
+
+inline PolarPoint PolarTable::lookup(double a_in) const {
+  const double lo = alpha[0], hi = alpha[last_row];
+  const bool below = !(a_in >= lo);  // also NaN: held at the first row
+  const bool above = a_in > hi;
+  const double a = below ? lo : (above ? hi : a_in);
+  const int b = static_cast<int>((a - bucket_origin) * bucket_inv_width);
+  const int start = bucket[b < last_bucket ? b : last_bucket];
+  // A bucket is narrower than every segment: the angle lies in its first segment or the next.
+  const int i = start < last_segment && alpha[start + 1] < a ? start + 1 : start;
+  const double w = (a - alpha[i]) / (alpha[i + 1] - alpha[i]);
+  const double cl_in = cl[i] + w * (cl[i + 1] - cl[i]);
+  const double cd_in = cd[i] + w * (cd[i + 1] - cd[i]);
+  const double cm_in = cm[i] + w * (cm[i + 1] - cm[i]);
+  const bool out = below || above;
+  const int end = below ? 0 : last_row;  // the row an outside angle holds
+  return {out ? cl[end] : cl_in, out ? cd[end] : cd_in, out ? cm[end] : cm_in, out ? 0.0 : slope[i],
+          out};
+}
 
 }  // namespace flapir

@@ -12,8 +12,9 @@
 // b = c / 2, a = 2 x_p - 1 (pitch axis aft of midchord, in semichords).
 #pragma once
 
+#include <vector>
+
 #include "flapir/airfoil_polar.hpp"
-#include "flapir/wagner.hpp"
 
 namespace flapir {
 
@@ -51,7 +52,66 @@ struct SectionLoads {
   bool out_of_range = false; // alpha_eff outside the polar
 };
 
-// The unsteady state of one blade element. Parameters are set once; advance() moves the state.
+// Kinematic inputs of a wing's elements for one step: one array per SectionInput field
+// (structure of arrays, so that the element loop vectorises).
+struct SectionInputArrays {
+  std::vector<double> w_c, w_n, w_n_rate, alpha_rate, alpha_acc;
+};
+
+// Loads per unit span of a wing's elements at one step: one array per SectionLoads field.
+struct SectionLoadArrays {
+  std::vector<double> f_c, f_n, m_pitch_axis, m_moment_axis, cl, cd, cm_pitch_axis, alpha_eff;
+};
+
+// The unsteady state of a set of blade elements (one wing's strips) with a common pitch axis,
+// moment axis, density and polar, advanced together. Element i's arithmetic is that of the
+// model for one element (model.md §2) and does not depend on the others; the loops are
+// branch-free so that the compiler vectorises them, and allocate nothing.
+// Usage per step: fill inputs(), call start() (first step) or advance(dt), then loads().
+class SectionArray {
+ public:
+  SectionArray() = default;
+  // Elements with chords `chords` (m, > 0); `common` gives the other parameters (its chord is
+  // ignored). The polar is not owned and must outlive the array.
+  SectionArray(const std::vector<double>& chords, const SectionParameters& common);
+
+  std::size_t size() const { return chord_.size(); }
+  // The kinematics of the next step, to be written by the caller (arrays of size()).
+  SectionInputArrays& inputs() { return in_; }
+  const SectionInputArrays& inputs() const { return in_; }
+
+  // Impulsive start at t = 0 with the current inputs (Wagner state at phi(0)).
+  void start();
+  // Advances the shed-wake state by dt (s) to the current inputs (thesis eqs. 3.11, 3.26).
+  void advance(double dt);
+  // Loads with finite-span induced angles `alpha_induced` (size(), rad, reducing the angle of
+  // attack), written into loads(); returns how many effective angles left the polar.
+  int compute_loads(const double* alpha_induced);
+  const SectionLoadArrays& loads() const { return loads_; }
+
+  // Per element, at the last step: relative speed in the section plane U (m/s), geometric
+  // angle alpha_n (rad, unwrapped: continuous across reversed flow), and the unsteady
+  // (wake-lagged) three-quarter-chord angle alpha_unsteady (rad).
+  const double* speed() const { return u_.data(); }
+  const double* alpha_geometric() const { return alpha_n_.data(); }
+  const double* alpha_unsteady() const { return alpha_us_.data(); }
+
+ private:
+  void update_kinematics(bool first);  // speed, angle and three-quarter-chord input
+  SectionParameters common_;
+  double a_ = 0.0;                                  // pitch-axis parameter a = 2 x_p - 1
+  std::vector<double> chord_, b_, two_over_chord_;  // chord, semichord, 2 / c
+  SectionInputArrays in_;
+  // State: speed and its inverse (0 below kSpeedFloor), geometric angle, input U alpha_eq,
+  // Wagner deficiency functions and last input, unsteady and wake-induced angles.
+  std::vector<double> u_, inv_u_, alpha_n_, q_eq_, wagner_x_, wagner_y_, wagner_q_;
+  std::vector<double> alpha_us_, alpha_wake_;
+  // Work: the last step's speed, rotation of the relative wind.
+  std::vector<double> u_last_, sin_delta_, cos_delta_;
+  SectionLoadArrays loads_;
+};
+
+// One blade element: a SectionArray of size one, for 2-D studies and tests.
 class UnsteadySection {
  public:
   UnsteadySection() = default;
@@ -64,23 +124,18 @@ class UnsteadySection {
 
   // Relative speed in the section plane U (m/s), geometric angle alpha_n (rad), and the
   // unsteady (wake-lagged) three-quarter-chord angle alpha_unsteady (rad) of the last step.
-  double speed() const { return u_; }
-  double alpha_geometric() const { return alpha_n_; }
-  double alpha_unsteady() const { return alpha_us_; }
-  const SectionParameters& parameters() const { return p_; }
+  double speed() const { return elements_.speed()[0]; }
+  double alpha_geometric() const { return elements_.alpha_geometric()[0]; }
+  double alpha_unsteady() const { return elements_.alpha_unsteady()[0]; }
+  const SectionParameters& parameters() const { return params_; }
 
   // Loads with finite-span induced angle `alpha_induced` (rad, reduces the angle of attack).
-  SectionLoads loads(double alpha_induced) const;
+  SectionLoads loads(double alpha_induced);
 
  private:
-  void update_kinematics(const SectionInput& in);
-  void update_angles(double q_eff);  // alpha_unsteady and the wake angle from q_eff
-  SectionParameters p_;
-  double b_ = 0.0, a_ = 0.0, two_over_chord_ = 0.0;  // semichord, pitch-axis parameter, 2 / c
-  SectionInput in_;
-  double u_ = 0.0, inv_u_ = 0.0, alpha_n_ = 0.0, q_eq_ = 0.0, alpha_us_ = 0.0, alpha_wake_ = 0.0;
-  WagnerState wagner_;
-  bool started_ = false;
+  void set_input(const SectionInput& in);
+  SectionParameters params_;
+  SectionArray elements_;
 };
 
 }  // namespace flapir

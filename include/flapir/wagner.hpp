@@ -8,6 +8,8 @@
 
 #include <cmath>
 
+#include "flapir/detail/fast_math.hpp"
+
 namespace flapir {
 
 // Jones's two-term approximation phi(s) = 1 - A1 exp(-b1 s) - A2 exp(-b2 s) [1].
@@ -37,11 +39,12 @@ struct WagnerState {
     q_last = q0;
   }
 
-  // Advances by reduced-time increment ds >= 0 to input q; returns q_eff.
+  // Advances by reduced-time increment ds >= 0 to input q; returns q_eff. Branch-free, so that
+  // SectionArray's element loop vectorises with it inlined.
   double advance(double q, double ds) {
     const double dq = q - q_last;
     const double z1 = kWagnerB1 * ds, z2 = kWagnerB2 * ds;
-    const double e1 = std::exp(-z1), e2 = std::exp(-z2);
+    const double e1 = detail::exp(-z1), e2 = detail::exp(-z2);
     const double inv_ds = ds > 0.0 ? 1.0 / ds : 0.0;  // one division for both ramp factors
     x = x * e1 + kWagnerA1 * dq * ramp_factor(z1, e1, inv_ds * (1.0 / kWagnerB1));
     y = y * e2 + kWagnerA2 * dq * ramp_factor(z2, e2, inv_ds * (1.0 / kWagnerB2));
@@ -54,8 +57,8 @@ struct WagnerState {
   // (1 - exp(-z)) / z given e = exp(-z) and inv_z = 1 / z, z = b ds >= 0: its series below
   // z = 1e-3 (where 1 - e would lose digits; the series' truncation error there is below 1e-13).
   static double ramp_factor(double z, double e, double inv_z) {
-    if (z < 1e-3) return 1.0 - z * (0.5 - z * (1.0 / 6.0 - z / 24.0));
-    return (1.0 - e) * inv_z;
+    const double series = 1.0 - z * (0.5 - z * (1.0 / 6.0 - z / 24.0));
+    return z < 1e-3 ? series : (1.0 - e) * inv_z;
   }
 };
 

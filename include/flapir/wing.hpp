@@ -56,7 +56,18 @@ class Wing {
   const LiftingLine& lifting_line() const { return lifting_line_; }
 
  private:
+  // Projections of the air velocity and the span axis's motion on the unpitched section frame
+  // at one step (see wing.cpp), and the frame's rotation rate about e_s and its derivative.
+  struct FrameProjections {
+    double air_c = 0.0, rate_c = 0.0, air_n = 0.0, rate_n = 0.0;
+    double air_xc = 0.0, rate_xc = 0.0, air_xn = 0.0, rate_xn = 0.0;
+    double acc_c = 0.0, acc_n = 0.0;
+    double frame_rate = 0.0, frame_acc = 0.0;
+  };
   WingStep evaluate(double t, double dt, bool first, bool finite_span);
+  // Each element's pitch (sin_theta_, cos_theta_) and kinematic inputs for this step.
+  void set_section_inputs(const FrameProjections& f, const AngleState& pitch,
+                          const AngleState& twist);
 
   WingDesign design_;
   Eigen::Vector3d air_velocity_, root_;
@@ -66,11 +77,11 @@ class Wing {
   double tolerance_;
   int max_iterations_;
   // Parameters per element.
-  std::vector<double> r_, dr_;
-  std::vector<UnsteadySection> sections_;
+  std::vector<double> r_, r_over_span_, dr_;
+  SectionArray sections_;
   LiftingLine lifting_line_;
   // Work arrays (sized once).
-  std::vector<double> speed_, alpha_us_, alpha_i_, section_rate_, cos_theta_, sin_theta_;
+  std::vector<double> alpha_i_, cos_theta_, sin_theta_;
   std::vector<double> f_c0_, f_n0_;               // last step's force per span, unpitched frame
   Eigen::Vector3d e_c0_ = Eigen::Vector3d::UnitX(), e_n0_ = -Eigen::Vector3d::UnitZ();
 };

@@ -82,6 +82,8 @@ AirfoilPolar::AirfoilPolar(std::string name, std::vector<PolarRow> rows) : name_
     while (seg + 2 < n && alpha_[seg + 1] <= a) ++seg;
     bucket_[b] = static_cast<int>(seg);
   }
+  last_bucket_ = static_cast<int>(buckets);
+  last_segment_ = static_cast<int>(n - 2);
 }
 
 AirfoilPolar AirfoilPolar::thin_airfoil(double limit_deg) {
@@ -89,21 +91,6 @@ AirfoilPolar AirfoilPolar::thin_airfoil(double limit_deg) {
   for (double a : {-limit_deg, 0.0, limit_deg})
     rows.push_back({a, 2.0 * std::numbers::pi * a * kDeg, 0.0, 0.0});
   return AirfoilPolar("thin-airfoil 2 pi", rows);
-}
-
-PolarPoint AirfoilPolar::lookup(double alpha) const {
-  const std::size_t n = alpha_.size();
-  if (!(alpha >= alpha_.front())) {  // also catches NaN: held at the first row
-    return {cl_.front(), cd_.front(), cm_.front(), 0.0, true};
-  }
-  if (alpha > alpha_.back()) return {cl_.back(), cd_.back(), cm_.back(), 0.0, true};
-  auto b = static_cast<std::size_t>((alpha - bucket_origin_) * bucket_inv_width_);
-  if (b >= bucket_.size()) b = bucket_.size() - 1;
-  std::size_t i = static_cast<std::size_t>(bucket_[b]);
-  while (i + 2 < n && alpha_[i + 1] < alpha) ++i;
-  const double w = (alpha - alpha_[i]) / (alpha_[i + 1] - alpha_[i]);
-  return {cl_[i] + w * (cl_[i + 1] - cl_[i]), cd_[i] + w * (cd_[i + 1] - cd_[i]),
-          cm_[i] + w * (cm_[i + 1] - cm_[i]), slope_[i], false};
 }
 
 double AirfoilPolar::zero_lift_alpha() const {

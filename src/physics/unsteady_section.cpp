@@ -1,100 +1,266 @@
-// Blade element: apparent mass + Wagner-lagged circulatory loads (model.md §2).
+// Blade elements: apparent mass + Wagner-lagged circulatory loads (model.md §2).
+//
+// The element loops are written branch-free (selects, not ifs; detail::fast_math for the
+// transcendental functions), marked `omp simd`, and run through detail::run_vectorised, which
+// picks the widest vector instructions of the processor; results do not depend on the choice.
 #include "flapir/unsteady_section.hpp"
 
 #include <cmath>
 #include <numbers>
 
-#include "fast_math.hpp"
+#include "flapir/detail/fast_math.hpp"
+#include "flapir/wagner.hpp"
+#include "vector_dispatch.hpp"
 
 namespace flapir {
 
-UnsteadySection::UnsteadySection(const SectionParameters& params)
-    : p_(params),
-      b_(0.5 * params.chord),
-      a_(2.0 * params.pitch_axis - 1.0),
-      two_over_chord_(2.0 / params.chord) {}
-
-void UnsteadySection::update_kinematics(const SectionInput& in) {
-  in_ = in;
-  u_ = std::sqrt(in.w_c * in.w_c + in.w_n * in.w_n);
-  inv_u_ = u_ > kSpeedFloor ? 1.0 / u_ : 0.0;
-  // Unwrapped against the last step so that reversed flow does not make the wake input jump 2 pi.
-  double alpha = detail::atan2(in.w_n, -in.w_c);
-  if (started_) {  // at most one wrap per step
-    constexpr double kPi = std::numbers::pi;
-    while (alpha - alpha_n_ > kPi) alpha -= 2.0 * kPi;
-    while (alpha - alpha_n_ < -kPi) alpha += 2.0 * kPi;
+SectionArray::SectionArray(const std::vector<double>& chords, const SectionParameters& common)
+    : common_(common), a_(2.0 * common.pitch_axis - 1.0), chord_(chords) {
+  const std::size_t n = chords.size();
+  for (const double c : chords) {
+    b_.push_back(0.5 * c);
+    two_over_chord_.push_back(2.0 / c);
   }
-  alpha_n_ = alpha;
-  started_ = true;
-  // Three-quarter-chord input on U alpha_eq (eqs. 3.14-3.15): q = U alpha_n + b (1/2 - a) alphadot.
-  q_eq_ = u_ * alpha_n_ + b_ * (0.5 - a_) * in.alpha_rate;
+  for (std::vector<double>* v : {&in_.w_c,
+                                 &in_.w_n,
+                                 &in_.w_n_rate,
+                                 &in_.alpha_rate,
+                                 &in_.alpha_acc,
+                                 &u_,
+                                 &inv_u_,
+                                 &alpha_n_,
+                                 &q_eq_,
+                                 &wagner_x_,
+                                 &wagner_y_,
+                                 &wagner_q_,
+                                 &alpha_us_,
+                                 &alpha_wake_,
+                                 &u_last_,
+                                 &sin_delta_,
+                                 &cos_delta_,
+                                 &loads_.f_c,
+                                 &loads_.f_n,
+                                 &loads_.m_pitch_axis,
+                                 &loads_.m_moment_axis,
+                                 &loads_.cl,
+                                 &loads_.cd,
+                                 &loads_.cm_pitch_axis,
+                                 &loads_.alpha_eff})
+    v->assign(n, 0.0);
+}
+
+void SectionArray::update_kinematics(bool first) {
+  detail::run_vectorised([&]() FLAPIR_INLINE_BODY {
+    constexpr double kTwoPi = 2.0 * std::numbers::pi, kInvTwoPi = 1.0 / kTwoPi;
+    const std::size_t n = size();
+    const double* __restrict w_c = in_.w_c.data();
+    const double* __restrict w_n = in_.w_n.data();
+    const double* __restrict alpha_rate = in_.alpha_rate.data();
+    const double* __restrict b = b_.data();
+    double* __restrict u = u_.data();
+    double* __restrict inv_u = inv_u_.data();
+    double* __restrict alpha_n = alpha_n_.data();
+    double* __restrict q_eq = q_eq_.data();
+    const double a = a_;
+    const double unwrap = first ? 0.0 : kTwoPi;  // the first step has no last angle
+#pragma omp simd
+    for (std::size_t i = 0; i < n; ++i) {
+      const double speed = std::sqrt(w_c[i] * w_c[i] + w_n[i] * w_n[i]);
+      u[i] = speed;
+      inv_u[i] = speed > kSpeedFloor ? 1.0 / speed : 0.0;
+      // Unwrapped to the nearest 2 pi multiple of the last step's angle, so that reversed flow
+      // does not make the wake input jump by 2 pi.
+      const double raw = detail::atan2(w_n[i], -w_c[i]);
+      const double turns = detail::round_to_integer((alpha_n[i] - raw) * kInvTwoPi);
+      const double alpha = raw + turns * unwrap;
+      alpha_n[i] = alpha;
+      // Three-quarter-chord input on U alpha_eq (eqs. 3.14-3.15): q = U alpha_n + b (1/2 - a)
+      // alphadot.
+      q_eq[i] = speed * alpha + b[i] * (0.5 - a) * alpha_rate[i];
+    }
+  });
+}
+
+// alpha_unsteady and the wake-induced angle from q_eff; below kSpeedFloor the angle is the
+// geometric one and the wake induces nothing (every circulatory load vanishes with U^2).
+namespace {
+inline void set_angles(double q_eff, double q_eq, double u, double inv_u, double alpha_n,
+                       double& alpha_us, double& alpha_wake) {
+  const bool moving = u > kSpeedFloor;
+  alpha_us = moving ? q_eff * inv_u : alpha_n;
+  alpha_wake = moving ? (q_eq - q_eff) * inv_u : 0.0;
+}
+}  // namespace
+
+void SectionArray::start() {
+  update_kinematics(true);
+  const std::size_t n = size();
+  for (std::size_t i = 0; i < n; ++i) {
+    WagnerState w;
+    w.start(q_eq_[i]);
+    wagner_x_[i] = w.x;
+    wagner_y_[i] = w.y;
+    wagner_q_[i] = w.q_last;
+    set_angles(w.effective(), q_eq_[i], u_[i], inv_u_[i], alpha_n_[i], alpha_us_[i],
+               alpha_wake_[i]);
+  }
+}
+
+void SectionArray::advance(double dt) {
+  const std::size_t n = size();
+  u_last_ = u_;  // (sizes equal: no allocation)
+  update_kinematics(false);
+  detail::run_vectorised([&]() FLAPIR_INLINE_BODY {
+    const double* __restrict two_over_chord = two_over_chord_.data();
+    const double* __restrict u = u_.data();
+    const double* __restrict inv_u = inv_u_.data();
+    const double* __restrict alpha_n = alpha_n_.data();
+    const double* __restrict q_eq = q_eq_.data();
+    const double* __restrict u_last = u_last_.data();
+    double* __restrict wx = wagner_x_.data();
+    double* __restrict wy = wagner_y_.data();
+    double* __restrict wq = wagner_q_.data();
+    double* __restrict alpha_us = alpha_us_.data();
+    double* __restrict alpha_wake = alpha_wake_.data();
+#pragma omp simd
+    for (std::size_t i = 0; i < n; ++i) {
+      // Reduced time s = (2/c) int U dt, trapezoidal (eq. 3.11).
+      const double ds = 0.5 * (u_last[i] + u[i]) * dt * two_over_chord[i];
+      WagnerState w{wx[i], wy[i], wq[i]};
+      const double q_eff = w.advance(q_eq[i], ds);
+      wx[i] = w.x;
+      wy[i] = w.y;
+      wq[i] = w.q_last;
+      set_angles(q_eff, q_eq[i], u[i], inv_u[i], alpha_n[i], alpha_us[i], alpha_wake[i]);
+    }
+  });
+}
+
+int SectionArray::compute_loads(const double* alpha_induced) {
+  return detail::run_vectorised([&]() FLAPIR_INLINE_BODY {
+    const std::size_t n = size();
+    const double rho = common_.density, a = a_, x_p = common_.pitch_axis;
+    const double arm = common_.moment_axis - common_.pitch_axis;
+    const PolarTable polar = common_.polar->table();
+    const double* __restrict alpha_i = alpha_induced;
+    const double* __restrict alpha_wake = alpha_wake_.data();
+    double* __restrict sin_delta = sin_delta_.data();
+    double* __restrict cos_delta = cos_delta_.data();
+    // Rotation of the relative wind by the wake- and span-induced angles delta.
+    int outside = 0;  // any argument outside sincos_reduced's range
+#pragma omp simd reduction(| : outside)
+    for (std::size_t i = 0; i < n; ++i) {
+      const double delta = alpha_wake[i] + alpha_i[i];
+      const detail::SinCos rot = detail::sincos_reduced(delta);
+      sin_delta[i] = rot.sin;
+      cos_delta[i] = rot.cos;
+      outside |= detail::sincos_reduced_valid(delta) ? 0 : 1;
+    }
+    if (outside != 0) {  // |delta| >= 1e5: only at speeds near kSpeedFloor
+      for (std::size_t i = 0; i < n; ++i) {
+        const detail::SinCos rot = detail::sincos(alpha_wake[i] + alpha_i[i]);
+        sin_delta[i] = rot.sin;
+        cos_delta[i] = rot.cos;
+      }
+    }
+
+    const double* __restrict chord = chord_.data();
+    const double* __restrict b_arr = b_.data();
+    const double* __restrict u_arr = u_.data();
+    const double* __restrict inv_u = inv_u_.data();
+    const double* __restrict alpha_us = alpha_us_.data();
+    const double* __restrict w_c = in_.w_c.data();
+    const double* __restrict w_n = in_.w_n.data();
+    const double* __restrict w_n_rate = in_.w_n_rate.data();
+    const double* __restrict alpha_rate = in_.alpha_rate.data();
+    const double* __restrict alpha_acc = in_.alpha_acc.data();
+    double* __restrict f_c = loads_.f_c.data();
+    double* __restrict f_n = loads_.f_n.data();
+    double* __restrict m_pa = loads_.m_pitch_axis.data();
+    double* __restrict m_ma = loads_.m_moment_axis.data();
+    double* __restrict cl_out = loads_.cl.data();
+    double* __restrict cd_out = loads_.cd.data();
+    double* __restrict cm_out = loads_.cm_pitch_axis.data();
+    double* __restrict alpha_eff_out = loads_.alpha_eff.data();
+    int out_of_range = 0;
+#pragma omp simd reduction(+ : out_of_range)
+    for (std::size_t i = 0; i < n; ++i) {
+      const double c = chord[i], b = b_arr[i], u = u_arr[i];
+      const double alpha_eff = alpha_us[i] - alpha_i[i];
+      const PolarPoint pp = polar.lookup(alpha_eff);
+      const double q = 0.5 * rho * u * u;
+
+      // Circulatory lift and drag (eqs. 3.39-3.41) on the effective relative wind: the relative
+      // wind rotated by the wake- and span-induced angles.
+      // alpha_dir = alpha_n - delta: rotate the known direction of the relative wind by delta.
+      const double cos_n = u > kSpeedFloor ? -w_c[i] * inv_u[i] : 1.0;
+      const double sin_n = w_n[i] * inv_u[i];
+      const double sd = sin_n * cos_delta[i] - cos_n * sin_delta[i];
+      const double cd = cos_n * cos_delta[i] + sin_n * sin_delta[i];
+      const double lift_c = q * c * pp.cl, drag = q * c * pp.cd;
+
+      // Apparent mass (eqs. 3.9-3.10, BAH 5-311/5-312 non-circulatory part), with
+      // hddot + d(U alpha)/dt = d(w_n)/dt for a time-varying incident speed (eq. 3.17).
+      const double k_am = std::numbers::pi * rho * b * b;
+      const double l_nc = k_am * (w_n_rate[i] - b * a * alpha_acc[i]);
+      const double m_nc = k_am * (b * a * w_n_rate[i] - 0.5 * u * b * alpha_rate[i] -
+                                  b * b * (0.125 + a * a) * alpha_acc[i]);
+
+      // Table c_m is about the quarter chord: transfer to the pitch axis with the circulatory
+      // normal-force coefficient on the same effective wind (model.md §2).
+      const double cm_pa = pp.cm + (x_p - 0.25) * (pp.cl * cd + pp.cd * sd);
+
+      f_c[i] = lift_c * sd - drag * cd;
+      const double normal = lift_c * cd + drag * sd + l_nc;
+      f_n[i] = normal;
+      const double moment = q * c * c * cm_pa + m_nc;
+      m_pa[i] = moment;
+      // Moment about the reference axis: M_ref = M_pa + (x_ref - x_p) c (e_c x f) . e_s.
+      m_ma[i] = moment + arm * c * normal;
+      cl_out[i] = pp.cl;
+      cd_out[i] = pp.cd;
+      cm_out[i] = cm_pa;
+      alpha_eff_out[i] = alpha_eff;
+      out_of_range += pp.out_of_range ? 1 : 0;
+    }
+    return out_of_range;
+  });
+}
+
+UnsteadySection::UnsteadySection(const SectionParameters& params)
+    : params_(params), elements_({params.chord}, params) {}
+
+void UnsteadySection::set_input(const SectionInput& in) {
+  SectionInputArrays& arrays = elements_.inputs();
+  arrays.w_c[0] = in.w_c;
+  arrays.w_n[0] = in.w_n;
+  arrays.w_n_rate[0] = in.w_n_rate;
+  arrays.alpha_rate[0] = in.alpha_rate;
+  arrays.alpha_acc[0] = in.alpha_acc;
 }
 
 void UnsteadySection::start(const SectionInput& in) {
-  started_ = false;
-  update_kinematics(in);
-  wagner_.start(q_eq_);
-  update_angles(wagner_.effective());
-}
-
-void UnsteadySection::update_angles(double q_eff) {
-  if (u_ > kSpeedFloor) {
-    alpha_us_ = q_eff * inv_u_;
-    alpha_wake_ = (q_eq_ - q_eff) * inv_u_;  // angle induced by the shed wake
-  } else {
-    alpha_us_ = alpha_n_;
-    alpha_wake_ = 0.0;
-  }
+  set_input(in);
+  elements_.start();
 }
 
 void UnsteadySection::advance(const SectionInput& in, double dt) {
-  const double u_last = u_;
-  update_kinematics(in);
-  // Reduced time s = (2/c) int U dt, trapezoidal (eq. 3.11).
-  const double ds = 0.5 * (u_last + u_) * dt * two_over_chord_;
-  update_angles(wagner_.advance(q_eq_, ds));
+  set_input(in);
+  elements_.advance(dt);
 }
 
-SectionLoads UnsteadySection::loads(double alpha_induced) const {
+SectionLoads UnsteadySection::loads(double alpha_induced) {
   SectionLoads out;
-  const double rho = p_.density, c = p_.chord, b = b_, a = a_, u = u_;
-  const double alpha_eff = alpha_us_ - alpha_induced;
-  const PolarPoint pp = p_.polar->lookup(alpha_eff);
-  const double q = 0.5 * rho * u * u;
-
-  // Circulatory lift and drag (eqs. 3.39-3.41) on the effective relative wind: the relative
-  // wind rotated by the wake- and span-induced angles.
-  // alpha_dir = alpha_n - delta: rotate the known direction of the relative wind by delta.
-  const double delta = alpha_wake_ + alpha_induced;
-  const detail::SinCos rot = detail::sincos(delta);
-  const double cos_n = u > kSpeedFloor ? -in_.w_c * inv_u_ : 1.0;
-  const double sin_n = in_.w_n * inv_u_;
-  const double sd = sin_n * rot.cos - cos_n * rot.sin;
-  const double cd = cos_n * rot.cos + sin_n * rot.sin;
-  const double lift_c = q * c * pp.cl, drag = q * c * pp.cd;
-
-  // Apparent mass (eqs. 3.9-3.10, BAH 5-311/5-312 non-circulatory part), with
-  // hddot + d(U alpha)/dt = d(w_n)/dt for a time-varying incident speed (eq. 3.17).
-  const double k_am = std::numbers::pi * rho * b * b;
-  const double l_nc = k_am * (in_.w_n_rate - b * a * in_.alpha_acc);
-  const double m_nc = k_am * (b * a * in_.w_n_rate - 0.5 * u * b * in_.alpha_rate -
-                              b * b * (0.125 + a * a) * in_.alpha_acc);
-
-  // Table c_m is about the quarter chord: transfer to the pitch axis with the circulatory
-  // normal-force coefficient on the same effective wind (model.md §2).
-  const double cm_pa = pp.cm + (p_.pitch_axis - 0.25) * (pp.cl * cd + pp.cd * sd);
-
-  out.f_c = lift_c * sd - drag * cd;
-  out.f_n = lift_c * cd + drag * sd + l_nc;
-  out.m_pitch_axis = q * c * c * cm_pa + m_nc;
-  // Moment about the reference axis: M_ref = M_pa + (x_ref - x_p) c (e_c x f) . e_s.
-  out.m_moment_axis = out.m_pitch_axis + (p_.moment_axis - p_.pitch_axis) * c * out.f_n;
-  out.cl = pp.cl;
-  out.cd = pp.cd;
-  out.cm_pitch_axis = cm_pa;
-  out.alpha_eff = alpha_eff;
-  out.out_of_range = pp.out_of_range;
+  out.out_of_range = elements_.compute_loads(&alpha_induced) > 0;
+  const SectionLoadArrays& l = elements_.loads();
+  out.f_c = l.f_c[0];
+  out.f_n = l.f_n[0];
+  out.m_pitch_axis = l.m_pitch_axis[0];
+  out.m_moment_axis = l.m_moment_axis[0];
+  out.cl = l.cl[0];
+  out.cd = l.cd[0];
+  out.cm_pitch_axis = l.cm_pitch_axis[0];
+  out.alpha_eff = l.alpha_eff[0];
   return out;
 }
 

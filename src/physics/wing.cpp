@@ -8,10 +8,11 @@
 // Element velocity r de_s/dt and acceleration r d2e_s/dt2 are analytic in the angle rates.
 #include "flapir/wing.hpp"
 
-#include "fast_math.hpp"
-
 #include <cmath>
 #include <numbers>
+
+#include "flapir/detail/fast_math.hpp"
+#include "vector_dispatch.hpp"
 
 namespace flapir {
 
@@ -20,9 +21,12 @@ constexpr double kDeg = std::numbers::pi / 180.0;
 
 double chord_at(const WingGeometry& g, double x) {  // x = r / R in [0, 1]
   switch (g.planform) {
-    case Planform::kRectangular: return g.root_chord;
-    case Planform::kTapered: return g.root_chord * (1.0 - (1.0 - g.taper_ratio) * x);
-    case Planform::kElliptic: return g.root_chord * std::sqrt(std::max(0.0, 1.0 - x * x));
+    case Planform::kRectangular:
+      return g.root_chord;
+    case Planform::kTapered:
+      return g.root_chord * (1.0 - (1.0 - g.taper_ratio) * x);
+    case Planform::kElliptic:
+      return g.root_chord * std::sqrt(std::max(0.0, 1.0 - x * x));
     case Planform::kTabulated: {
       const auto& t = g.chord_table;
       if (x <= t.front().r_over_R) return t.front().chord;
@@ -64,33 +68,31 @@ Wing::Wing(const WingDesign& design, const FlightCondition& flight, double frequ
   const std::vector<double>& edges = layout.edges;
   std::vector<double> chords(n);
   double chord_sq = 0.0;
+  const double inv_span = 1.0 / span_;
   for (int k = 0; k < n; ++k) {
     r_.push_back(layout.points[k]);
+    r_over_span_.push_back(r_.back() * inv_span);
     dr_.push_back(edges[k + 1] - edges[k]);
     chords[k] = chord_at(design.geometry, r_.back() / span_);
     area_ += chords[k] * dr_.back();
     chord_sq += chords[k] * chords[k] * dr_.back();
-    SectionParameters p;
-    p.chord = chords[k];
-    p.pitch_axis = design.geometry.pitch_axis;
-    p.moment_axis = design.geometry.moment_axis;
-    p.density = flight.density;
-    p.polar = design_.airfoil.get();
-    sections_.emplace_back(p);
   }
   mean_chord_ = chord_sq / area_;
+  SectionParameters common;
+  common.pitch_axis = design.geometry.pitch_axis;
+  common.moment_axis = design.geometry.moment_axis;
+  common.density = flight.density;
+  common.polar = design_.airfoil.get();
+  sections_ = SectionArray(chords, common);
   if (mode_ != FiniteSpanMode::kNone) {
     std::vector<double> eta(edges), points(r_);
     for (double& e : eta) e += offset;
     for (double& p : points) p += offset;
     lifting_line_ = LiftingLine(eta, points, chords, mirror);
   }
-  speed_.assign(n, 0.0);
-  alpha_us_.assign(n, 0.0);
   alpha_i_.assign(n, 0.0);
   f_c0_.assign(n, 0.0);
   f_n0_.assign(n, 0.0);
-  section_rate_.assign(n, 0.0);
   cos_theta_.assign(n, 1.0);
   sin_theta_.assign(n, 0.0);
 }
@@ -115,6 +117,58 @@ WingStep Wing::advance(double t, double dt, bool finite_span) {
   return evaluate(t, dt, false, finite_span);
 }
 
+void Wing::set_section_inputs(const FrameProjections& f, const AngleState& pitch,
+                              const AngleState& twist) {
+  detail::run_vectorised([&]() FLAPIR_INLINE_BODY {
+    const std::size_t n = sections_.size();
+    const double* __restrict radius = r_.data();
+    const double* __restrict x = r_over_span_.data();
+    double* __restrict sin_theta = sin_theta_.data();
+    double* __restrict cos_theta = cos_theta_.data();
+    // Section pitch theta = pitch + (r/R) twist (eq. 3.3), its sine and cosine.
+    int outside = 0;  // any argument outside sincos_reduced's range
+#pragma omp simd reduction(| : outside)
+    for (std::size_t i = 0; i < n; ++i) {
+      const double theta = pitch.value + x[i] * twist.value;
+      const detail::SinCos sc = detail::sincos_reduced(theta);
+      sin_theta[i] = sc.sin;
+      cos_theta[i] = sc.cos;
+      outside |= detail::sincos_reduced_valid(theta) ? 0 : 1;
+    }
+    if (outside != 0) {  // |theta| >= 1e5 rad: not a sensible design, but still a defined one
+      for (std::size_t i = 0; i < n; ++i) {
+        const detail::SinCos sc = detail::sincos(pitch.value + x[i] * twist.value);
+        sin_theta[i] = sc.sin;
+        cos_theta[i] = sc.cos;
+      }
+    }
+
+    SectionInputArrays& in = sections_.inputs();
+    double* __restrict w_c = in.w_c.data();
+    double* __restrict w_n = in.w_n.data();
+    double* __restrict w_n_rate = in.w_n_rate.data();
+    double* __restrict alpha_rate = in.alpha_rate.data();
+    double* __restrict alpha_acc = in.alpha_acc.data();
+#pragma omp simd
+    for (std::size_t i = 0; i < n; ++i) {
+      const double r = radius[i], st = sin_theta[i], ct = cos_theta[i];
+      // e_c = ct e_c0 + st e_n0, e_n = ct e_n0 - st e_c0.
+      const double w_c0 = f.air_c - r * f.rate_c, w_n0 = f.air_n - r * f.rate_n;
+      const double theta_rate = pitch.rate + x[i] * twist.rate;
+      const double wc = ct * w_c0 + st * w_n0;
+      w_c[i] = wc;
+      w_n[i] = ct * w_n0 - st * w_c0;
+      // d(W . e_n)/dt = -r (d2e_s/dt2 . e_n) + W . (omega x e_n), omega = omega0 + thetadot e_s,
+      // e_s x e_n = -e_c (thesis eq. 3.8 differentiated in the rotating section frame).
+      const double w_dot_omega_x_en =
+          ct * (f.air_xn - r * f.rate_xn) - st * (f.air_xc - r * f.rate_xc) - theta_rate * wc;
+      w_n_rate[i] = -r * (ct * f.acc_n - st * f.acc_c) + w_dot_omega_x_en;
+      alpha_rate[i] = theta_rate + f.frame_rate;
+      alpha_acc[i] = pitch.acceleration + x[i] * twist.acceleration + f.frame_acc;
+    }
+  });
+}
+
 WingStep Wing::evaluate(double t, double dt, bool first, bool finite_span) {
   const AngleState beta = flap_.evaluate(t), lam = sweep_.evaluate(t);
   const AngleState pitch = pitch_.evaluate(t), twist = twist_.evaluate(t);
@@ -129,62 +183,42 @@ WingStep Wing::evaluate(double t, double dt, bool first, bool finite_span) {
   const Eigen::Vector3d e_c0(cl, -sl, 0.0);
   const Eigen::Vector3d& e_n0 = e_beta;
   const Eigen::Vector3d span_rate = e_beta * beta.rate + e_lam * lam.rate;
-  const Eigen::Vector3d span_acc = e_beta * beta.acceleration + e_lam * lam.acceleration -
-                                   e_s * (beta.rate * beta.rate) +
-                                   e_bl * (2.0 * beta.rate * lam.rate) +
-                                   e_ll * (lam.rate * lam.rate);
+  const Eigen::Vector3d span_acc =
+      e_beta * beta.acceleration + e_lam * lam.acceleration - e_s * (beta.rate * beta.rate) +
+      e_bl * (2.0 * beta.rate * lam.rate) + e_ll * (lam.rate * lam.rate);
   const Eigen::Vector3d omega0 = Eigen::Vector3d(0.0, 0.0, -lam.rate) - e_c0 * beta.rate;
-  // Section rotation about e_s from flap and sweep: omega0 . e_s = Lambdadot sin(beta).
-  const double frame_rate = lam.rate * sb;
-  const double frame_acc = lam.acceleration * sb + lam.rate * beta.rate * cb;
-
   // Per-step projections on the unpitched frame (e_c0, e_n0): an element at radius r sees the
   // relative air velocity W = V_air - r de_s/dt, so every dot product it needs is
   // (projection of V_air) - r (projection of de_s/dt), and pitch theta rotates the pair.
   const Eigen::Vector3d x_c0 = omega0.cross(e_c0), x_n0 = omega0.cross(e_n0);
-  const double air_c = air_velocity_.dot(e_c0), rate_c = span_rate.dot(e_c0);
-  const double air_n = air_velocity_.dot(e_n0), rate_n = span_rate.dot(e_n0);
-  const double air_xc = air_velocity_.dot(x_c0), rate_xc = span_rate.dot(x_c0);
-  const double air_xn = air_velocity_.dot(x_n0), rate_xn = span_rate.dot(x_n0);
-  const double acc_c = span_acc.dot(e_c0), acc_n = span_acc.dot(e_n0);
-
+  FrameProjections f;
+  f.air_c = air_velocity_.dot(e_c0);
+  f.rate_c = span_rate.dot(e_c0);
+  f.air_n = air_velocity_.dot(e_n0);
+  f.rate_n = span_rate.dot(e_n0);
+  f.air_xc = air_velocity_.dot(x_c0);
+  f.rate_xc = span_rate.dot(x_c0);
+  f.air_xn = air_velocity_.dot(x_n0);
+  f.rate_xn = span_rate.dot(x_n0);
+  f.acc_c = span_acc.dot(e_c0);
+  f.acc_n = span_acc.dot(e_n0);
+  // Section rotation about e_s from flap and sweep: omega0 . e_s = Lambdadot sin(beta).
+  f.frame_rate = lam.rate * sb;
+  f.frame_acc = lam.acceleration * sb + lam.rate * beta.rate * cb;
+  set_section_inputs(f, pitch, twist);
   const std::size_t n = sections_.size();
-  const double inv_span = 1.0 / span_;
-  for (std::size_t i = 0; i < n; ++i) {
-    const double r = r_[i], x = r * inv_span;
-    const double theta = pitch.value + x * twist.value;  // eq. 3.3
-    const detail::SinCos sc = detail::sincos(theta);
-    const double st = sc.sin, ct = sc.cos;
-    // e_c = ct e_c0 + st e_n0, e_n = ct e_n0 - st e_c0.
-    const double w_c0 = air_c - r * rate_c, w_n0 = air_n - r * rate_n;
-    const double theta_rate = pitch.rate + x * twist.rate;
-    SectionInput in;
-    in.w_c = ct * w_c0 + st * w_n0;
-    in.w_n = ct * w_n0 - st * w_c0;
-    // d(W . e_n)/dt = -r (d2e_s/dt2 . e_n) + W . (omega x e_n), omega = omega0 + thetadot e_s,
-    // e_s x e_n = -e_c (thesis eq. 3.8 differentiated in the rotating section frame).
-    const double w_dot_omega_x_en = ct * (air_xn - r * rate_xn) - st * (air_xc - r * rate_xc) -
-                                    theta_rate * in.w_c;
-    in.w_n_rate = -r * (ct * acc_n - st * acc_c) + w_dot_omega_x_en;
-    in.alpha_rate = theta_rate + frame_rate;
-    in.alpha_acc = pitch.acceleration + x * twist.acceleration + frame_acc;
-    if (first) {
-      sections_[i].start(in);
-    } else {
-      sections_[i].advance(in, dt);
-    }
-    cos_theta_[i] = ct;
-    sin_theta_[i] = st;
-    section_rate_[i] = in.alpha_rate;
-    speed_[i] = sections_[i].speed();
-    alpha_us_[i] = sections_[i].alpha_unsteady();
+  const SectionInputArrays& in = sections_.inputs();
+  if (first) {
+    sections_.start();
+  } else {
+    sections_.advance(dt);
   }
 
   WingStep out;
   if (finite_span && mode_ != FiniteSpanMode::kNone) {
-    out.lifting_line_iterations = lifting_line_.solve(speed_.data(), alpha_us_.data(),
-                                                      *design_.airfoil, tolerance_,
-                                                      max_iterations_, alpha_i_.data());
+    out.lifting_line_iterations =
+        lifting_line_.solve(sections_.speed(), sections_.alpha_unsteady(), *design_.airfoil,
+                            tolerance_, max_iterations_, alpha_i_.data());
     out.lifting_line_converged = lifting_line_.converged();
   } else {
     std::fill(alpha_i_.begin(), alpha_i_.end(), 0.0);
@@ -194,28 +228,28 @@ WingStep Wing::evaluate(double t, double dt, bool first, bool finite_span) {
   // unpitched frame, its first moment in r, and the pitching moments; then
   // F = S_c e_c0 + S_n e_n0, M = root x F + e_s x (R_c e_c0 + R_n e_n0) + (sum m) e_s,
   // P = -sum(f . r de_s/dt + m omega . e_s) (model.md §4).
+  out.out_of_range = sections_.compute_loads(alpha_i_.data());
+  const SectionLoadArrays& loads = sections_.loads();
   double s_c = 0.0, s_n = 0.0, r_c = 0.0, r_n = 0.0, m_sum = 0.0, m_power = 0.0;
   for (std::size_t i = 0; i < n; ++i) {
-    const SectionLoads s = sections_[i].loads(alpha_i_[i]);
     const double ct = cos_theta_[i], st = sin_theta_[i], dr = dr_[i];
-    f_c0_[i] = s.f_c * ct - s.f_n * st;
-    f_n0_[i] = s.f_c * st + s.f_n * ct;
+    f_c0_[i] = loads.f_c[i] * ct - loads.f_n[i] * st;
+    f_n0_[i] = loads.f_c[i] * st + loads.f_n[i] * ct;
     const double f_c0 = f_c0_[i] * dr, f_n0 = f_n0_[i] * dr;
     s_c += f_c0;
     s_n += f_n0;
     r_c += r_[i] * f_c0;
     r_n += r_[i] * f_n0;
-    const double m = s.m_pitch_axis * dr;
+    const double m = loads.m_pitch_axis[i] * dr;
     m_sum += m;
-    m_power += m * section_rate_[i];
-    out.axis_moment += s.m_moment_axis * dr;
-    out.out_of_range += s.out_of_range ? 1 : 0;
+    m_power += m * in.alpha_rate[i];
+    out.axis_moment += loads.m_moment_axis[i] * dr;
   }
   e_c0_ = e_c0;
   e_n0_ = e_n0;
   out.force = s_c * e_c0 + s_n * e_n0;
   out.moment = root_.cross(out.force) + e_s.cross(r_c * e_c0 + r_n * e_n0) + m_sum * e_s;
-  out.power = -(r_c * rate_c + r_n * rate_n) - m_power;
+  out.power = -(r_c * f.rate_c + r_n * f.rate_n) - m_power;
   out.flap_deg = beta.value / kDeg;
   out.sweep_deg = lam.value / kDeg;
   out.pitch_root_deg = pitch.value / kDeg;

@@ -1,0 +1,51 @@
+// Runs an element loop compiled for the widest vector instructions the processor has
+// (private to the solver).
+//
+// run_vectorised(body) calls `body`, a lambda marked FLAPIR_INLINE_BODY whose loops are
+// branch-free and marked `omp simd`, through a wrapper compiled for AVX2 when the processor has
+// it, else as the baseline (SSE2) build. The body is inlined into each wrapper and so compiled
+// twice; both variants execute the same IEEE operations per element (no fused multiply-add:
+// -ffp-contract=off), so results do not depend on the variant. x86-64 with GCC or Clang;
+// elsewhere the body runs as compiled.
+//
+// AVX-512 is not used: measured on a Xeon with it (solver_benchmark), 8-wide loops were 6 %
+// faster on a 50-element step but 7 % slower on the default design's 20-element evaluation.
+#pragma once
+
+#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
+#define FLAPIR_X86_DISPATCH 1
+#define FLAPIR_INLINE_BODY __attribute__((always_inline))
+#else
+#define FLAPIR_X86_DISPATCH 0
+#define FLAPIR_INLINE_BODY
+#endif
+
+#include <cstdlib>
+
+namespace flapir::detail {
+
+#if FLAPIR_X86_DISPATCH
+// Whether to use AVX2: the processor has it and the environment variable FLAPIR_NO_AVX2 is
+// not set (which selects the baseline build, to compare the two). Decided once.
+inline bool has_avx2() {
+  static const bool avx2 =
+      __builtin_cpu_supports("avx2") && std::getenv("FLAPIR_NO_AVX2") == nullptr;
+  return avx2;
+}
+
+template <class Body>
+__attribute__((target("avx2"))) auto run_avx2(const Body& body) {
+  return body();
+}
+#endif
+
+// Returns what `body` returns.
+template <class Body>
+auto run_vectorised(const Body& body) {
+#if FLAPIR_X86_DISPATCH
+  if (has_avx2()) return run_avx2(body);
+#endif
+  return body();
+}
+
+}  // namespace flapir::detail
