@@ -106,8 +106,9 @@ class SectionArray {
   // Wagner deficiency functions and last input, unsteady and wake-induced angles.
   std::vector<double> u_, inv_u_, alpha_n_, q_eq_, wagner_x_, wagner_y_, wagner_q_;
   std::vector<double> alpha_us_, alpha_wake_;
-  // Work: the last step's speed, rotation of the relative wind.
-  std::vector<double> u_last_, sin_delta_, cos_delta_;
+  // Work: the last step's speed; rotation of the relative wind by delta = wake- plus
+  // span-induced angle.
+  std::vector<double> u_last_, delta_, sin_delta_, cos_delta_;
   SectionLoadArrays loads_;
 };
 

@@ -81,7 +81,7 @@ class Wing {
   SectionArray sections_;
   LiftingLine lifting_line_;
   // Work arrays (sized once).
-  std::vector<double> alpha_i_, cos_theta_, sin_theta_;
+  std::vector<double> alpha_i_, theta_, cos_theta_, sin_theta_;
   std::vector<double> f_c0_, f_n0_;               // last step's force per span, unpitched frame
   Eigen::Vector3d e_c0_ = Eigen::Vector3d::UnitX(), e_n0_ = -Eigen::Vector3d::UnitZ();
 };

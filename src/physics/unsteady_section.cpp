@@ -21,31 +21,12 @@ SectionArray::SectionArray(const std::vector<double>& chords, const SectionParam
     b_.push_back(0.5 * c);
     two_over_chord_.push_back(2.0 / c);
   }
-  for (std::vector<double>* v : {&in_.w_c,
-                                 &in_.w_n,
-                                 &in_.w_n_rate,
-                                 &in_.alpha_rate,
-                                 &in_.alpha_acc,
-                                 &u_,
-                                 &inv_u_,
-                                 &alpha_n_,
-                                 &q_eq_,
-                                 &wagner_x_,
-                                 &wagner_y_,
-                                 &wagner_q_,
-                                 &alpha_us_,
-                                 &alpha_wake_,
-                                 &u_last_,
-                                 &sin_delta_,
-                                 &cos_delta_,
-                                 &loads_.f_c,
-                                 &loads_.f_n,
-                                 &loads_.m_pitch_axis,
-                                 &loads_.m_moment_axis,
-                                 &loads_.cl,
-                                 &loads_.cd,
-                                 &loads_.cm_pitch_axis,
-                                 &loads_.alpha_eff})
+  for (std::vector<double>* v :
+       {&in_.w_c, &in_.w_n, &in_.w_n_rate, &in_.alpha_rate, &in_.alpha_acc, &u_, &inv_u_,
+        &alpha_n_, &q_eq_, &wagner_x_, &wagner_y_, &wagner_q_, &alpha_us_, &alpha_wake_,
+        &u_last_, &delta_, &sin_delta_, &cos_delta_, &loads_.f_c, &loads_.f_n,
+        &loads_.m_pitch_axis, &loads_.m_moment_axis, &loads_.cl, &loads_.cd,
+        &loads_.cm_pitch_axis, &loads_.alpha_eff})
     v->assign(n, 0.0);
 }
 
@@ -147,22 +128,10 @@ int SectionArray::compute_loads(const double* alpha_induced) {
     double* __restrict sin_delta = sin_delta_.data();
     double* __restrict cos_delta = cos_delta_.data();
     // Rotation of the relative wind by the wake- and span-induced angles delta.
-    int outside = 0;  // any argument outside sincos_reduced's range
-#pragma omp simd reduction(| : outside)
-    for (std::size_t i = 0; i < n; ++i) {
-      const double delta = alpha_wake[i] + alpha_i[i];
-      const detail::SinCos rot = detail::sincos_reduced(delta);
-      sin_delta[i] = rot.sin;
-      cos_delta[i] = rot.cos;
-      outside |= detail::sincos_reduced_valid(delta) ? 0 : 1;
-    }
-    if (outside != 0) {  // |delta| >= 1e5: only at speeds near kSpeedFloor
-      for (std::size_t i = 0; i < n; ++i) {
-        const detail::SinCos rot = detail::sincos(alpha_wake[i] + alpha_i[i]);
-        sin_delta[i] = rot.sin;
-        cos_delta[i] = rot.cos;
-      }
-    }
+    double* __restrict delta = delta_.data();
+#pragma omp simd
+    for (std::size_t i = 0; i < n; ++i) delta[i] = alpha_wake[i] + alpha_i[i];
+    detail::sincos_each(n, delta, sin_delta, cos_delta);
 
     const double* __restrict chord = chord_.data();
     const double* __restrict b_arr = b_.data();

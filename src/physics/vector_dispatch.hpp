@@ -20,7 +20,11 @@
 #define FLAPIR_INLINE_BODY
 #endif
 
+#include <cmath>
+#include <cstddef>
 #include <cstdlib>
+
+#include "flapir/detail/fast_math.hpp"
 
 namespace flapir::detail {
 
@@ -46,6 +50,27 @@ auto run_vectorised(const Body& body) {
   if (has_avx2()) return run_avx2(body);
 #endif
   return body();
+}
+
+// s[i] = sin(x[i]), c[i] = cos(x[i]) for i < n, for use inside a run_vectorised body: one
+// vectorised loop of sincos_reduced, then the C library for the rare arguments outside its
+// range (|x| >= 1e5, NaN, infinities).
+FLAPIR_INLINE_BODY inline void sincos_each(std::size_t n, const double* __restrict x,
+                                           double* __restrict s, double* __restrict c) {
+  int outside = 0;
+#pragma omp simd reduction(| : outside)
+  for (std::size_t i = 0; i < n; ++i) {
+    const SinCos sc = sincos_reduced(x[i]);
+    s[i] = sc.sin;
+    c[i] = sc.cos;
+    outside |= sincos_reduced_valid(x[i]) ? 0 : 1;
+  }
+  if (outside == 0) return;
+  for (std::size_t i = 0; i < n; ++i) {
+    const SinCos sc = sincos(x[i]);
+    s[i] = sc.sin;
+    c[i] = sc.cos;
+  }
 }
 
 }  // namespace flapir::detail

@@ -11,7 +11,6 @@
 #include <cmath>
 #include <numbers>
 
-#include "flapir/detail/fast_math.hpp"
 #include "vector_dispatch.hpp"
 
 namespace flapir {
@@ -93,6 +92,7 @@ Wing::Wing(const WingDesign& design, const FlightCondition& flight, double frequ
   alpha_i_.assign(n, 0.0);
   f_c0_.assign(n, 0.0);
   f_n0_.assign(n, 0.0);
+  theta_.assign(n, 0.0);
   cos_theta_.assign(n, 1.0);
   sin_theta_.assign(n, 0.0);
 }
@@ -126,22 +126,10 @@ void Wing::set_section_inputs(const FrameProjections& f, const AngleState& pitch
     double* __restrict sin_theta = sin_theta_.data();
     double* __restrict cos_theta = cos_theta_.data();
     // Section pitch theta = pitch + (r/R) twist (eq. 3.3), its sine and cosine.
-    int outside = 0;  // any argument outside sincos_reduced's range
-#pragma omp simd reduction(| : outside)
-    for (std::size_t i = 0; i < n; ++i) {
-      const double theta = pitch.value + x[i] * twist.value;
-      const detail::SinCos sc = detail::sincos_reduced(theta);
-      sin_theta[i] = sc.sin;
-      cos_theta[i] = sc.cos;
-      outside |= detail::sincos_reduced_valid(theta) ? 0 : 1;
-    }
-    if (outside != 0) {  // |theta| >= 1e5 rad: not a sensible design, but still a defined one
-      for (std::size_t i = 0; i < n; ++i) {
-        const detail::SinCos sc = detail::sincos(pitch.value + x[i] * twist.value);
-        sin_theta[i] = sc.sin;
-        cos_theta[i] = sc.cos;
-      }
-    }
+    double* __restrict theta = theta_.data();
+#pragma omp simd
+    for (std::size_t i = 0; i < n; ++i) theta[i] = pitch.value + x[i] * twist.value;
+    detail::sincos_each(n, theta, sin_theta, cos_theta);
 
     SectionInputArrays& in = sections_.inputs();
     double* __restrict w_c = in.w_c.data();
