@@ -101,5 +101,48 @@ TEST(SectionArray, EveryElementEqualsTheSameElementAdvancedAloneBitForBit) {
   EXPECT_EQ(together.speed()[5], 0.0);
 }
 
+// start() forgets the previous run entirely, even one that went non-finite: a restarted array
+// gives exactly a fresh array's results (Wing::start restarts its elements for each simulation).
+TEST(SectionArray, RestartAfterANonFiniteRunEqualsAFreshStart) {
+  const AirfoilPolar polar = AirfoilPolar::thin_airfoil(30.0);
+  SectionParameters common;
+  common.polar = &polar;
+  const std::vector<double> chords = {0.05, 0.1, 0.2};
+  SectionArray used(chords, common), fresh(chords, common);
+  auto fill = [](SectionArray& s, int j, double w_c) {
+    for (std::size_t k = 0; k < s.size(); ++k) {
+      const SectionInput e = kinematics(static_cast<int>(k) * 4, j, 1e-3);
+      s.inputs().w_c[k] = w_c;
+      s.inputs().w_n[k] = e.w_n;
+      s.inputs().w_n_rate[k] = e.w_n_rate;
+      s.inputs().alpha_rate[k] = e.alpha_rate;
+      s.inputs().alpha_acc[k] = e.alpha_acc;
+    }
+  };
+  const std::vector<double> induced(chords.size(), 0.0);
+  fill(used, 0, -3.0);
+  used.start();
+  for (int j = 1; j < 20; ++j) {
+    fill(used, j, j < 10 ? -3.0 : std::nan(""));
+    used.advance(1e-3);
+  }
+  ASSERT_TRUE(std::isnan(used.alpha_geometric()[0]));
+  for (int j = 0; j < 50; ++j) {
+    for (SectionArray* s : {&used, &fresh}) {
+      fill(*s, j, -3.0);
+      if (j == 0) {
+        s->start();
+      } else {
+        s->advance(1e-3);
+      }
+      s->compute_loads(induced.data());
+    }
+    for (std::size_t k = 0; k < chords.size(); ++k) {
+      ASSERT_EQ(used.alpha_geometric()[k], fresh.alpha_geometric()[k]) << k << " " << j;
+      ASSERT_EQ(used.loads().f_n[k], fresh.loads().f_n[k]) << k << " " << j;
+    }
+  }
+}
+
 }  // namespace
 }  // namespace flapir

@@ -5,6 +5,7 @@
 // picks the widest vector instructions of the processor; results do not depend on the choice.
 #include "flapir/unsteady_section.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 
@@ -21,6 +22,7 @@ SectionArray::SectionArray(const std::vector<double>& chords, const SectionParam
     b_.push_back(0.5 * c);
     two_over_chord_.push_back(2.0 / c);
   }
+  // clang-format off
   for (std::vector<double>* v :
        {&in_.w_c, &in_.w_n, &in_.w_n_rate, &in_.alpha_rate, &in_.alpha_acc, &u_, &inv_u_,
         &alpha_n_, &q_eq_, &wagner_x_, &wagner_y_, &wagner_q_, &alpha_us_, &alpha_wake_,
@@ -28,6 +30,7 @@ SectionArray::SectionArray(const std::vector<double>& chords, const SectionParam
         &loads_.m_pitch_axis, &loads_.m_moment_axis, &loads_.cl, &loads_.cd,
         &loads_.cm_pitch_axis, &loads_.alpha_eff})
     v->assign(n, 0.0);
+  // clang-format on
 }
 
 void SectionArray::update_kinematics(bool first) {
@@ -43,7 +46,9 @@ void SectionArray::update_kinematics(bool first) {
     double* __restrict alpha_n = alpha_n_.data();
     double* __restrict q_eq = q_eq_.data();
     const double a = a_;
-    const double unwrap = first ? 0.0 : kTwoPi;  // the first step has no last angle
+    // The first step has no last angle: no unwrapping (start() zeroes alpha_n, so that
+    // turns * 0 is 0; a multiplication vectorises better here than a select).
+    const double unwrap = first ? 0.0 : kTwoPi;
 #pragma omp simd
     for (std::size_t i = 0; i < n; ++i) {
       const double speed = std::sqrt(w_c[i] * w_c[i] + w_n[i] * w_n[i]);
@@ -74,6 +79,7 @@ inline void set_angles(double q_eff, double q_eq, double u, double inv_u, double
 }  // namespace
 
 void SectionArray::start() {
+  std::fill(alpha_n_.begin(), alpha_n_.end(), 0.0);  // a finite last angle (see update_kinematics)
   update_kinematics(true);
   const std::size_t n = size();
   for (std::size_t i = 0; i < n; ++i) {
