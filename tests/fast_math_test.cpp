@@ -4,7 +4,9 @@
 
 #include <gtest/gtest.h>
 
+#include <bit>
 #include <cmath>
+#include <cstdint>
 #include <random>
 
 namespace flapir {
@@ -88,6 +90,19 @@ TEST(FastMath, SinCosQuadrantsSelectAndSignCorrectly) {
       EXPECT_NEAR(sc.sin, std::sin(x), 4e-16) << x;
       EXPECT_NEAR(sc.cos, std::cos(x), 4e-16) << x;
       EXPECT_EQ(std::signbit(sc.sin), std::signbit(std::sin(x))) << x;
+    }
+  }
+}
+
+// select(c, a, b) is c ? a : b to the bit, for signed zeros, infinities and NaN too.
+TEST(FastMath, SelectPicksTheOperandBitForBit) {
+  const double values[] = {0.0, -0.0, 1.5, -HUGE_VAL, std::nan("")};
+  for (double a : values) {
+    for (double b : values) {
+      EXPECT_EQ(std::bit_cast<std::uint64_t>(detail::select(true, a, b)),
+                std::bit_cast<std::uint64_t>(a));
+      EXPECT_EQ(std::bit_cast<std::uint64_t>(detail::select(false, a, b)),
+                std::bit_cast<std::uint64_t>(b));
     }
   }
 }

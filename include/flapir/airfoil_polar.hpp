@@ -8,6 +8,8 @@
 #include <string>
 #include <vector>
 
+#include "flapir/detail/fast_math.hpp"
+
 namespace flapir {
 
 // Coefficients at one angle. `cl_slope` is dc_l/dalpha (1/rad) of the interpolant.
@@ -91,6 +93,9 @@ inline PolarTable AirfoilPolar::table() const {
 }
 
 inline PolarPoint PolarTable::lookup(double a_in) const {
+  // Every table read is unconditional and in bounds, and the results are picked with
+  // detail::select: a read the compiler made conditional would be a masked gather, which it
+  // does not vectorise.
   const double lo = alpha[0], hi = alpha[last_row];
   const bool below = !(a_in >= lo);  // also NaN: held at the first row
   const bool above = a_in > hi;
@@ -98,15 +103,21 @@ inline PolarPoint PolarTable::lookup(double a_in) const {
   const int b = static_cast<int>((a - bucket_origin) * bucket_inv_width);
   const int start = bucket[b < last_bucket ? b : last_bucket];
   // A bucket is narrower than every segment: the angle lies in its first segment or the next.
-  const int i = start < last_segment && alpha[start + 1] < a ? start + 1 : start;
+  const double next = alpha[start + 1];
+  // (Integer arithmetic, not a select: the compiler would turn alpha[i] below into a
+  // conditional load reusing `next`.)
+  const int i = start + (static_cast<int>(start < last_segment) & static_cast<int>(next < a));
   const double w = (a - alpha[i]) / (alpha[i + 1] - alpha[i]);
   const double cl_in = cl[i] + w * (cl[i + 1] - cl[i]);
   const double cd_in = cd[i] + w * (cd[i + 1] - cd[i]);
   const double cm_in = cm[i] + w * (cm[i + 1] - cm[i]);
+  const double slope_in = slope[i];
+  // An outside angle holds the first or the last row.
   const bool out = below || above;
-  const int end = below ? 0 : last_row;  // the row an outside angle holds
-  return {out ? cl[end] : cl_in, out ? cd[end] : cd_in, out ? cm[end] : cm_in, out ? 0.0 : slope[i],
-          out};
+  using detail::select;
+  return {select(out, select(below, cl[0], cl[last_row]), cl_in),
+          select(out, select(below, cd[0], cd[last_row]), cd_in),
+          select(out, select(below, cm[0], cm[last_row]), cm_in), select(out, 0.0, slope_in), out};
 }
 
 }  // namespace flapir

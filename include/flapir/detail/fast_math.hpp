@@ -39,6 +39,15 @@ inline constexpr double kLn2Lo = 1.90821492927058770002e-10;
 inline constexpr double kLog2e = 1.44269504088896338700e+00;
 }  // namespace fast_math
 
+// c ? a : b as bit operations. Unlike the conditional operator this leaves no branch for the
+// compiler to move the loads that produce a or b into (loads made conditional that way become
+// masked gathers, which are not vectorised); for selects between values read from tables.
+inline double select(bool c, double a, double b) {
+  const std::uint64_t mask = 0 - static_cast<std::uint64_t>(c);
+  return std::bit_cast<double>((std::bit_cast<std::uint64_t>(a) & mask) |
+                               (std::bit_cast<std::uint64_t>(b) & ~mask));
+}
+
 // x rounded to the nearest integer, ties to even (|x| < 2^51; NaN stays NaN).
 inline double round_to_integer(double x) { return (x + fast_math::kShifter) - fast_math::kShifter; }
 
@@ -102,11 +111,11 @@ inline double atan2(double y, double x) {
   const double ax = std::abs(x), ay = std::abs(y);
   const bool swap = ay > ax;
   const double num = swap ? ax : ay, den = swap ? ay : ax;
-  const double ratio = num / den;
-  const double t = den == 0.0 ? 0.0 : ratio;  // NaN stays NaN
-  const bool upper = t > 0.66;
-  const double shifted = (t - 1.0) / (t + 1.0);
-  const double v = upper ? shifted : t;
+  // t = num / den; for t > 0.66, v = (t - 1) / (t + 1) = (num - den) / (num + den): one
+  // division either way.
+  const bool upper = num > 0.66 * den;
+  const double ratio = (upper ? num - den : num) / (upper ? num + den : den);
+  const double v = den == 0.0 ? 0.0 : ratio;  // (0, 0); NaN stays NaN
   const double z = v * v;
   const double pz = (((p0 * z + p1) * z + p2) * z + p3) * z + p4;
   const double qz = ((((z + q1) * z + q2) * z + q3) * z + q4) * z + q5;
