@@ -8,8 +8,9 @@
 // -ffp-contract=off), so results do not depend on the variant. x86-64 with GCC or Clang;
 // elsewhere the body runs as compiled.
 //
-// AVX-512 is not used: measured on a Xeon with it (solver_benchmark), 8-wide loops were 6 %
-// faster on a 50-element step but 7 % slower on the default design's 20-element evaluation.
+// AVX-512 is not used: measured on a Xeon with it (solver_benchmark), 8-wide loops were 15 %
+// faster on a 50-element step but 10 % slower on the default design's 20-element evaluation,
+// which is what the optimiser runs.
 #pragma once
 
 #if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
