@@ -1,8 +1,8 @@
 // Blade elements: apparent mass + Wagner-lagged circulatory loads (model.md §2).
 //
 // The element loops are written branch-free (selects, not ifs; detail::fast_math for the
-// transcendental functions), marked `omp simd`, and run through detail::run_vectorised, which
-// picks the widest vector instructions of the processor; results do not depend on the choice.
+// transcendental functions), marked `omp simd`, and run through detail::run_vectorised (AVX2
+// when the processor has it); results do not depend on the variant.
 #include "flapir/unsteady_section.hpp"
 
 #include <algorithm>

@@ -1,5 +1,4 @@
-// Runs an element loop compiled for the widest vector instructions the processor has
-// (private to the solver).
+// Runs an element loop as AVX2 code when the processor has it (private to the solver).
 //
 // run_vectorised(body) calls `body`, a lambda marked FLAPIR_INLINE_BODY whose loops are
 // branch-free and marked `omp simd`, through a wrapper compiled for AVX2 when the processor has

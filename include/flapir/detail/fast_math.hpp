@@ -139,18 +139,16 @@ inline double exp(double x) {
   const double shifted = xc * kLog2e + kShifter;
   const double k = shifted - kShifter;
   const double r = (xc - k * kLn2Hi) - k * kLn2Lo;
+  // p = 1/2! + r/3! + ... + r^11/13! by Horner's rule (written out: a loop here would not
+  // vectorise).
   constexpr double e2 = inv_factorial(2), e3 = inv_factorial(3), e4 = inv_factorial(4),
                    e5 = inv_factorial(5), e6 = inv_factorial(6), e7 = inv_factorial(7),
                    e8 = inv_factorial(8), e9 = inv_factorial(9), e10 = inv_factorial(10),
                    e11 = inv_factorial(11), e12 = inv_factorial(12), e13 = inv_factorial(13);
-  const double p =
-      e2 +
-      r * (e3 +
-           r * (e4 +
-                r * (e5 +
-                     r * (e6 + r * (e7 + r * (e8 + r * (e9 + r * (e10 +
-                                                                  r * (e11 +
-                                                                       r * (e12 + r * e13))))))))));
+  // clang-format off
+  const double p = e2 + r * (e3 + r * (e4 + r * (e5 + r * (e6 + r * (e7 + r * (e8 + r * (e9 +
+                   r * (e10 + r * (e11 + r * (e12 + r * e13))))))))));
+  // clang-format on
   const double er = 1.0 + (r + r * r * p);
   // The low bits of `shifted` hold k (two's complement within the mantissa): shifting k + 1023
   // into the exponent field gives 2^k for -1022 <= k <= 1023.
