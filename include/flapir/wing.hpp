@@ -50,9 +50,7 @@ class Wing {
   // unit span in body axes at the last step (N/m), for spanwise distributions.
   const std::vector<double>& radii() const { return r_; }
   const std::vector<double>& widths() const { return dr_; }
-  Eigen::Vector3d force_per_span(std::size_t i) const {
-    return f_c0_[i] * e_c0_ + f_n0_[i] * e_n0_;
-  }
+  Eigen::Vector3d force_per_span(std::size_t i) const;
   const LiftingLine& lifting_line() const { return lifting_line_; }
 
  private:
@@ -82,7 +80,7 @@ class Wing {
   LiftingLine lifting_line_;
   // Work arrays (sized once).
   std::vector<double> alpha_i_, theta_, cos_theta_, sin_theta_;
-  std::vector<double> f_c0_, f_n0_;               // last step's force per span, unpitched frame
+  // The last step's unpitched section frame (force_per_span).
   Eigen::Vector3d e_c0_ = Eigen::Vector3d::UnitX(), e_n0_ = -Eigen::Vector3d::UnitZ();
 };
 

@@ -5,9 +5,9 @@
 // when the processor has it); results do not depend on the variant.
 #include "flapir/unsteady_section.hpp"
 
-#include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <utility>
 
 #include "flapir/detail/fast_math.hpp"
 #include "flapir/wagner.hpp"
@@ -46,9 +46,6 @@ void SectionArray::update_kinematics(bool first) {
     double* __restrict alpha_n = alpha_n_.data();
     double* __restrict q_eq = q_eq_.data();
     const double a = a_;
-    // The first step has no last angle: no unwrapping (start() zeroes alpha_n, so that
-    // turns * 0 is 0; a multiplication vectorises better here than a select).
-    const double unwrap = first ? 0.0 : kTwoPi;
 #pragma omp simd
     for (std::size_t i = 0; i < n; ++i) {
       const double speed = std::sqrt(w_c[i] * w_c[i] + w_n[i] * w_n[i]);
@@ -58,7 +55,8 @@ void SectionArray::update_kinematics(bool first) {
       // does not make the wake input jump by 2 pi.
       const double raw = detail::atan2(w_n[i], -w_c[i]);
       const double turns = detail::round_to_integer((alpha_n[i] - raw) * kInvTwoPi);
-      const double alpha = raw + turns * unwrap;
+      // (The first step has no last angle.)
+      const double alpha = detail::select(first, raw, raw + turns * kTwoPi);
       alpha_n[i] = alpha;
       // Three-quarter-chord input on U alpha_eq (eqs. 3.14-3.15): q = U alpha_n + b (1/2 - a)
       // alphadot.
@@ -79,7 +77,6 @@ inline void set_angles(double q_eff, double q_eq, double u, double inv_u, double
 }  // namespace
 
 void SectionArray::start() {
-  std::fill(alpha_n_.begin(), alpha_n_.end(), 0.0);  // a finite last angle (see update_kinematics)
   update_kinematics(true);
   const std::size_t n = size();
   for (std::size_t i = 0; i < n; ++i) {
@@ -95,7 +92,7 @@ void SectionArray::start() {
 
 void SectionArray::advance(double dt) {
   const std::size_t n = size();
-  u_last_ = u_;  // (sizes equal: no allocation)
+  std::swap(u_last_, u_);  // the last speeds; update_kinematics overwrites all of u_
   update_kinematics(false);
   detail::run_vectorised([&]() FLAPIR_INLINE_BODY {
     const double* __restrict two_over_chord = two_over_chord_.data();

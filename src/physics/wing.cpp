@@ -90,8 +90,6 @@ Wing::Wing(const WingDesign& design, const FlightCondition& flight, double frequ
     lifting_line_ = LiftingLine(eta, points, chords, mirror);
   }
   alpha_i_.assign(n, 0.0);
-  f_c0_.assign(n, 0.0);
-  f_n0_.assign(n, 0.0);
   theta_.assign(n, 0.0);
   cos_theta_.assign(n, 1.0);
   sin_theta_.assign(n, 0.0);
@@ -106,6 +104,13 @@ double Wing::mean_tip_speed(double frequency_hz, int samples) const {
     sum += span_ * std::hypot(b.rate, l.rate * std::cos(b.value));
   }
   return sum / samples;
+}
+
+Eigen::Vector3d Wing::force_per_span(std::size_t i) const {
+  // The section force (f_c e_c + f_n e_n) with e_c, e_n the pitched frame (see the top).
+  const SectionLoadArrays& l = sections_.loads();
+  const double ct = cos_theta_[i], st = sin_theta_[i];
+  return (l.f_c[i] * ct - l.f_n[i] * st) * e_c0_ + (l.f_c[i] * st + l.f_n[i] * ct) * e_n0_;
 }
 
 WingStep Wing::start(bool finite_span) {
@@ -221,9 +226,8 @@ WingStep Wing::evaluate(double t, double dt, bool first, bool finite_span) {
   double s_c = 0.0, s_n = 0.0, r_c = 0.0, r_n = 0.0, m_sum = 0.0, m_power = 0.0;
   for (std::size_t i = 0; i < n; ++i) {
     const double ct = cos_theta_[i], st = sin_theta_[i], dr = dr_[i];
-    f_c0_[i] = loads.f_c[i] * ct - loads.f_n[i] * st;
-    f_n0_[i] = loads.f_c[i] * st + loads.f_n[i] * ct;
-    const double f_c0 = f_c0_[i] * dr, f_n0 = f_n0_[i] * dr;
+    const double f_c0 = (loads.f_c[i] * ct - loads.f_n[i] * st) * dr;
+    const double f_n0 = (loads.f_c[i] * st + loads.f_n[i] * ct) * dr;
     s_c += f_c0;
     s_n += f_n0;
     r_c += r_[i] * f_c0;
