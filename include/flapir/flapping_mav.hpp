@@ -65,7 +65,11 @@ struct SummaryOutput {
 std::vector<SummaryOutput> summary_outputs(const Summary& summary);
 
 // Their names, in the same order (the index of a name is its place in summary_outputs()).
-std::vector<std::string> summary_output_names();
+// Built once.
+const std::vector<std::string>& summary_output_names();
+
+// Their values alone, in the same order (for callers that resolved names to places once).
+std::vector<double> summary_output_values(const Summary& summary);
 
 // Time history of the averaged cycles: one row per step, columns named with units. Per wing
 // pair "<name>.<column>": flap angle (deg) and rate (deg/s; downstroke < 0), sweep, root and

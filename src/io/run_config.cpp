@@ -46,7 +46,7 @@ std::string name_of(Enum value, const std::vector<std::pair<std::string, Enum>>&
 std::string checked_output(const Section& s, const std::string& key) {
   s.require(key, "a solver output, e.g. mean.lift_N or propulsive_efficiency");
   const std::string name = s.text(key, "");
-  const std::vector<std::string> names = summary_output_names();
+  const std::vector<std::string>& names = summary_output_names();
   if (std::find(names.begin(), names.end(), name) == names.end())
     throw InputError(s.file(), line_of(s.raw(key)), s.key(key),
                      "unknown output '" + name + "'; did you mean '" + nearest(name, names) +

@@ -94,8 +94,11 @@ Coefficients FlappingMAV::coefficients(const Loads& l) const {
           l.mx / qsc,  l.my / qsc,    l.mz / qsc, l.power / (qs * reference_speed_)};
 }
 
-std::vector<SummaryOutput> summary_outputs(const Summary& s) {
-  std::vector<SummaryOutput> out;
+namespace {
+// Calls visit(set, quantity, value) for every named result, in summary_outputs() order
+// (set is "" for propulsive_efficiency): the one list of names and values.
+template <class Visit>
+void visit_outputs(const Summary& s, Visit&& visit) {
   const std::pair<const char*, std::pair<const Loads*, const Coefficients*>> sets[] = {
       {"mean", {&s.mean, &s.mean_coefficients}},
       {"downstroke", {&s.downstroke, &s.downstroke_coefficients}},
@@ -108,14 +111,40 @@ std::vector<SummaryOutput> summary_outputs(const Summary& s) {
         {"Fy_N", l.fy},     {"Fz_N", l.fz},         {"Mx_Nm", l.mx},      {"My_Nm", l.my},
         {"Mz_Nm", l.mz},    {"CL", c.cl},           {"CT", c.ct},         {"CP", c.cp},
         {"CFx", c.cfx},     {"CFz", c.cfz},         {"CMy", c.cmy}};
-    for (const auto& [q, v] : rows) out.push_back({std::string(set) + "." + q, v});
+    for (const auto& [q, v] : rows) visit(set, q, v);
   }
   const std::pair<const char*, double> extremes[] = {
       {"lift_max_N", s.peak_lift},     {"lift_min_N", s.min_lift},
       {"thrust_max_N", s.peak_thrust}, {"thrust_min_N", s.min_thrust},
       {"power_max_W", s.peak_power},   {"power_min_W", s.min_power}};
-  for (const auto& [q, v] : extremes) out.push_back({std::string("extremes.") + q, v});
-  out.push_back({"propulsive_efficiency", s.efficiency});
+  for (const auto& [q, v] : extremes) visit("extremes", q, v);
+  visit("", "propulsive_efficiency", s.efficiency);
+}
+}  // namespace
+
+const std::vector<std::string>& summary_output_names() {
+  static const std::vector<std::string> names = [] {
+    std::vector<std::string> out;
+    visit_outputs(Summary{}, [&](const char* set, const char* quantity, double) {
+      out.push_back(*set ? std::string(set) + "." + quantity : std::string(quantity));
+    });
+    return out;
+  }();
+  return names;
+}
+
+std::vector<double> summary_output_values(const Summary& s) {
+  std::vector<double> out;
+  out.reserve(summary_output_names().size());
+  visit_outputs(s, [&](const char*, const char*, double v) { out.push_back(v); });
+  return out;
+}
+
+std::vector<SummaryOutput> summary_outputs(const Summary& s) {
+  const std::vector<std::string>& names = summary_output_names();
+  const std::vector<double> values = summary_output_values(s);
+  std::vector<SummaryOutput> out;
+  for (std::size_t i = 0; i < names.size(); ++i) out.push_back({names[i], values[i]});
   return out;
 }
 
@@ -126,12 +155,6 @@ std::vector<double> History::column(const std::string& name) const {
   std::vector<double> out;
   for (std::size_t r = 0; r < rows(); ++r) out.push_back(values[r * columns.size() + c]);
   return out;
-}
-
-std::vector<std::string> summary_output_names() {
-  std::vector<std::string> names;
-  for (const SummaryOutput& o : summary_outputs(Summary{})) names.push_back(o.name);
-  return names;
 }
 
 Summary FlappingMAV::simulate(History* history) {

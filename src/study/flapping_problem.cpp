@@ -185,9 +185,9 @@ double design_value(const Design& design, const std::string& path) {
 
 namespace {
 
-// Place of output `name` in summary_outputs(); std::invalid_argument when there is none.
+// Place of output `name` in summary_output_names(); std::invalid_argument when there is none.
 std::size_t output_place(const std::string& name) {
-  const std::vector<std::string> names = summary_output_names();
+  const std::vector<std::string>& names = summary_output_names();
   const auto it = std::find(names.begin(), names.end(), name);
   if (it == names.end()) throw std::invalid_argument("unknown output '" + name + "'");
   return static_cast<std::size_t>(it - names.begin());
@@ -276,14 +276,14 @@ opt::Evaluation FlappingProblem::evaluation_of(const Summary& s) const {
     return e;
   }
   e.ok = true;
-  const std::vector<SummaryOutput> outputs = summary_outputs(s);
+  const std::vector<double> outputs = summary_output_values(s);
   for (std::size_t k = 0; k < objectives_.size(); ++k) {
-    const double v = outputs[objective_output_[k]].value;
+    const double v = outputs[objective_output_[k]];
     e.objectives.push_back(objectives_[k].maximize ? -v : v);
   }
   for (std::size_t k = 0; k < constraints_.size(); ++k) {
     const Constraint& c = constraints_[k];
-    const double v = outputs[constraint_output_[k]].value;
+    const double v = outputs[constraint_output_[k]];
     e.constraints.push_back((c.is_lower_bound ? c.bound - v : v - c.bound) / constraint_scale(k));
   }
   return e;

@@ -100,7 +100,7 @@ class FlappingProblem : public opt::Problem {
   std::vector<Objective> objectives_;
   std::vector<Constraint> constraints_;
   double max_out_of_polar_;
-  // Places of the objectives' and constraints' outputs in summary_outputs().
+  // Places of the objectives' and constraints' outputs in summary_output_values().
   std::vector<std::size_t> objective_output_, constraint_output_;
 };
 
