@@ -59,7 +59,8 @@ std::string csv_text(const std::string& s) {
 // An append-only log whose rows reach the disk (fsync) before the checkpoint names its size.
 class AppendLog {
  public:
-  explicit AppendLog(const fs::path& path) : path_(path.string()) {
+  explicit AppendLog(const fs::path& path)
+      : path_(path.string()), size_(static_cast<std::uint64_t>(fs::file_size(path))) {
     file_ = std::fopen(path_.c_str(), "ab");
     if (!file_) throw std::runtime_error("cannot open " + path_ + " for writing");
   }
@@ -70,16 +71,18 @@ class AppendLog {
   void write(const std::string& text) {
     if (std::fwrite(text.data(), 1, text.size(), file_) != text.size())
       throw std::runtime_error("cannot write " + path_);
+    size_ += text.size();
   }
   // Flushes (and fsyncs when `durable`); returns the file's size.
   std::uint64_t sync(bool durable) {
     if (std::fflush(file_) != 0 || (durable && ::fsync(fileno(file_)) != 0))
       throw std::runtime_error("cannot write " + path_);
-    return static_cast<std::uint64_t>(fs::file_size(path_));
+    return size_;
   }
 
  private:
   std::string path_;
+  std::uint64_t size_;  // the file's size: at opening plus what was written since
   std::FILE* file_;
 };
 
@@ -125,12 +128,16 @@ class Run {
     return hash_text(read_text(dir_ / "run.yaml") + read_text(dir_ / "base_design.yaml"));
   }
 
-  std::string evaluations_header() const {
-    std::string h = "generation,index";
+  // Header of variable_columns() + result_columns(): ",<path>...,<output>...,constraint:<output>...".
+  std::string design_columns_header() const {
+    std::string h;
     for (const auto& v : config_.variables) h += "," + v.path;
     for (const auto& o : config_.objectives) h += "," + o.output;
     for (const auto& c : config_.constraints) h += ",constraint:" + c.output;
-    return h + ",feasible,violation,time_s,failure\n";
+    return h;
+  }
+  std::string evaluations_header() const {
+    return "generation,index" + design_columns_header() + ",feasible,violation,time_s,failure\n";
   }
   std::string fitness_header() const {
     std::string h = "generation,evaluations";
@@ -296,11 +303,7 @@ class Run {
   void write_results(const Checkpoint& c, std::size_t best, const std::string& state) const {
     std::size_t chosen = 0;
     const std::vector<opt::Individual> designs = results(c, best, &chosen);
-    std::string csv = "chosen";
-    for (const auto& v : config_.variables) csv += "," + v.path;
-    for (const auto& o : config_.objectives) csv += "," + o.output;
-    for (const auto& k : config_.constraints) csv += ",constraint:" + k.output;
-    csv += ",feasible\n";
+    std::string csv = "chosen" + design_columns_header() + ",feasible\n";
     for (std::size_t i = 0; i < designs.size(); ++i)
       csv += std::string(i == chosen ? "1" : "0") + variable_columns(designs[i].x) +
              result_columns(designs[i].evaluation) + "," +
