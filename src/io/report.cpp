@@ -205,14 +205,6 @@ class Document {
   std::string missing_note_;
 };
 
-std::string strategy_name(const opt::DeSettings& s) {
-  const char* m = s.strategy == opt::Strategy::kRand1           ? "rand/1"
-                  : s.strategy == opt::Strategy::kBest1         ? "best/1"
-                  : s.strategy == opt::Strategy::kCurrentToBest1 ? "current-to-best/1"
-                                                                : "rand/2";
-  return std::string(m) + (s.crossover == opt::Crossover::kBinomial ? "/bin" : "/exp");
-}
-
 // Index of the middle step of the longest run of steps in one periodic cycle whose flap rate
 // has sign `sign` (-1: downstroke, the solver's d(flap)/dt < 0; +1: upstroke); -1 when there
 // is none.
@@ -364,7 +356,8 @@ ReportResult write_report(const std::string& run_dir_text, const ReportOptions& 
   doc.heading("Run");
   const opt::DeSettings& de = cfg.optimizer;
   const std::string algorithm =
-      std::string(multi ? "GDE3 (Pareto-based DE), " : "Differential Evolution ") + strategy_name(de) +
+      std::string(multi ? "GDE3 (Pareto-based DE), " : "Differential Evolution ") +
+      strategy_name(de.strategy) + ", " + crossover_name(de.crossover) + " crossover" +
       (de.self_adaptive ? ", self-adaptive F and CR (jDE; initial F " + display(de.f) + ", CR " + display(de.cr) + ")"
                         : ", F " + display(de.f) + ", CR " + display(de.cr)) +
       ", population " + std::to_string(ck.state.population.size()) +

@@ -67,6 +67,9 @@ std::vector<Section> items(const Section& top, const std::string& key, const std
 
 }  // namespace
 
+std::string strategy_name(opt::Strategy strategy) { return name_of(strategy, kStrategies); }
+std::string crossover_name(opt::Crossover crossover) { return name_of(crossover, kCrossovers); }
+
 RunConfig load_run_config(const std::string& path) {
   const YAML::Node root = detail::load_yaml_file(path, "run file");
   std::map<std::string, int> lines;
@@ -255,8 +258,8 @@ void write_run_config(const RunConfig& c, const std::string& design_file, const 
   e << YAML::EndSeq;
   const opt::DeSettings& d = c.optimizer;
   e << YAML::Key << "optimizer" << YAML::Value << YAML::BeginMap
-    << YAML::Key << "strategy" << YAML::Value << name_of(d.strategy, kStrategies)
-    << YAML::Key << "crossover" << YAML::Value << name_of(d.crossover, kCrossovers)
+    << YAML::Key << "strategy" << YAML::Value << strategy_name(d.strategy)
+    << YAML::Key << "crossover" << YAML::Value << crossover_name(d.crossover)
     << YAML::Key << "population" << YAML::Value << d.population
     << YAML::Key << "F" << YAML::Value << d.f << YAML::Key << "CR" << YAML::Value << d.cr
     << YAML::Key << "self_adaptive" << YAML::Value << d.self_adaptive

@@ -34,6 +34,11 @@ struct RunConfig {
 // a constraint without exactly one of min/max, and invalid optimiser settings.
 RunConfig load_run_config(const std::string& path);
 
+// The run-file names of a DE strategy ("rand/1", "best/1", "current-to-best/1", "rand/2") and
+// of a crossover ("binomial", "exponential").
+std::string strategy_name(opt::Strategy strategy);
+std::string crossover_name(opt::Crossover crossover);
+
 // Writes `config` as a run file naming `design_file` (as written) for its base design;
 // load_run_config() reads it back to the same settings. Atomic.
 void write_run_config(const RunConfig& config, const std::string& design_file,
