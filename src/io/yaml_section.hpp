@@ -88,8 +88,7 @@ class Section {
 
   double number(const std::string& k, double fallback) const {
     if (!has(k)) return fallback;
-    const YAML::Node n = node_[k];
-    lines_[key(k)] = line_of(n);
+    const YAML::Node n = entry(k);
     if (!n.IsScalar()) throw InputError(file_, line_of(n), key(k), "expected a number");
     try {
       return n.as<double>();
@@ -101,8 +100,7 @@ class Section {
 
   int integer(const std::string& k, int fallback) const {
     if (!has(k)) return fallback;
-    const YAML::Node n = node_[k];
-    lines_[key(k)] = line_of(n);
+    const YAML::Node n = entry(k);
     if (n.IsScalar()) {
       try {
         const long long v = n.as<long long>();
@@ -118,16 +116,14 @@ class Section {
 
   std::string text(const std::string& k, const std::string& fallback) const {
     if (!has(k)) return fallback;
-    const YAML::Node n = node_[k];
-    lines_[key(k)] = line_of(n);
+    const YAML::Node n = entry(k);
     if (!n.IsScalar()) throw InputError(file_, line_of(n), key(k), "expected a text value");
     return n.as<std::string>();
   }
 
   bool boolean(const std::string& k, bool fallback) const {
     if (!has(k)) return fallback;
-    const YAML::Node n = node_[k];
-    lines_[key(k)] = line_of(n);
+    const YAML::Node n = entry(k);
     if (n.IsScalar()) {
       try {
         return n.as<bool>();
@@ -139,8 +135,7 @@ class Section {
 
   // The list at `k` (required to be a sequence; `what` describes its items).
   YAML::Node sequence(const std::string& k, const std::string& what) const {
-    const YAML::Node n = node_[k];
-    lines_[key(k)] = line_of(n);
+    const YAML::Node n = entry(k);
     if (!n.IsSequence()) throw InputError(file_, line_of(n), key(k), "expected a list of " + what);
     return n;
   }
@@ -163,6 +158,13 @@ class Section {
   Section child(const std::string& k) const { return Section(node_[k], key(k), file_, lines_); }
 
  private:
+  // The value at `k`, its line recorded for later messages about the key.
+  YAML::Node entry(const std::string& k) const {
+    const YAML::Node n = node_[k];
+    lines_[key(k)] = line_of(n);
+    return n;
+  }
+
   YAML::Node node_;
   std::string path_;
   const std::string& file_;
