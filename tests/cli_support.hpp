@@ -16,6 +16,7 @@
 #include <string>
 #include <vector>
 
+#include "flapir/io/atomic_file.hpp"
 #include "test_support.hpp"
 
 namespace flapir::test {
@@ -25,11 +26,9 @@ struct CommandResult {
   std::string out, err;
 };
 
+// The file's contents ("" when it cannot be read).
 inline std::string slurp(const std::filesystem::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
+  return io::read_file(p.string()).value_or("");
 }
 
 // Runs `flapir ARGS` through the shell, capturing stdout and stderr in the test's scratch
