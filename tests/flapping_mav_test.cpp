@@ -11,6 +11,7 @@
 #include <numbers>
 #include <vector>
 
+#include "fixtures.hpp"
 #include "flapir/theory.hpp"
 #include "flapir/wagner.hpp"
 
@@ -20,28 +21,7 @@ namespace {
 constexpr double kPi = std::numbers::pi;
 constexpr double kDeg = kPi / 180.0;
 
-std::shared_ptr<const AirfoilPolar> thin() {
-  return std::make_shared<const AirfoilPolar>(AirfoilPolar::thin_airfoil(30.0));
-}
-
-// A rectangular wing of span R and chord c in a stream V, no motion unless set by the caller.
-Design rectangular_design(double v, double span, double chord) {
-  Design d;
-  d.flight.speed = v;
-  d.flight.density = 1.225;
-  d.frequency_hz = 4.0;
-  WingDesign w;
-  w.name = "wing";
-  w.geometry.span = span;
-  w.geometry.root_chord = chord;
-  w.airfoil = thin();
-  d.wings.push_back(w);
-  d.simulation.steps_per_cycle = 80;
-  d.simulation.cycles = 3;
-  d.simulation.cycles_averaged = 1;
-  d.simulation.elements = 20;
-  return d;
-}
+using test::rectangular_design;
 
 // The default design's kinematics (Fritz & Long gull wing, thin airfoil).
 Design flapping_design() {

@@ -1,5 +1,5 @@
-// Helpers shared by the test executables: a scratch directory per test, analytic 2-D
-// kinematics and harmonic extraction.
+// Helpers shared by the test executables: a scratch directory per test and analytic 2-D
+// kinematics (designs and harmonic extraction: fixtures.hpp).
 #pragma once
 
 #include <gtest/gtest.h>
@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "fixtures.hpp"
 #include "flapir/unsteady_section.hpp"
 
 namespace flapir::test {
@@ -54,17 +55,6 @@ inline double vertical_force(const SectionLoads& l, double th) {
 // Streamwise component along the flight direction (+x): thrust.
 inline double streamwise_force(const SectionLoads& l, double th) {
   return l.f_c * std::cos(th) - l.f_n * std::sin(th);
-}
-
-// Complex amplitude A of the first harmonic of samples x_k = Re(A e^{i 2 pi k / n}) over one
-// period of n samples.
-inline std::complex<double> first_harmonic(const std::vector<double>& x) {
-  const std::size_t n = x.size();
-  std::complex<double> sum = 0.0;
-  for (std::size_t k = 0; k < n; ++k)
-    sum += x[k] * std::exp(std::complex<double>(
-        0.0, -2.0 * std::numbers::pi * static_cast<double>(k) / static_cast<double>(n)));
-  return 2.0 * sum / static_cast<double>(n);
 }
 
 }  // namespace flapir::test

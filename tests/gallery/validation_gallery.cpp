@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "../fixtures.hpp"
 #include "flapir/flapping_mav.hpp"
 #include "flapir/io/config_loader.hpp"
 #include "flapir/theory.hpp"
@@ -25,30 +26,6 @@ using flapir::FiniteSpanMode;
 using flapir::History;
 constexpr double kPi = std::numbers::pi, kDeg = kPi / 180.0, kRho = 1.225;
 
-// A planar rectangular wing (one side of span R, chord c) on the thin-airfoil polar.
-Design strip_wing(double v, double span, double chord) {
-  Design d;
-  d.flight.speed = v;
-  d.flight.density = kRho;
-  d.frequency_hz = 1.0;
-  flapir::WingDesign w;
-  w.name = "wing";
-  w.geometry.span = span;
-  w.geometry.root_chord = chord;
-  w.airfoil = std::make_shared<const flapir::AirfoilPolar>(flapir::AirfoilPolar::thin_airfoil(30.0));
-  d.wings.push_back(w);
-  return d;
-}
-
-
-// First harmonic A of samples x_k = Re(A e^{i 2 pi k / n}) over the last n samples.
-cd first_harmonic(const std::vector<double>& x, std::size_t n) {
-  cd sum = 0.0;
-  for (std::size_t k = 0; k < n; ++k)
-    sum += x[x.size() - n + k] * std::exp(cd(0.0, -2.0 * kPi * static_cast<double>(k) / static_cast<double>(n)));
-  return 2.0 * sum / static_cast<double>(n);
-}
-
 std::ofstream open(const fs::path& dir, const std::string& name) {
   std::ofstream f(dir / name);
   f.precision(10);
@@ -62,7 +39,7 @@ void wagner(const fs::path& out) {
   // jones_tilted: phi(s) cos(alpha (1 - phi)), the section lift of Jones's Wagner function
   // turned by the wake-induced angle, which the model keeps (exact geometry).
   f << "s,flapir_2d_CL_over_2pi_alpha,jones,jones_tilted,flapir_ar8_CL_over_2pi_alpha,glauert_ar8_steady\n";
-  Design d = strip_wing(10.0, 0.4, 0.1);
+  Design d = flapir::test::rectangular_design(10.0, 0.4, 0.1);
   d.wings[0].kinematics.pitch.mean_deg = 5.0;
   d.frequency_hz = 0.5;
   d.simulation.steps_per_cycle = 3200;  // dt = c / (16 V)
@@ -99,7 +76,7 @@ void theodorsen(const fs::path& out) {
     for (const double axis : {0.25, 0.37}) {
       if (plunge && axis != 0.25) continue;
       for (const double k : {0.02, 0.03, 0.05, 0.07, 0.1, 0.15, 0.2, 0.3, 0.4, 0.5, 0.7, 1.0}) {
-        Design d = strip_wing(v, 1.0, c);
+        Design d = flapir::test::rectangular_design(v, 1.0, c);
         d.simulation.finite_span = FiniteSpanMode::kNone;
         d.simulation.elements = 1;
         d.simulation.spacing = flapir::ElementSpacing::kUniform;
@@ -122,7 +99,8 @@ void theodorsen(const fs::path& out) {
                             thrust = h.column("thrust_N");
         for (double& x : lift) x *= per_span;
         for (double& x : moment) x *= per_span;
-        const cd l = first_harmonic(lift, n), m = first_harmonic(moment, n);
+        const cd l = flapir::test::first_harmonic({lift.end() - static_cast<long>(n), lift.end()});
+        const cd m = flapir::test::first_harmonic({moment.end() - static_cast<long>(n), moment.end()});
         // alpha = alpha0 sin(wt) = Re(-i alpha0 e^{iwt}); h (down) = -r beta = Re(i h0 e^{iwt}).
         const double a = 2.0 * axis - 1.0;
         const auto th = [&](cd ck) {
@@ -154,7 +132,7 @@ void lifting_line(const fs::path& out) {
   for (const bool elliptic : {true, false}) {
     for (const double ar : {2.0, 3.0, 4.0, 6.0, 8.0, 10.0, 14.0, 20.0}) {
       const double span = 0.5, chord = elliptic ? 4.0 * (2.0 * span) / (kPi * ar) : 2.0 * span / ar;
-      Design d = strip_wing(10.0, span, chord);
+      Design d = flapir::test::rectangular_design(10.0, span, chord);
       d.wings[0].geometry.planform = elliptic ? flapir::Planform::kElliptic : flapir::Planform::kRectangular;
       d.wings[0].kinematics.pitch.mean_deg = 1.0;
       d.frequency_hz = 10.0 / (400.0 * chord / 2.0);  // one cycle = 400 semichords of travel

@@ -1,0 +1,41 @@
+// Designs and signal analysis shared by the tests and the validation gallery (no GoogleTest, so
+// that the gallery's generator can use them too).
+#pragma once
+
+#include <complex>
+#include <memory>
+#include <numbers>
+#include <vector>
+
+#include "flapir/design.hpp"
+
+namespace flapir::test {
+
+// A rectangular wing of span R and chord c in a stream V on the thin-airfoil polar, flapping
+// frequency 4 Hz, default simulation settings; no motion unless set by the caller.
+inline Design rectangular_design(double v, double span, double chord) {
+  Design d;
+  d.flight.speed = v;
+  d.flight.density = 1.225;
+  d.frequency_hz = 4.0;
+  WingDesign w;
+  w.name = "wing";
+  w.geometry.span = span;
+  w.geometry.root_chord = chord;
+  w.airfoil = std::make_shared<const AirfoilPolar>(AirfoilPolar::thin_airfoil(30.0));
+  d.wings.push_back(w);
+  return d;
+}
+
+// Complex amplitude A of the first harmonic of samples x_k = Re(A e^{i 2 pi k / n}) over one
+// period of n samples.
+inline std::complex<double> first_harmonic(const std::vector<double>& x) {
+  const std::size_t n = x.size();
+  std::complex<double> sum = 0.0;
+  for (std::size_t k = 0; k < n; ++k)
+    sum += x[k] * std::exp(std::complex<double>(
+        0.0, -2.0 * std::numbers::pi * static_cast<double>(k) / static_cast<double>(n)));
+  return 2.0 * sum / static_cast<double>(n);
+}
+
+}  // namespace flapir::test
