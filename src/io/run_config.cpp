@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <filesystem>
+#include <span>
 
 #include "flapir/flapping_mav.hpp"
 #include "flapir/io/atomic_file.hpp"
@@ -56,13 +57,29 @@ std::string checked_output(const Section& s, const std::string& key) {
   return name;
 }
 
-std::vector<Section> items(const Section& top, const std::string& key, const std::string& what) {
+// The entries of the list at `key` (of `what`), at least one when `required`.
+std::vector<Section> items(const Section& top, const std::string& key, const std::string& what,
+                           bool required = true) {
   const YAML::Node list = top.sequence(key, what);
-  if (list.size() == 0) throw InputError(top.file(), line_of(list), key, "expected at least one " + what);
+  if (required && list.size() == 0)
+    throw InputError(top.file(), line_of(list), key, "expected at least one " + what);
   std::vector<Section> out;
   for (std::size_t i = 0; i < list.size(); ++i)
     out.emplace_back(list[i], key + "[" + std::to_string(i) + "]", top.file(), top.lines());
   return out;
+}
+
+// Throws the InputError for a settings message that starts with the field at fault
+// (DeSettings::validate, RefinementSettings::validate), naming the field by its key in
+// section `s` (`file_keys`: fields whose key differs) at that key's line.
+[[noreturn]] void settings_error(const Section& s, const std::string& error,
+                                 std::span<const std::pair<const char*, const char*>> file_keys) {
+  const std::size_t end = error.find_first_of(" ,");
+  std::string key = error.substr(0, end);
+  for (const auto& [field, file_key] : file_keys)
+    if (key == field) key = file_key;
+  throw InputError(s.file(), s.has(key) ? line_of(s.raw(key)) : s.line(), s.key(key),
+                   key + error.substr(end));
 }
 
 }  // namespace
@@ -133,9 +150,7 @@ RunConfig load_run_config(const std::string& path) {
   }
 
   if (top.has("constraints") && !top.raw("constraints").IsNull()) {
-    const YAML::Node list = top.sequence("constraints", "{output, min|max}");
-    for (std::size_t i = 0; i < list.size(); ++i) {
-      const Section k(list[i], "constraints[" + std::to_string(i) + "]", path, lines);
+    for (const Section& k : items(top, "constraints", "{output, min|max}", false)) {
       k.only({"output", "min", "max"});
       study::Constraint ct;
       ct.output = checked_output(k, "output");
@@ -188,15 +203,7 @@ RunConfig load_run_config(const std::string& path) {
                        s.key("generations"),
                        "several objectives need a generation limit or an evaluation budget "
                        "(the tolerance rule is single-objective)");
-    std::string error = de.validate();
-    if (!error.empty()) {
-      // validate() starts with the DeSettings field at fault: name it by its file key.
-      std::string key = error.substr(0, error.find_first_of(" ,"));
-      for (const auto& [field, file_key] : kDeSettingKeys)
-        if (key == field) key = file_key;
-      error = key + error.substr(error.find_first_of(" ,"));
-      throw InputError(path, s.has(key) ? line_of(s.raw(key)) : s.line(), s.key(key), error);
-    }
+    if (const std::string error = de.validate(); !error.empty()) settings_error(s, error, kDeSettingKeys);
   }
 
   c.refine = c.objectives.size() == 1;
@@ -212,11 +219,7 @@ RunConfig load_run_config(const std::string& path) {
     r.max_evaluations = s.integer("max_evaluations", r.max_evaluations);
     r.relative_tolerance = s.number("relative_tolerance", r.relative_tolerance);
     r.initial_step = s.number("initial_step", r.initial_step);
-    const std::string error = r.validate();
-    if (!error.empty()) {
-      const std::string key = error.substr(0, error.find(' '));
-      throw InputError(path, s.has(key) ? line_of(s.raw(key)) : s.line(), s.key(key), error);
-    }
+    if (const std::string error = r.validate(); !error.empty()) settings_error(s, error, {});
   }
 
   if (top.has("evaluation")) {
