@@ -6,35 +6,15 @@ Reads RUN_DIR/{fitness.csv, pareto.csv} and REPORT_DIR/data/{plot.json, best_his
 base_history.csv, spanwise.csv}; writes REPORT_DIR/{convergence, pareto (several objectives),
 kinematics, loads, spanwise}.png.
 """
-import csv
 import itertools
 import json
 import math
 import os
 import sys
 
-import matplotlib
-
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
+from flapir_plotting import plt, read_columns
 
 BEST, BASE = "#1f5f99", "#c2571a"
-plt.rcParams.update({"font.size": 10, "axes.grid": True, "grid.alpha": 0.3, "figure.dpi": 110,
-                     "savefig.bbox": "tight"})
-
-
-def read_csv(path):
-    with open(path, newline="") as f:
-        rows = list(csv.reader(f))
-    header, body = rows[0], rows[1:]
-
-    def number(text):
-        try:
-            return float(text)
-        except ValueError:
-            return math.nan
-
-    return {name: [number(r[i]) for r in body] for i, name in enumerate(header)}
 
 
 def label(output):
@@ -47,7 +27,7 @@ def label(output):
 
 
 def convergence(run, meta, out):
-    fit = read_csv(os.path.join(run, "fitness.csv"))
+    fit = read_columns(os.path.join(run, "fitness.csv"))
     objectives = meta["objectives"]
     n = len(objectives)
     fig, axes = plt.subplots(n + 1, 1, figsize=(8, 2.6 * (n + 1)), sharex=True)
@@ -76,7 +56,7 @@ def pareto(run, meta, out):
     names = [o["output"] for o in meta["objectives"]]
     if len(names) < 2:
         return
-    front = read_csv(os.path.join(run, "pareto.csv"))
+    front = read_columns(os.path.join(run, "pareto.csv"))
     pairs = list(itertools.combinations(range(len(names)), 2))
     cols = min(3, len(pairs))
     rows = (len(pairs) + cols - 1) // cols
@@ -104,8 +84,8 @@ def last_cycle(history):
 
 
 def kinematics_and_loads(data, meta, out):
-    best = last_cycle(read_csv(os.path.join(data, "best_history.csv")))
-    base = last_cycle(read_csv(os.path.join(data, "base_history.csv")))
+    best = last_cycle(read_columns(os.path.join(data, "best_history.csv")))
+    base = last_cycle(read_columns(os.path.join(data, "base_history.csv")))
     wing = meta["wing"]
     angles = [("flap_deg", "flap"), ("sweep_deg", "sweep"), ("pitch_root_deg", "root pitch"),
               ("pitch_tip_deg", "tip pitch (root pitch + twist)")]
@@ -137,7 +117,7 @@ def kinematics_and_loads(data, meta, out):
 
 
 def spanwise(data, meta, out):
-    s = read_csv(os.path.join(data, "spanwise.csv"))
+    s = read_columns(os.path.join(data, "spanwise.csv"))
     fig, ax = plt.subplots(figsize=(8, 4.2))
     ax.plot(s["r_m"], s["best_downstroke_N_per_m"], color=BEST, lw=2, label="reported, mid-downstroke")
     ax.plot(s["r_m"], s["best_upstroke_N_per_m"], color=BEST, lw=1.5, ls=":", label="reported, mid-upstroke")

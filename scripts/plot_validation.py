@@ -5,34 +5,16 @@ Usage: plot_validation.py DATA_DIR OUT_DIR
 Reads the CSV files of tests/gallery/validation_gallery from DATA_DIR and writes one picture
 per comparison and README.md (the table of errors) into OUT_DIR.
 """
-import csv
-import math
 import os
 import sys
 
-import matplotlib
-
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
+from flapir_plotting import plt, read_columns
 
 FLAPIR, REF, REF2 = "#1f5f99", "#222222", "#c2571a"
-plt.rcParams.update({"font.size": 10, "axes.grid": True, "grid.alpha": 0.3, "figure.dpi": 110,
-                     "savefig.bbox": "tight"})
 
 
 def read(data, name):
-    with open(os.path.join(data, name), newline="") as f:
-        rows = list(csv.DictReader(f))
-    out = {}
-    for key in rows[0]:
-        values = []
-        for r in rows:
-            try:
-                values.append(float(r[key]))
-            except ValueError:
-                values.append(r[key])
-        out[key] = values
-    return out
+    return read_columns(os.path.join(data, name))
 
 
 def select(table, key, value):
