@@ -196,14 +196,11 @@ class Run {
     }
     const auto pts = front(c.state);
     if (pts.empty()) return;
+    const auto [lo, hi] = opt::objective_range(pts);
     for (std::size_t k = 0; k < m; ++k) {
-      double lo = pts[0][k], hi = pts[0][k];
-      for (const auto& p : pts) {
-        lo = std::min(lo, p[k]);
-        hi = std::max(hi, p[k]);
-      }
-      const double margin = hi > lo ? 0.1 * (hi - lo) : 0.1 * std::max(std::abs(hi), 1e-12);
-      c.hypervolume_reference.push_back(hi + margin);
+      const double margin =
+          hi[k] > lo[k] ? 0.1 * (hi[k] - lo[k]) : 0.1 * std::max(std::abs(hi[k]), 1e-12);
+      c.hypervolume_reference.push_back(hi[k] + margin);
     }
   }
 

@@ -145,14 +145,19 @@ double hypervolume(const std::vector<std::vector<double>>& points,
   return std::numeric_limits<double>::quiet_NaN();
 }
 
+ObjectiveRange objective_range(const std::vector<std::vector<double>>& points) {
+  ObjectiveRange r{points.front(), points.front()};
+  for (const auto& p : points)
+    for (std::size_t k = 0; k < p.size(); ++k) {
+      r.lo[k] = std::min(r.lo[k], p[k]);
+      r.hi[k] = std::max(r.hi[k], p[k]);
+    }
+  return r;
+}
+
 std::size_t compromise_point(const std::vector<std::vector<double>>& front) {
   const std::size_t m = front.front().size();
-  std::vector<double> lo(m, std::numeric_limits<double>::infinity()), hi(m, -lo[0]);
-  for (const auto& p : front)
-    for (std::size_t k = 0; k < m; ++k) {
-      lo[k] = std::min(lo[k], p[k]);
-      hi[k] = std::max(hi[k], p[k]);
-    }
+  const auto [lo, hi] = objective_range(front);
   std::size_t best = 0;
   double best_d = std::numeric_limits<double>::infinity();
   for (std::size_t i = 0; i < front.size(); ++i) {

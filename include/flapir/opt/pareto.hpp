@@ -35,6 +35,12 @@ std::vector<std::size_t> select_by_rank_and_crowding(const std::vector<Evaluatio
 double hypervolume(const std::vector<std::vector<double>>& points,
                    const std::vector<double>& reference);
 
+// Smallest and largest value of each objective over `points` (non-empty, equal sizes).
+struct ObjectiveRange {
+  std::vector<double> lo, hi;
+};
+ObjectiveRange objective_range(const std::vector<std::vector<double>>& points);
+
 // Index of the compromise point of a non-empty front: the one nearest (Euclidean) to the
 // ideal point after scaling each objective to [0, 1] over the front.
 std::size_t compromise_point(const std::vector<std::vector<double>>& front);
