@@ -45,11 +45,12 @@ namespace {
 
 constexpr const char* kMagic = "flapir-checkpoint 1";
 
-// Exact hexadecimal form of v without the 0x prefix, e.g. "-1.8e9a3p-1", "inf", "nan".
-std::string hex(double v) {
+// Appends the exact hexadecimal form of v without the 0x prefix, e.g. "-1.8e9a3p-1", "inf",
+// "nan". (Appending to one string: an ostream cost three times as much per checkpoint.)
+void put_hex(std::string& out, double v) {
   char buf[40];
   const auto end = std::to_chars(buf, buf + sizeof buf, v, std::chars_format::hex).ptr;
-  return std::string(buf, end);
+  out.append(buf, end);
 }
 
 std::string one_line(const std::string& text) {
@@ -59,18 +60,28 @@ std::string one_line(const std::string& text) {
   return out;
 }
 
-void put_vector(std::ostream& os, const char* tag, const std::vector<double>& v) {
-  os << ' ' << tag << ' ' << v.size();
-  for (double d : v) os << ' ' << hex(d);
+void put_vector(std::string& out, const char* tag, const std::vector<double>& v) {
+  out += ' ';
+  out += tag;
+  out += ' ';
+  out += std::to_string(v.size());
+  for (double d : v) {
+    out += ' ';
+    put_hex(out, d);
+  }
 }
 
-void put_individual(std::ostream& os, const opt::Individual& ind) {
-  os << "ind " << hex(ind.f) << ' ' << hex(ind.cr);
-  put_vector(os, "x", ind.x);
-  put_vector(os, "obj", ind.evaluation.objectives);
-  put_vector(os, "con", ind.evaluation.constraints);
-  os << " ok " << (ind.evaluation.ok ? 1 : 0) << " failure " << one_line(ind.evaluation.failure)
-     << '\n';
+void put_individual(std::string& out, const opt::Individual& ind) {
+  out += "ind ";
+  put_hex(out, ind.f);
+  out += ' ';
+  put_hex(out, ind.cr);
+  put_vector(out, "x", ind.x);
+  put_vector(out, "obj", ind.evaluation.objectives);
+  put_vector(out, "con", ind.evaluation.constraints);
+  out += ind.evaluation.ok ? " ok 1 failure " : " ok 0 failure ";
+  out += one_line(ind.evaluation.failure);
+  out += '\n';
 }
 
 // Reads the lines of a checkpoint body, raising InputError with the line number.
@@ -154,35 +165,48 @@ class Reader {
 }  // namespace
 
 std::string serialize_checkpoint(const Checkpoint& c) {
-  std::ostringstream os;
-  os << kMagic << '\n'
-     << "config " << c.config_hash << '\n'
-     << "max_generations " << c.max_generations << '\n'
-     << "max_evaluations " << c.max_evaluations << '\n'
-     << "generation " << c.state.generation << '\n'
-     << "evaluations " << c.state.evaluations << '\n'
-     << "wall_time " << hex(c.wall_time_s) << '\n'
-     << "sessions " << c.sessions << '\n'
-     << "fitness_log_bytes " << c.fitness_log_bytes << '\n'
-     << "evaluations_log_bytes " << c.evaluations_log_bytes << '\n'
-     << "stop_reason " << one_line(c.state.stop_reason) << '\n'
-     << "hypervolume_reference " << c.hypervolume_reference.size();
-  for (double v : c.hypervolume_reference) os << ' ' << hex(v);
-  os << '\n' << "population " << c.state.population.size() << '\n';
-  for (const opt::Individual& ind : c.state.population) put_individual(os, ind);
-  os << "archive " << c.state.archive.size() << '\n';
-  for (const opt::Individual& ind : c.state.archive) put_individual(os, ind);
+  std::string out;
+  out.reserve(256 + 256 * (c.state.population.size() + c.state.archive.size()));
+  const auto line = [&](const char* key, const std::string& value) {
+    out += key;
+    out += ' ';
+    out += value;
+    out += '\n';
+  };
+  out += kMagic;
+  out += '\n';
+  line("config", c.config_hash);
+  line("max_generations", std::to_string(c.max_generations));
+  line("max_evaluations", std::to_string(c.max_evaluations));
+  line("generation", std::to_string(c.state.generation));
+  line("evaluations", std::to_string(c.state.evaluations));
+  out += "wall_time ";
+  put_hex(out, c.wall_time_s);
+  out += '\n';
+  line("sessions", std::to_string(c.sessions));
+  line("fitness_log_bytes", std::to_string(c.fitness_log_bytes));
+  line("evaluations_log_bytes", std::to_string(c.evaluations_log_bytes));
+  line("stop_reason", one_line(c.state.stop_reason));
+  out += "hypervolume_reference " + std::to_string(c.hypervolume_reference.size());
+  for (double v : c.hypervolume_reference) {
+    out += ' ';
+    put_hex(out, v);
+  }
+  out += '\n';
+  line("population", std::to_string(c.state.population.size()));
+  for (const opt::Individual& ind : c.state.population) put_individual(out, ind);
+  line("archive", std::to_string(c.state.archive.size()));
+  for (const opt::Individual& ind : c.state.archive) put_individual(out, ind);
   if (!c.refinement) {
-    os << "refinement none\n";
+    out += "refinement none\n";
   } else {
     const opt::RefinementResult& r = *c.refinement;
-    os << "refinement " << r.evaluations << ' ' << r.algorithm << ' ' << (r.improved ? 1 : 0)
-       << ' ' << one_line(r.nlopt_result) << '\n';
-    put_individual(os, {r.start_x, r.start, 0.0, 0.0});
-    put_individual(os, {r.x, r.best, 0.0, 0.0});
+    line("refinement", std::to_string(r.evaluations) + ' ' + r.algorithm + ' ' +
+                           (r.improved ? "1" : "0") + ' ' + one_line(r.nlopt_result));
+    put_individual(out, {r.start_x, r.start, 0.0, 0.0});
+    put_individual(out, {r.x, r.best, 0.0, 0.0});
   }
-  const std::string body = os.str();
-  return body + "checksum " + hash_text(body) + "\n";
+  return out + "checksum " + hash_text(out) + "\n";
 }
 
 Checkpoint parse_checkpoint(const std::string& text, const std::string& file) {
@@ -258,8 +282,12 @@ namespace {
 // over the old one.
 void replace_symlink(const fs::path& link, const std::string& target) {
   const fs::path tmp = link.string() + ".tmp." + std::to_string(::getpid());
-  fs::remove(tmp);
-  fs::create_symlink(target, tmp);
+  std::error_code exists;
+  fs::create_symlink(target, tmp, exists);
+  if (exists) {  // left by a process of the same id that was killed here
+    fs::remove(tmp);
+    fs::create_symlink(target, tmp);
+  }
   fs::rename(tmp, link);
 }
 

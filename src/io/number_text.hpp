@@ -9,12 +9,23 @@
 
 namespace flapir::io::detail {
 
-// The shortest decimal that reads back to the same double ("nan" for NaN, "inf", "-inf").
-inline std::string number_text(double v) {
-  if (std::isnan(v)) return "nan";
+// Appends the shortest decimal that reads back to the same double ("nan" for NaN, "inf",
+// "-inf") to `out`.
+inline void append_number(std::string& out, double v) {
+  if (std::isnan(v)) {
+    out += "nan";
+    return;
+  }
   char buf[32];
   const auto end = std::to_chars(buf, buf + sizeof buf, v).ptr;
-  return std::string(buf, end);
+  out.append(buf, end);
+}
+
+// The same as a string.
+inline std::string number_text(double v) {
+  std::string out;
+  append_number(out, v);
+  return out;
 }
 
 }  // namespace flapir::io::detail

@@ -128,7 +128,7 @@ class Run {
     return hash_text(read_text(dir_ / "run.yaml") + read_text(dir_ / "base_design.yaml"));
   }
 
-  // Header of variable_columns() + result_columns(): ",<path>...,<output>...,constraint:<output>...".
+  // Header of append_variables() + append_results(): ",<path>...,<output>...,constraint:<output>...".
   std::string design_columns_header() const {
     std::string h;
     for (const auto& v : config_.variables) h += "," + v.path;
@@ -148,29 +148,41 @@ class Run {
     return h + ",wall_time_s\n";
   }
 
-  // Objective and constraint columns in user units (NaN for a failed evaluation).
-  std::string result_columns(const opt::Evaluation& e) const {
-    std::string row;
-    for (std::size_t k = 0; k < config_.objectives.size(); ++k)
-      row += "," + number_text(problem_.objective_value(k, e));
-    for (std::size_t k = 0; k < config_.constraints.size(); ++k)
-      row += "," + number_text(problem_.constraint_output(k, e));
-    return row;
+  // Appends the objective and constraint columns in user units (NaN for a failed evaluation).
+  void append_results(std::string& row, const opt::Evaluation& e) const {
+    for (std::size_t k = 0; k < config_.objectives.size(); ++k) {
+      row += ',';
+      detail::append_number(row, problem_.objective_value(k, e));
+    }
+    for (std::size_t k = 0; k < config_.constraints.size(); ++k) {
+      row += ',';
+      detail::append_number(row, problem_.constraint_output(k, e));
+    }
   }
-  std::string variable_columns(const std::vector<double>& x) const {
-    std::string row;
-    for (double v : x) row += "," + number_text(v);
-    return row;
+  // Appends the design variables' columns.
+  static void append_variables(std::string& row, const std::vector<double>& x) {
+    for (double v : x) {
+      row += ',';
+      detail::append_number(row, v);
+    }
   }
 
   std::string evaluation_rows(const std::string& generation, const opt::GenerationRecord& r) const {
     std::string out;
     for (std::size_t i = 0; i < r.x.size(); ++i) {
       const opt::Evaluation& e = r.evaluations[i];
-      out += generation + "," + std::to_string(i) + variable_columns(r.x[i]) +
-             result_columns(e) + "," + (e.feasible() ? "1" : "0") + "," +
-             number_text(e.ok ? e.violation() : kNaN) + "," + number_text(r.seconds[i]) + "," +
-             csv_text(e.failure) + "\n";
+      out += generation;
+      out += ',';
+      out += std::to_string(i);
+      append_variables(out, r.x[i]);
+      append_results(out, e);
+      out += e.feasible() ? ",1," : ",0,";
+      detail::append_number(out, e.ok ? e.violation() : kNaN);
+      out += ',';
+      detail::append_number(out, r.seconds[i]);
+      out += ',';
+      out += csv_text(e.failure);
+      out += '\n';
     }
     return out;
   }
@@ -301,10 +313,12 @@ class Run {
     std::size_t chosen = 0;
     const std::vector<opt::Individual> designs = results(c, best, &chosen);
     std::string csv = "chosen" + design_columns_header() + ",feasible\n";
-    for (std::size_t i = 0; i < designs.size(); ++i)
-      csv += std::string(i == chosen ? "1" : "0") + variable_columns(designs[i].x) +
-             result_columns(designs[i].evaluation) + "," +
-             (designs[i].evaluation.feasible() ? "1" : "0") + "\n";
+    for (std::size_t i = 0; i < designs.size(); ++i) {
+      csv += i == chosen ? "1" : "0";
+      append_variables(csv, designs[i].x);
+      append_results(csv, designs[i].evaluation);
+      csv += designs[i].evaluation.feasible() ? ",1\n" : ",0\n";
+    }
     write_file_atomically((dir_ / "pareto.csv").string(), csv);
     write_design(problem_.design_at(designs[chosen].x), (dir_ / "best.yaml").string());
     write_status(c, designs[chosen], state);
