@@ -3,7 +3,8 @@ project(FlapIR VERSION 0.1.0 LANGUAGES CXX)
 
 # FlapIR: indicial-response blade-element solver for flapping-wing vehicles.
 # Layers: flapir_physics (solver core, Eigen only), flapir_opt (optimiser, no physics)
-# <- flapir_study (the flapping-wing design problem) <- flapir_io (YAML, CSV) <- flapir CLI.
+# <- flapir_study (the flapping-wing design problem) <- flapir_io (file formats: YAML, CSV,
+# polars) <- flapir_run (runs on disk: checkpoints, run loop, report) <- flapir CLI.
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -75,17 +76,22 @@ add_library(flapir_io STATIC
   src/io/results_writer.cpp
   src/io/atomic_file.cpp
   src/io/input_error.cpp
-  src/io/run_config.cpp
-  src/io/checkpoint.cpp
-  src/io/optimization_run.cpp
-  src/io/report.cpp)
+  src/io/run_config.cpp)
 target_include_directories(flapir_io PUBLIC include)
 target_link_libraries(flapir_io PUBLIC flapir_physics flapir_study PRIVATE yaml-cpp flapir_warnings)
+
+# The run layer: an optimisation run on disk (checkpoints, the run loop, the report).
+add_library(flapir_run STATIC
+  src/run/checkpoint.cpp
+  src/run/optimization_run.cpp
+  src/run/report.cpp)
+target_include_directories(flapir_run PUBLIC include)
+target_link_libraries(flapir_run PUBLIC flapir_io PRIVATE yaml-cpp flapir_warnings)
 # flapir report draws its pictures with scripts/plot_report.py from the source tree.
-target_compile_definitions(flapir_io PRIVATE FLAPIR_SCRIPTS_DIR="${PROJECT_SOURCE_DIR}/scripts")
+target_compile_definitions(flapir_run PRIVATE FLAPIR_SCRIPTS_DIR="${PROJECT_SOURCE_DIR}/scripts")
 
 add_executable(flapir src/cli/main.cpp)
-target_link_libraries(flapir PRIVATE flapir_io CLI11::CLI11 flapir_warnings)
+target_link_libraries(flapir PRIVATE flapir_run CLI11::CLI11 flapir_warnings)
 
 if(FLAPIR_BUILD_TESTS)
   enable_testing()
@@ -96,5 +102,5 @@ if(FLAPIR_BUILD_BENCHMARKS)
 endif()
 # The validation gallery's data generator (scripts/validate.sh).
 add_executable(validation_gallery EXCLUDE_FROM_ALL tests/gallery/validation_gallery.cpp)
-target_link_libraries(validation_gallery PRIVATE flapir_io flapir_warnings)
+target_link_libraries(validation_gallery PRIVATE flapir_run flapir_warnings)
 target_compile_definitions(validation_gallery PRIVATE FLAPIR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -4,7 +4,7 @@ include(GoogleTest)
 
 function(flapir_test name label)
   add_executable(${name} ${name}.cpp)
-  target_link_libraries(${name} PRIVATE flapir_io flapir_opt GTest::gtest_main flapir_warnings)
+  target_link_libraries(${name} PRIVATE flapir_run flapir_opt GTest::gtest_main flapir_warnings)
   target_compile_definitions(${name} PRIVATE
     FLAPIR_SOURCE_DIR="${PROJECT_SOURCE_DIR}" FLAPIR_BINARY="$<TARGET_FILE:flapir>")
   gtest_discover_tests(${name} PROPERTIES LABELS ${label} DISCOVERY_TIMEOUT 60)

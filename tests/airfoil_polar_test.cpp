@@ -1,6 +1,6 @@
 // Airfoil polars: XFOIL files as XFOIL writes them, plain columns, unsorted and repeated rows,
 // gaps, out-of-range behaviour and the O(1) lookup against a brute-force interpolation.
-#include "flapir/airfoil_polar.hpp"
+#include "flapir/physics/airfoil_polar.hpp"
 
 #include <gtest/gtest.h>
 

@@ -7,7 +7,7 @@
 #include <cstdlib>
 #include <new>
 
-#include "flapir/flapping_mav.hpp"
+#include "flapir/physics/flapping_mav.hpp"
 #include "flapir/io/config_loader.hpp"
 
 namespace {

@@ -1,5 +1,5 @@
 // Checkpoints: exact round trip, and every truncation or corruption refused with its line.
-#include "flapir/io/checkpoint.hpp"
+#include "flapir/run/checkpoint.hpp"
 
 #include <gtest/gtest.h>
 
@@ -13,7 +13,8 @@
 #include "flapir/opt/random.hpp"
 #include "test_support.hpp"
 
-namespace flapir::io {
+namespace flapir::run {
+using io::InputError;
 namespace {
 
 namespace fs = std::filesystem;
@@ -138,13 +139,13 @@ TEST(Checkpoint, WritingKeepsThePreviousOne) {
   write_checkpoint(c, path);
   EXPECT_FALSE(fs::exists(path + ".prev"));
   c.state.generation = 18;
-  write_checkpoint(c, path, Durability::kUnsynced);
+  write_checkpoint(c, path, io::Durability::kUnsynced);
   EXPECT_EQ(read_checkpoint(path).state.generation, 18);
   EXPECT_EQ(read_checkpoint(path + ".prev").state.generation, 17);
   // A third write drops the oldest; only two checkpoints and their links remain (no
   // temporary files).
   c.state.generation = 19;
-  write_checkpoint(c, path, Durability::kUnsynced);
+  write_checkpoint(c, path, io::Durability::kUnsynced);
   EXPECT_EQ(read_checkpoint(path + ".prev").state.generation, 18);
   int files = 0, links = 0;
   for (const auto& e : fs::directory_iterator(dir)) {
@@ -165,4 +166,4 @@ TEST(Checkpoint, WritingKeepsThePreviousOne) {
 }
 
 }  // namespace
-}  // namespace flapir::io
+}  // namespace flapir::run

@@ -8,7 +8,7 @@
 #include <fstream>
 #include <regex>
 
-#include "flapir/flapping_mav.hpp"
+#include "flapir/physics/flapping_mav.hpp"
 #include "flapir/io/input_error.hpp"
 #include "test_support.hpp"
 

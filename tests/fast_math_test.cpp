@@ -1,6 +1,6 @@
 // The solver's branch-free sine-cosine, atan2 and exp against the C library's, across the
 // argument ranges they accept.
-#include "flapir/detail/fast_math.hpp"
+#include "flapir/physics/detail/fast_math.hpp"
 
 #include <gtest/gtest.h>
 

@@ -7,7 +7,7 @@
 #include <numbers>
 #include <vector>
 
-#include "flapir/design.hpp"
+#include "flapir/physics/design.hpp"
 
 namespace flapir::test {
 

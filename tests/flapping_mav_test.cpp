@@ -1,7 +1,7 @@
 // Whole-vehicle checks of FlappingMAV: Wagner's step response through the 3-D pipeline, the
 // steady lifting line against Glauert, sign and frame checks, mirror symmetry, energy
 // bookkeeping, hover, and step / element convergence of a flapping case's averages.
-#include "flapir/flapping_mav.hpp"
+#include "flapir/physics/flapping_mav.hpp"
 
 #include <gtest/gtest.h>
 
@@ -12,8 +12,8 @@
 #include <vector>
 
 #include "fixtures.hpp"
-#include "flapir/theory.hpp"
-#include "flapir/wagner.hpp"
+#include "flapir/physics/theory.hpp"
+#include "flapir/physics/wagner.hpp"
 
 namespace flapir {
 namespace {

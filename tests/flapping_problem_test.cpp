@@ -7,7 +7,7 @@
 #include <cmath>
 #include <map>
 
-#include "flapir/flapping_mav.hpp"
+#include "flapir/physics/flapping_mav.hpp"
 #include "flapir/io/config_loader.hpp"
 
 namespace flapir::study {

@@ -1,6 +1,6 @@
 // Planar wings with no motion: the Newton lifting line against Prandtl's lifting-line theory
 // (elliptic: exact a0 / (1 + a0 / (pi AR)); rectangular: Glauert's series), over aspect ratio.
-#include "flapir/lifting_line.hpp"
+#include "flapir/physics/lifting_line.hpp"
 
 #include <gtest/gtest.h>
 
@@ -9,7 +9,7 @@
 #include <numbers>
 #include <vector>
 
-#include "flapir/theory.hpp"
+#include "flapir/physics/theory.hpp"
 
 namespace flapir {
 namespace {

@@ -1,5 +1,5 @@
 // Prescribed angles: Fourier series and periodic tables, with analytic derivatives.
-#include "flapir/motion.hpp"
+#include "flapir/physics/motion.hpp"
 
 #include <gtest/gtest.h>
 

@@ -11,7 +11,7 @@
 
 #include "cli_support.hpp"
 #include "flapir/io/input_error.hpp"
-#include "flapir/io/report.hpp"
+#include "flapir/run/report.hpp"
 
 namespace flapir::test {
 namespace {
@@ -179,9 +179,9 @@ TEST(Report, AKilledRunIsReportedFromItsCheckpoint) {
 TEST(Report, WithoutThePlottingToolEveryPictureHasANote) {
   const fs::path run = scratch_directory() / "run";
   ASSERT_EQ(flapir("optimize " + small_run(2, 8) + " -o " + run.string()).code, 0);
-  io::ReportOptions options;
+  run::ReportOptions options;
   options.python = "/nonexistent/python3";
-  const io::ReportResult r = io::write_report(run.string(), options);
+  const run::ReportResult r = run::write_report(run.string(), options);
   EXPECT_EQ(r.missing.size(), 4u);
   EXPECT_TRUE(r.pictures.empty());
   EXPECT_NE(r.plot_error.find("not installed"), std::string::npos) << r.plot_error;
@@ -190,7 +190,7 @@ TEST(Report, WithoutThePlottingToolEveryPictureHasANote) {
   for (auto at = md.find("Picture not drawn"); at != std::string::npos; at = md.find("Picture not drawn", at + 1)) ++notes;
   EXPECT_EQ(notes, 4u);
   EXPECT_NE(slurp(run / "report" / "report.html").find("class=\"note\""), std::string::npos);
-  EXPECT_THROW(io::write_report((scratch_directory() / "nowhere").string(), options), io::InputError);
+  EXPECT_THROW(run::write_report((scratch_directory() / "nowhere").string(), options), io::InputError);
 }
 
 // Debian's chromium opens report.html from disk, headless, and writes a screenshot

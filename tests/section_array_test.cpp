@@ -10,7 +10,7 @@
 #include <vector>
 
 #include "flapir/io/polar_reader.hpp"
-#include "flapir/unsteady_section.hpp"
+#include "flapir/physics/unsteady_section.hpp"
 
 namespace flapir {
 namespace {

@@ -12,7 +12,7 @@
 #include <vector>
 
 #include "fixtures.hpp"
-#include "flapir/unsteady_section.hpp"
+#include "flapir/physics/unsteady_section.hpp"
 
 namespace flapir::test {
 

@@ -13,8 +13,8 @@
 #include <numbers>
 #include <vector>
 
-#include "flapir/airfoil_polar.hpp"
-#include "flapir/theory.hpp"
+#include "flapir/physics/airfoil_polar.hpp"
+#include "flapir/physics/theory.hpp"
 #include "test_support.hpp"
 
 namespace flapir {

@@ -1,14 +1,14 @@
 // Wagner's function and the deficiency-function recurrence (model.md §2): the step and ramp
 // responses against their closed forms, and a blade element's circulatory lift after a step
 // change in angle against 2 pi alpha phi(s).
-#include "flapir/wagner.hpp"
+#include "flapir/physics/wagner.hpp"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <numbers>
 
-#include "flapir/unsteady_section.hpp"
+#include "flapir/physics/unsteady_section.hpp"
 #include "test_support.hpp"
 
 namespace flapir {

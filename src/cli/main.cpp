@@ -11,12 +11,12 @@
 #include <filesystem>
 #include <iostream>
 
-#include "flapir/flapping_mav.hpp"
+#include "flapir/physics/flapping_mav.hpp"
 #include "flapir/io/atomic_file.hpp"
 #include "flapir/io/config_loader.hpp"
 #include "flapir/io/input_error.hpp"
-#include "flapir/io/optimization_run.hpp"
-#include "flapir/io/report.hpp"
+#include "flapir/run/optimization_run.hpp"
+#include "flapir/run/report.hpp"
 #include "flapir/io/results_writer.hpp"
 
 namespace fs = std::filesystem;
@@ -86,7 +86,7 @@ bool live_terminal() {
 }
 
 // One progress line per generation on stderr; on a terminal the line is rewritten in place.
-void print_progress(const flapir::io::RunProgress& p) {
+void print_progress(const flapir::run::RunProgress& p) {
   const bool live = live_terminal();
   char generations[32];
   if (p.max_generations > 0)
@@ -104,17 +104,17 @@ void print_progress(const flapir::io::RunProgress& p) {
 int run_optimization(const std::string& run_dir, int threads, int extra_generations,
                      bool use_previous) {
   install_stop_handlers();
-  flapir::io::RunOptions options;
+  flapir::run::RunOptions options;
   options.threads = threads;
   options.stop_requested = &g_stop_signal;
   options.on_generation = print_progress;
   options.on_message = [](const std::string& m) {
     std::fprintf(stderr, "%s%s\n", live_terminal() ? "\n" : "", m.c_str());
   };
-  const flapir::io::RunOutcome outcome =
-      flapir::io::run_optimization(run_dir, options, extra_generations, use_previous);
-  if (outcome == flapir::io::RunOutcome::kInterrupted) return 128 + g_stop_signal.load();
-  if (outcome == flapir::io::RunOutcome::kAlreadyFinished) return 0;
+  const flapir::run::RunOutcome outcome =
+      flapir::run::run_optimization(run_dir, options, extra_generations, use_previous);
+  if (outcome == flapir::run::RunOutcome::kInterrupted) return 128 + g_stop_signal.load();
+  if (outcome == flapir::run::RunOutcome::kAlreadyFinished) return 0;
   std::printf("wrote %s/{fitness.csv, evaluations.csv, pareto.csv, best.yaml, status.yaml}\n",
               run_dir.c_str());
   return 0;
@@ -164,15 +164,15 @@ int main(int argc, char** argv) {
     if (*simulate) return run_simulate(config, out_dir);
     if (*optimize) {
       if (run_dir.empty()) run_dir = (fs::path("results") / fs::path(run_file).stem()).string();
-      flapir::io::create_run_directory(run_file, run_dir, overwrite);
+      flapir::run::create_run_directory(run_file, run_dir, overwrite);
       std::fprintf(stderr, "run directory %s\n", run_dir.c_str());
       return run_optimization(run_dir, threads, 0, false);
     }
     if (*resume) return run_optimization(run_dir, threads, extra_generations, use_previous);
     if (*report) {
-      flapir::io::ReportOptions options;
+      flapir::run::ReportOptions options;
       options.point = point;
-      const flapir::io::ReportResult r = flapir::io::write_report(run_dir, options);
+      const flapir::run::ReportResult r = flapir::run::write_report(run_dir, options);
       if (!r.missing.empty())
         std::fprintf(stderr, "warning: %zu pictures not drawn: %s\n", r.missing.size(), r.plot_error.c_str());
       std::printf("wrote %s/report.html and report.md (%zu pictures)\n", r.directory.c_str(), r.pictures.size());

@@ -7,7 +7,7 @@
 #include <cstdio>
 #include <sstream>
 
-#include "number_text.hpp"
+#include "flapir/io/number_text.hpp"
 
 namespace flapir::io {
 

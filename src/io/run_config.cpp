@@ -7,7 +7,7 @@
 #include <filesystem>
 #include <span>
 
-#include "flapir/flapping_mav.hpp"
+#include "flapir/physics/flapping_mav.hpp"
 #include "flapir/io/atomic_file.hpp"
 #include "flapir/io/config_loader.hpp"
 #include "flapir/io/input_error.hpp"

@@ -1,5 +1,5 @@
 // Steady airfoil polar with O(1) piecewise-linear lookup.
-#include "flapir/airfoil_polar.hpp"
+#include "flapir/physics/airfoil_polar.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -1,5 +1,5 @@
 // Validation of a Design: physical values and solver limits.
-#include "flapir/design.hpp"
+#include "flapir/physics/design.hpp"
 
 #include <cmath>
 #include <sstream>

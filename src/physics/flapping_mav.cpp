@@ -1,5 +1,5 @@
 // FlappingMAV: the time loop, mirror-wing totals, averages and coefficients (model.md §4).
-#include "flapir/flapping_mav.hpp"
+#include "flapir/physics/flapping_mav.hpp"
 
 #include <algorithm>
 #include <chrono>

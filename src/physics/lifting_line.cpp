@@ -1,5 +1,5 @@
 // Nonlinear numerical lifting line, Newton solution (model.md §3).
-#include "flapir/lifting_line.hpp"
+#include "flapir/physics/lifting_line.hpp"
 
 #include <algorithm>
 #include <limits>
@@ -7,7 +7,7 @@
 #include <numbers>
 #include <stdexcept>
 
-#include "flapir/unsteady_section.hpp"
+#include "flapir/physics/unsteady_section.hpp"
 
 namespace flapir {
 

@@ -1,6 +1,6 @@
 // Periodic prescribed angles (model.md §1): Fourier series with analytic derivatives, and
 // tabulated profiles through a periodic cubic spline (continuous angle, rate and acceleration).
-#include "flapir/motion.hpp"
+#include "flapir/physics/motion.hpp"
 
 #include <Eigen/Dense>
 #include <cmath>

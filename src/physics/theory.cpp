@@ -1,11 +1,11 @@
 // Analytical references (see theory.hpp for sources).
-#include "flapir/theory.hpp"
+#include "flapir/physics/theory.hpp"
 
 #include <Eigen/Dense>
 #include <cmath>
 #include <numbers>
 
-#include "flapir/wagner.hpp"
+#include "flapir/physics/wagner.hpp"
 
 namespace flapir::theory {
 

@@ -3,14 +3,14 @@
 // The element loops are written branch-free (selects, not ifs; detail::fast_math for the
 // transcendental functions), marked `omp simd`, and run through detail::run_vectorised (AVX2
 // when the processor has it); results do not depend on the variant.
-#include "flapir/unsteady_section.hpp"
+#include "flapir/physics/unsteady_section.hpp"
 
 #include <cmath>
 #include <numbers>
 #include <utility>
 
-#include "flapir/detail/fast_math.hpp"
-#include "flapir/wagner.hpp"
+#include "flapir/physics/detail/fast_math.hpp"
+#include "flapir/physics/wagner.hpp"
 #include "vector_dispatch.hpp"
 
 namespace flapir {

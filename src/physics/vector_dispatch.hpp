@@ -24,7 +24,7 @@
 #include <cstddef>
 #include <cstdlib>
 
-#include "flapir/detail/fast_math.hpp"
+#include "flapir/physics/detail/fast_math.hpp"
 
 namespace flapir::detail {
 

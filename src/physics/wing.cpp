@@ -6,7 +6,7 @@
 // nose-up about e_s: e_c = cos(theta) e_c0 + sin(theta) e_n0, e_n = -sin(theta) e_c0 +
 // cos(theta) e_n0. Frame angular velocity omega = -Lambdadot z - betadot e_c0 + thetadot e_s.
 // Element velocity r de_s/dt and acceleration r d2e_s/dt2 are analytic in the angle rates.
-#include "flapir/wing.hpp"
+#include "flapir/physics/wing.hpp"
 
 #include <cmath>
 #include <numbers>

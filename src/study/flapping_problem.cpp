@@ -7,7 +7,7 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "flapir/flapping_mav.hpp"
+#include "flapir/physics/flapping_mav.hpp"
 
 namespace flapir::study {
 

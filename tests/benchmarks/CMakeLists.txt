@@ -1,10 +1,10 @@
 # Google Benchmark targets (speed is measured here, never asserted in unit tests).
 find_package(benchmark REQUIRED)
 add_executable(solver_benchmark solver_benchmark.cpp)
-target_link_libraries(solver_benchmark PRIVATE flapir_io benchmark::benchmark flapir_warnings)
+target_link_libraries(solver_benchmark PRIVATE flapir_run benchmark::benchmark flapir_warnings)
 target_compile_definitions(solver_benchmark PRIVATE FLAPIR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_executable(optimizer_benchmark optimizer_benchmark.cpp)
-target_link_libraries(optimizer_benchmark PRIVATE flapir_io benchmark::benchmark flapir_warnings)
+target_link_libraries(optimizer_benchmark PRIVATE flapir_run benchmark::benchmark flapir_warnings)
 target_compile_definitions(optimizer_benchmark PRIVATE FLAPIR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 # FlapIR's DE against pagmo2 (optional: libpagmo-dev, installed by scripts/compare_de.sh).

@@ -9,7 +9,7 @@
 #include <fstream>
 #include <sstream>
 
-#include "flapir/io/optimization_run.hpp"
+#include "flapir/run/optimization_run.hpp"
 #include "flapir/io/run_config.hpp"
 #include "flapir/opt/differential_evolution.hpp"
 #include "flapir/opt/test_problems.hpp"
@@ -76,10 +76,10 @@ void BM_DefaultRunOverhead(benchmark::State& state) {
   double overhead = 0.0, wall = 0.0;
   for (auto _ : state) {
     const auto t0 = std::chrono::steady_clock::now();
-    flapir::io::create_run_directory(run_file.string(), dir.string(), true);
-    flapir::io::RunOptions options;
+    flapir::run::create_run_directory(run_file.string(), dir.string(), true);
+    flapir::run::RunOptions options;
     options.threads = static_cast<int>(state.range(0));
-    flapir::io::run_optimization(dir.string(), options);
+    flapir::run::run_optimization(dir.string(), options);
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     state.PauseTiming();
     std::ifstream log(dir / "evaluations.csv");

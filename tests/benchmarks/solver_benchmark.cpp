@@ -3,7 +3,7 @@
 // Run: build/tests/benchmarks/solver_benchmark
 #include <benchmark/benchmark.h>
 
-#include "flapir/flapping_mav.hpp"
+#include "flapir/physics/flapping_mav.hpp"
 #include "flapir/io/config_loader.hpp"
 
 namespace {

@@ -12,10 +12,10 @@
 #include <vector>
 
 #include "../fixtures.hpp"
-#include "flapir/flapping_mav.hpp"
+#include "flapir/physics/flapping_mav.hpp"
 #include "flapir/io/config_loader.hpp"
-#include "flapir/theory.hpp"
-#include "flapir/wagner.hpp"
+#include "flapir/physics/theory.hpp"
+#include "flapir/physics/wagner.hpp"
 
 namespace {
 

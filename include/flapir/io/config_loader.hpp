@@ -4,7 +4,7 @@
 #include <string>
 #include <vector>
 
-#include "flapir/design.hpp"
+#include "flapir/physics/design.hpp"
 
 namespace flapir::io {
 

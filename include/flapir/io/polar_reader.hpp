@@ -4,7 +4,7 @@
 #include <memory>
 #include <string>
 
-#include "flapir/airfoil_polar.hpp"
+#include "flapir/physics/airfoil_polar.hpp"
 
 namespace flapir::io {
 

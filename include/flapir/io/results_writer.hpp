@@ -3,7 +3,7 @@
 
 #include <string>
 
-#include "flapir/flapping_mav.hpp"
+#include "flapir/physics/flapping_mav.hpp"
 
 namespace flapir::io {
 

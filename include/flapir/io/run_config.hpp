@@ -5,7 +5,7 @@
 #include <string>
 #include <vector>
 
-#include "flapir/design.hpp"
+#include "flapir/physics/design.hpp"
 #include "flapir/opt/differential_evolution.hpp"
 #include "flapir/opt/local_refinement.hpp"
 #include "flapir/study/flapping_problem.hpp"

@@ -6,8 +6,8 @@
 #include <string>
 #include <vector>
 
-#include "flapir/design.hpp"
-#include "flapir/flapping_mav.hpp"
+#include "flapir/physics/design.hpp"
+#include "flapir/physics/flapping_mav.hpp"
 #include "flapir/opt/problem.hpp"
 
 namespace flapir::study {

@@ -10,8 +10,8 @@
 #include <string>
 #include <vector>
 
-#include "flapir/airfoil_polar.hpp"
-#include "flapir/motion.hpp"
+#include "flapir/physics/airfoil_polar.hpp"
+#include "flapir/physics/motion.hpp"
 
 namespace flapir {
 

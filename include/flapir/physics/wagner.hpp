@@ -8,7 +8,7 @@
 
 #include <cmath>
 
-#include "flapir/detail/fast_math.hpp"
+#include "flapir/physics/detail/fast_math.hpp"
 
 namespace flapir {
 

@@ -12,7 +12,7 @@
 #include "flapir/opt/differential_evolution.hpp"
 #include "flapir/opt/local_refinement.hpp"
 
-namespace flapir::io {
+namespace flapir::run {
 
 struct Checkpoint {
   std::string config_hash;          // hash_text() of the run directory's run.yaml + base_design.yaml
@@ -42,9 +42,9 @@ Checkpoint parse_checkpoint(const std::string& text, const std::string& file);
 // the symlink `path` is renamed to point at it and `path`.prev at the file it pointed at
 // before (older files are removed). `path` names a complete checkpoint at every moment.
 void write_checkpoint(const Checkpoint& checkpoint, const std::string& path,
-                      Durability durability = Durability::kSynced);
+                      io::Durability durability = io::Durability::kSynced);
 
 // Reads the checkpoint at `path` (InputError when missing or damaged, as parse_checkpoint).
 Checkpoint read_checkpoint(const std::string& path);
 
-}  // namespace flapir::io
+}  // namespace flapir::run

@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "flapir/detail/fast_math.hpp"
+#include "flapir/physics/detail/fast_math.hpp"
 
 namespace flapir {
 

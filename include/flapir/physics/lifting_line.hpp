@@ -22,7 +22,7 @@
 #include <Eigen/Dense>
 #include <vector>
 
-#include "flapir/airfoil_polar.hpp"
+#include "flapir/physics/airfoil_polar.hpp"
 
 namespace flapir {
 

@@ -9,7 +9,7 @@
 //   checksum <FNV-1a of everything above>
 // Individual line: "ind <F> <CR> x <n> <v>... obj <n> <v>... con <n> <v>... ok <0|1> failure <text or ->"
 // Numbers are hexadecimal floats without the 0x prefix (std::to_chars): exact round trip.
-#include "flapir/io/checkpoint.hpp"
+#include "flapir/run/checkpoint.hpp"
 
 #include <algorithm>
 #include <charconv>
@@ -26,7 +26,13 @@
 #include "flapir/io/atomic_file.hpp"
 #include "flapir/io/input_error.hpp"
 
-namespace flapir::io {
+namespace flapir::run {
+
+using io::Durability;
+using io::InputError;
+using io::read_file;
+using io::sync_path;
+using io::write_file_atomically;
 
 namespace fs = std::filesystem;
 
@@ -321,4 +327,4 @@ void write_checkpoint(const Checkpoint& c, const std::string& path, Durability d
   if (durability == Durability::kSynced) sync_path(dir.string());
 }
 
-}  // namespace flapir::io
+}  // namespace flapir::run

@@ -1,7 +1,7 @@
 // The best-design report (see report.hpp). The content is built once as a list of blocks
 // (headings, paragraphs, tables, pictures) and rendered twice, as Markdown and as HTML.
 // Numbers are shown to 6 significant digits (display()); the logs hold them exactly.
-#include "flapir/io/report.hpp"
+#include "flapir/run/report.hpp"
 
 #include <sys/wait.h>
 
@@ -10,17 +10,25 @@
 #include <filesystem>
 #include <sstream>
 
-#include "flapir/flapping_mav.hpp"
+#include "flapir/physics/flapping_mav.hpp"
 #include "flapir/io/atomic_file.hpp"
 #include "flapir/io/input_error.hpp"
-#include "flapir/io/optimization_run.hpp"
+#include "flapir/run/optimization_run.hpp"
 #include "flapir/io/results_writer.hpp"
-#include "number_text.hpp"
+#include "flapir/io/number_text.hpp"
 
-namespace flapir::io {
+namespace flapir::run {
+
+using io::InputError;
+using io::RunConfig;
+using io::crossover_name;
+using io::history_csv;
+using io::read_file;
+using io::strategy_name;
+using io::write_file_atomically;
 
 namespace fs = std::filesystem;
-using detail::number_text;
+using io::detail::number_text;
 
 namespace {
 
@@ -473,4 +481,4 @@ ReportResult write_report(const std::string& run_dir_text, const ReportOptions& 
   return result;
 }
 
-}  // namespace flapir::io
+}  // namespace flapir::run

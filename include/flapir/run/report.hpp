@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-namespace flapir::io {
+namespace flapir::run {
 
 struct ReportOptions {
   int point = -1;  // row of pareto.csv to report (0-based); -1: the chosen one (best.yaml)
@@ -29,4 +29,4 @@ struct ReportResult {
 // not a run directory, has no checkpoint, or `point` is out of range.
 ReportResult write_report(const std::string& run_dir, const ReportOptions& options);
 
-}  // namespace flapir::io
+}  // namespace flapir::run

@@ -7,7 +7,7 @@
 // the end and on SIGINT/SIGTERM, logs and checkpoint are also fsynced, so the loss of the
 // machine costs at most the last second of generations; pareto.csv, best.yaml and status.yaml
 // are rewritten then too. (Syncing every generation cost 13 % of the default run's time.)
-#include "flapir/io/optimization_run.hpp"
+#include "flapir/run/optimization_run.hpp"
 
 #include <fcntl.h>
 #include <sys/file.h>
@@ -25,14 +25,24 @@
 #include <thread>
 
 #include "flapir/io/atomic_file.hpp"
-#include "flapir/io/checkpoint.hpp"
+#include "flapir/run/checkpoint.hpp"
 #include "flapir/io/config_loader.hpp"
 #include "flapir/io/input_error.hpp"
 #include "flapir/opt/pareto.hpp"
 #include "flapir/study/flapping_problem.hpp"
-#include "number_text.hpp"
+#include "flapir/io/number_text.hpp"
 
-namespace flapir::io {
+namespace flapir::run {
+
+using io::Durability;
+using io::InputError;
+using io::RunConfig;
+using io::load_run_config;
+using io::read_file;
+using io::sync_path;
+using io::write_design;
+using io::write_file_atomically;
+using io::write_run_config;
 
 namespace fs = std::filesystem;
 
@@ -47,7 +57,7 @@ std::string read_text(const fs::path& path) {
   return std::move(*text);
 }
 
-using detail::number_text;
+using io::detail::number_text;
 
 std::string csv_text(const std::string& s) {
   if (s.find_first_of(",\"\n") == std::string::npos) return s;
@@ -152,18 +162,18 @@ class Run {
   void append_results(std::string& row, const opt::Evaluation& e) const {
     for (std::size_t k = 0; k < config_.objectives.size(); ++k) {
       row += ',';
-      detail::append_number(row, problem_.objective_value(k, e));
+      io::detail::append_number(row, problem_.objective_value(k, e));
     }
     for (std::size_t k = 0; k < config_.constraints.size(); ++k) {
       row += ',';
-      detail::append_number(row, problem_.constraint_output(k, e));
+      io::detail::append_number(row, problem_.constraint_output(k, e));
     }
   }
   // Appends the design variables' columns.
   static void append_variables(std::string& row, const std::vector<double>& x) {
     for (double v : x) {
       row += ',';
-      detail::append_number(row, v);
+      io::detail::append_number(row, v);
     }
   }
 
@@ -177,9 +187,9 @@ class Run {
       append_variables(out, r.x[i]);
       append_results(out, e);
       out += e.feasible() ? ",1," : ",0,";
-      detail::append_number(out, e.ok ? e.violation() : kNaN);
+      io::detail::append_number(out, e.ok ? e.violation() : kNaN);
       out += ',';
-      detail::append_number(out, r.seconds[i]);
+      io::detail::append_number(out, r.seconds[i]);
       out += ',';
       out += csv_text(e.failure);
       out += '\n';
@@ -627,4 +637,4 @@ RunOutcome run_optimization(const std::string& run_dir, const RunOptions& option
   return RunOutcome::kFinished;
 }
 
-}  // namespace flapir::io
+}  // namespace flapir::run

@@ -6,10 +6,10 @@
 #include <Eigen/Core>
 #include <vector>
 
-#include "flapir/design.hpp"
-#include "flapir/lifting_line.hpp"
-#include "flapir/motion.hpp"
-#include "flapir/unsteady_section.hpp"
+#include "flapir/physics/design.hpp"
+#include "flapir/physics/lifting_line.hpp"
+#include "flapir/physics/motion.hpp"
+#include "flapir/physics/unsteady_section.hpp"
 
 namespace flapir {
 

@@ -11,8 +11,8 @@
 #include <string>
 #include <vector>
 
-#include "flapir/design.hpp"
-#include "flapir/wing.hpp"
+#include "flapir/physics/design.hpp"
+#include "flapir/physics/wing.hpp"
 
 namespace flapir {
 

@@ -14,7 +14,7 @@
 
 #include <vector>
 
-#include "flapir/airfoil_polar.hpp"
+#include "flapir/physics/airfoil_polar.hpp"
 
 namespace flapir {
 

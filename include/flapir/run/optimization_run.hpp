@@ -18,11 +18,11 @@
 #include <string>
 #include <vector>
 
-#include "flapir/io/checkpoint.hpp"
+#include "flapir/run/checkpoint.hpp"
 #include "flapir/io/run_config.hpp"
 #include "flapir/study/flapping_problem.hpp"
 
-namespace flapir::io {
+namespace flapir::run {
 
 // What the run reports after each generation.
 struct RunProgress {
@@ -67,7 +67,7 @@ RunOutcome run_optimization(const std::string& run_dir, const RunOptions& option
 
 // A run as it stands on disk (running, stopped, killed or finished), for reports.
 struct RunSnapshot {
-  RunConfig config;                                // run.yaml
+  io::RunConfig config;                                // run.yaml
   std::shared_ptr<const study::FlappingProblem> problem;
   Checkpoint checkpoint;                           // the latest
   std::vector<opt::Individual> designs;            // the rows of pareto.csv, in order
@@ -82,4 +82,4 @@ struct RunSnapshot {
 // has no readable checkpoint yet.
 RunSnapshot read_run(const std::string& run_dir);
 
-}  // namespace flapir::io
+}  // namespace flapir::run
