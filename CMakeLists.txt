@@ -70,7 +70,16 @@ add_library(flapir_study STATIC src/study/flapping_problem.cpp)
 target_include_directories(flapir_study PUBLIC include)
 target_link_libraries(flapir_study PUBLIC flapir_physics flapir_opt PRIVATE flapir_warnings)
 
+# The version and the commit the build comes from, refreshed at every build.
+set(FLAPIR_VERSION_CPP "${PROJECT_BINARY_DIR}/generated/version.cpp")
+add_custom_target(flapir_version_source
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DOUTPUT=${FLAPIR_VERSION_CPP}
+          -DFLAPIR_VERSION=${PROJECT_VERSION} -P ${PROJECT_SOURCE_DIR}/cmake/write_version.cmake
+  BYPRODUCTS ${FLAPIR_VERSION_CPP}
+  COMMENT "FlapIR version")
+
 add_library(flapir_io STATIC
+  ${FLAPIR_VERSION_CPP}
   src/io/config_loader.cpp
   src/io/polar_reader.cpp
   src/io/results_writer.cpp
@@ -79,10 +88,12 @@ add_library(flapir_io STATIC
   src/io/run_config.cpp)
 target_include_directories(flapir_io PUBLIC include)
 target_link_libraries(flapir_io PUBLIC flapir_physics flapir_study PRIVATE yaml-cpp flapir_warnings)
+add_dependencies(flapir_io flapir_version_source)
 
 # The run layer: an optimisation run on disk (checkpoints, the run loop, the report).
 add_library(flapir_run STATIC
   src/run/checkpoint.cpp
+  src/run/run_files.cpp
   src/run/optimization_run.cpp
   src/run/report.cpp)
 target_include_directories(flapir_run PUBLIC include)

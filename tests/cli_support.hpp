@@ -11,6 +11,7 @@
 
 #include <cstdlib>
 #include <filesystem>
+#include <functional>
 #include <fstream>
 #include <sstream>
 #include <string>
@@ -120,11 +121,12 @@ inline int count_lines(const std::filesystem::path& file) {
 }
 
 // Starts `flapir optimize RUN_FILE -o RUN_DIR` in the background, waits until its fitness.csv
-// has `generations` rows (or 60 s pass) and `delay` more, sends it `signal`, and returns its
-// wait status.
+// has `generations` rows (or 60 s pass) and `delay` more, calls `while_running` (if any), sends
+// it `signal`, and returns its wait status.
 inline int optimize_then_signal(const std::string& run_file, const std::filesystem::path& run_dir,
                                 int generations, int signal,
-                                std::chrono::microseconds delay = std::chrono::microseconds(0)) {
+                                std::chrono::microseconds delay = std::chrono::microseconds(0),
+                                const std::function<void()>& while_running = {}) {
   const pid_t pid = fork();
   if (pid == 0) {
     std::string binary = FLAPIR_BINARY, command = "optimize", file = run_file, flag = "-o",
@@ -139,6 +141,7 @@ inline int optimize_then_signal(const std::string& run_file, const std::filesyst
   while (count_lines(run_dir / "fitness.csv") < 1 + generations && std::chrono::steady_clock::now() < deadline)
     std::this_thread::sleep_for(std::chrono::milliseconds(2));
   std::this_thread::sleep_for(delay);
+  if (while_running) while_running();
   EXPECT_EQ(kill(pid, signal), 0);
   int status = 0;
   waitpid(pid, &status, 0);

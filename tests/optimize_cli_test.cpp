@@ -49,7 +49,7 @@ TEST(Optimize, WritesARunDirectoryWhoseBestDesignSimulates) {
   // 7 x 10 DE evaluations and the refinement's, each logged once.
   const std::string evaluations = slurp(run / "evaluations.csv");
   EXPECT_EQ(count_lines(run / "evaluations.csv"), 1 + 70 + 30);
-  EXPECT_NE(evaluations.find("\nrefine,"), std::string::npos);
+  EXPECT_NE(evaluations.find("\n6,refine,0,"), std::string::npos);  // after generation 6
   EXPECT_NE(r.err.find("generation 6/6"), std::string::npos) << r.err;
   const std::string status = slurp(run / "status.yaml");
   EXPECT_NE(status.find("state: finished"), std::string::npos) << status;

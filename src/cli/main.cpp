@@ -18,6 +18,7 @@
 #include "flapir/run/optimization_run.hpp"
 #include "flapir/run/report.hpp"
 #include "flapir/io/results_writer.hpp"
+#include "flapir/io/version.hpp"
 
 namespace fs = std::filesystem;
 
@@ -85,7 +86,8 @@ bool live_terminal() {
   return live;
 }
 
-// One progress line per generation on stderr; on a terminal the line is rewritten in place.
+// One progress line per generation on stderr (every objective's best); on a terminal the line
+// is rewritten in place.
 void print_progress(const flapir::run::RunProgress& p) {
   const bool live = live_terminal();
   char generations[32];
@@ -93,16 +95,23 @@ void print_progress(const flapir::run::RunProgress& p) {
     std::snprintf(generations, sizeof generations, "%d/%d", p.generation, p.max_generations);
   else
     std::snprintf(generations, sizeof generations, "%d", p.generation);
+  std::string best;
+  for (std::size_t k = 0; k < p.objectives.size(); ++k) {
+    char value[64];
+    std::snprintf(value, sizeof value, " %.6g", p.best[k]);
+    best += (k == 0 ? "  best " : ",  ") + p.objectives[k] + value;
+  }
   char hv[48] = "";
   if (!std::isnan(p.hypervolume)) std::snprintf(hv, sizeof hv, "  hypervolume %.4g", p.hypervolume);
-  std::fprintf(stderr, "%sgeneration %s  evaluations %lld  best %s %.6g  feasible %3.0f%%%s  %.0f eval/s  %s left%s",
-               live ? "\r\033[K" : "", generations, p.evaluations, p.objective.c_str(), p.best,
+  std::fprintf(stderr, "%sgeneration %s  evaluations %lld%s  feasible %3.0f%%%s  %.0f eval/s  %s left%s",
+               live ? "\r\033[K" : "", generations, p.evaluations, best.c_str(),
                100.0 * p.feasible_fraction, hv, p.evaluations_per_second,
                clock_text(p.seconds_left).c_str(), live ? "" : "\n");
 }
 
-int run_optimization(const std::string& run_dir, int threads, int extra_generations,
-                     bool use_previous) {
+// Runs `launch` or `resume` with the stop handlers, progress and messages of the terminal.
+template <typename Start>
+int run_optimization(const std::string& run_dir, int threads, Start start) {
   install_stop_handlers();
   flapir::run::RunOptions options;
   options.threads = threads;
@@ -111,8 +120,7 @@ int run_optimization(const std::string& run_dir, int threads, int extra_generati
   options.on_message = [](const std::string& m) {
     std::fprintf(stderr, "%s%s\n", live_terminal() ? "\n" : "", m.c_str());
   };
-  const flapir::run::RunOutcome outcome =
-      flapir::run::run_optimization(run_dir, options, extra_generations, use_previous);
+  const flapir::run::RunOutcome outcome = start(options);
   if (outcome == flapir::run::RunOutcome::kInterrupted) return 128 + g_stop_signal.load();
   if (outcome == flapir::run::RunOutcome::kAlreadyFinished) return 0;
   std::printf("wrote %s/{fitness.csv, evaluations.csv, pareto.csv, best.yaml, status.yaml}\n",
@@ -124,6 +132,7 @@ int run_optimization(const std::string& run_dir, int threads, int extra_generati
 
 int main(int argc, char** argv) {
   CLI::App app{"FlapIR: indicial-response blade-element aerodynamics of flapping wings"};
+  app.set_version_flag("--version", "flapir " + flapir::io::version_text());
   app.require_subcommand(1);
   std::string config, out_dir;
   CLI::App* simulate = app.add_subcommand("simulate", "run one design from a YAML file");
@@ -156,6 +165,8 @@ int main(int argc, char** argv) {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
     return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
+    return app.exit(e);
   } catch (const CLI::ParseError& e) {
     app.exit(e);
     return kExitBadInput;
@@ -164,11 +175,14 @@ int main(int argc, char** argv) {
     if (*simulate) return run_simulate(config, out_dir);
     if (*optimize) {
       if (run_dir.empty()) run_dir = (fs::path("results") / fs::path(run_file).stem()).string();
-      flapir::run::create_run_directory(run_file, run_dir, overwrite);
-      std::fprintf(stderr, "run directory %s\n", run_dir.c_str());
-      return run_optimization(run_dir, threads, 0, false);
+      return run_optimization(run_dir, threads, [&](const flapir::run::RunOptions& options) {
+        return flapir::run::launch_optimization(run_file, run_dir, overwrite, options);
+      });
     }
-    if (*resume) return run_optimization(run_dir, threads, extra_generations, use_previous);
+    if (*resume)
+      return run_optimization(run_dir, threads, [&](const flapir::run::RunOptions& options) {
+        return flapir::run::resume_optimization(run_dir, options, extra_generations, use_previous);
+      });
     if (*report) {
       flapir::run::ReportOptions options;
       options.point = point;

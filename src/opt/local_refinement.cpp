@@ -43,6 +43,7 @@ struct Context {
       : problem(p), lo(p.lower_bounds()), hi(p.upper_bounds()), x(x0) {}
 
   const Problem& problem;
+  const std::atomic<int>* stop_requested = nullptr;
   std::vector<double> lo, hi, x;  // x: full design vector of the current point
   std::vector<std::size_t> free;
   bool penalise = false;  // BOBYQA with constraints: objective + kPenalty * violation
@@ -56,6 +57,8 @@ struct Context {
   const Evaluation& at(const double* z) {
     const std::size_t n = free.size();
     if (cached_z.size() == n && std::equal(z, z + n, cached_z.begin())) return cached;
+    // Caught by NLopt's C++ wrapper, which force-stops the algorithm and rethrows it.
+    if (stop_requested && stop_requested->load() != 0) throw nlopt::forced_stop();
     cached_z.assign(z, z + n);
     for (std::size_t k = 0; k < n; ++k) {
       const std::size_t i = free[k];
@@ -98,13 +101,15 @@ void constraints(unsigned m, double* result, unsigned n, const double* z, double
 }  // namespace
 
 RefinementResult refine(const Problem& problem, const std::vector<double>& x,
-                        const Evaluation& start, const RefinementSettings& settings) {
+                        const Evaluation& start, const RefinementSettings& settings,
+                        const std::atomic<int>* stop_requested) {
   if (problem.objectives() != 1)
     throw std::invalid_argument("local refinement needs a single-objective problem");
   if (const std::string error = settings.validate(); !error.empty())
     throw std::invalid_argument("refinement: " + error);
 
   Context c(problem, x);
+  c.stop_requested = stop_requested;
   const std::vector<bool> integer = problem.integer_variables();
   for (std::size_t i = 0; i < x.size(); ++i)
     if (!integer[i]) c.free.push_back(i);
@@ -152,6 +157,7 @@ RefinementResult refine(const Problem& problem, const std::vector<double>& x,
     out.nlopt_result = "ROUNDOFF_LIMITED";
   } catch (const nlopt::forced_stop&) {
     out.nlopt_result = "FORCED_STOP";
+    out.interrupted = stop_requested && stop_requested->load() != 0;
   } catch (const std::exception& e) {
     out.nlopt_result = std::string("FAILURE (") + e.what() + ")";
   }

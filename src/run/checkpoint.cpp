@@ -111,6 +111,13 @@ class Reader {
     if (!(is >> v)) fail(tag, "expected a value after '" + tag + "'");
     return v;
   }
+  // A count >= `least` (what the run can have reached).
+  template <typename T>
+  T at_least(const std::string& tag, T least) {
+    const T v = value<T>(tag);
+    if (v < least) fail(tag, "must be >= " + std::to_string(least) + ", found " + std::to_string(v));
+    return v;
+  }
   std::string rest(std::istringstream& is) {
     std::string r;
     std::getline(is >> std::ws, r);
@@ -140,7 +147,11 @@ class Reader {
     opt::Individual ind;
     ind.f = number(is, "ind");
     ind.cr = number(is, "ind");
+    if (!(ind.f >= 0.0 && ind.f <= 2.0 && ind.cr >= 0.0 && ind.cr <= 1.0))
+      fail("ind", "F must lie in [0, 2] and CR in [0, 1]");
     ind.x = vector(is, "x");
+    for (double v : ind.x)
+      if (!std::isfinite(v)) fail("ind", "a design variable is not finite");
     ind.evaluation.objectives = vector(is, "obj");
     ind.evaluation.constraints = vector(is, "con");
     std::string word;
@@ -233,15 +244,17 @@ Checkpoint parse_checkpoint(const std::string& text, const std::string& file) {
   Reader r(body.substr(std::string(kMagic).size() + 1), file);
   Checkpoint c;
   c.config_hash = r.value<std::string>("config");
-  c.max_generations = r.value<int>("max_generations");
-  c.max_evaluations = r.value<long long>("max_evaluations");
-  c.state.generation = r.value<int>("generation");
-  c.state.evaluations = r.value<long long>("evaluations");
+  c.max_generations = r.at_least<int>("max_generations", 0);
+  c.max_evaluations = r.at_least<long long>("max_evaluations", 0);
+  c.state.generation = r.at_least<int>("generation", 0);
+  c.state.evaluations = r.at_least<long long>("evaluations", 1);
   {
     std::istringstream is = r.line("wall_time");
     c.wall_time_s = r.number(is, "wall_time");
+    if (!(std::isfinite(c.wall_time_s) && c.wall_time_s >= 0.0))
+      r.fail("wall_time", "must be a finite number of seconds >= 0");
   }
-  c.sessions = r.value<int>("sessions");
+  c.sessions = r.at_least<int>("sessions", 1);
   c.fitness_log_bytes = r.value<std::uint64_t>("fitness_log_bytes");
   c.evaluations_log_bytes = r.value<std::uint64_t>("evaluations_log_bytes");
   {
@@ -261,9 +274,11 @@ Checkpoint parse_checkpoint(const std::string& text, const std::string& file) {
   is >> first;
   if (first != "none") {
     opt::RefinementResult res;
-    res.evaluations = std::stoi(first);
+    const auto [end, error] = std::from_chars(first.data(), first.data() + first.size(), res.evaluations);
+    if (error != std::errc() || end != first.data() + first.size() || res.evaluations < 0)
+      r.fail("refinement", "expected 'none' or a count of evaluations, found '" + first + "'");
     int improved = 0;
-    is >> res.algorithm >> improved;
+    if (!(is >> res.algorithm >> improved)) r.fail("refinement", "expected the algorithm and the improved flag");
     res.improved = improved != 0;
     res.nlopt_result = r.rest(is);
     const opt::Individual start = r.individual(), best = r.individual();

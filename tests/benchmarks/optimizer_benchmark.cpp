@@ -76,10 +76,9 @@ void BM_DefaultRunOverhead(benchmark::State& state) {
   double overhead = 0.0, wall = 0.0;
   for (auto _ : state) {
     const auto t0 = std::chrono::steady_clock::now();
-    flapir::run::create_run_directory(run_file.string(), dir.string(), true);
     flapir::run::RunOptions options;
     options.threads = static_cast<int>(state.range(0));
-    flapir::run::run_optimization(dir.string(), options);
+    flapir::run::launch_optimization(run_file.string(), dir.string(), true, options);
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     state.PauseTiming();
     std::ifstream log(dir / "evaluations.csv");

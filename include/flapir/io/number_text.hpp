@@ -1,4 +1,4 @@
-// Private to flapir_io: the one way FlapIR writes a number into a data file (CSV logs,
+// The one way FlapIR writes a number into a data file (CSV logs,
 // histories, status): exact, so that the file reads back to the same double. (Text for people,
 // the report's tables, uses 6 significant digits; checkpoints use hexadecimal floats.)
 #pragma once

@@ -8,6 +8,7 @@
 // builds its own nlopt::opt, so calls on different threads are independent.
 #pragma once
 
+#include <atomic>
 #include <string>
 #include <vector>
 
@@ -38,14 +39,18 @@ struct RefinementResult {
   std::string algorithm;           // "BOBYQA" or "COBYLA"
   std::string nlopt_result;        // NLopt's stop reason, e.g. "XTOL_REACHED", "ROUNDOFF_LIMITED"
   bool improved = false;           // better(best, start)
+  bool interrupted = false;        // stopped by a stop request before NLopt ended
   GenerationRecord trace;          // every evaluation made, in order (not checkpointed)
 };
 
 // Refines the single-objective design `x` (evaluated as `start`) of `problem`. Integer
 // variables stay fixed. Failed evaluations count as infeasible. Never throws for NLopt's own
 // failures (they end the refinement with the best point so far); throws std::invalid_argument
-// when the problem has more than one objective or the settings are invalid.
+// when the problem has more than one objective or the settings are invalid. When
+// `stop_requested` is given and becomes non-zero, no further evaluation starts: NLopt is
+// force-stopped and the result (the best point so far) has `interrupted` set.
 RefinementResult refine(const Problem& problem, const std::vector<double>& x,
-                        const Evaluation& start, const RefinementSettings& settings);
+                        const Evaluation& start, const RefinementSettings& settings,
+                        const std::atomic<int>* stop_requested = nullptr);
 
 }  // namespace flapir::opt

@@ -10,6 +10,8 @@
 //   pareto.csv                   the non-dominated designs (one objective: the best design)
 //   best.yaml                    the best (or compromise Pareto) design, runnable by simulate
 //   status.yaml                  state, limits, best values, refinement gain
+//   .lock                        flock()ed by the one process running the run
+//   report/, best/               flapir report's output; the main job's simulation of best.yaml
 #pragma once
 
 #include <atomic>
@@ -30,8 +32,8 @@ struct RunProgress {
   int max_generations = 0;        // 0: no generation limit
   long long evaluations = 0;
   long long max_evaluations = 0;  // 0: no budget
-  std::string objective;          // the first objective's output name
-  double best = 0.0;              // best feasible value of it, user units (NaN: none feasible)
+  std::vector<std::string> objectives;  // the objectives' output names
+  std::vector<double> best;       // best feasible value of each, user units (NaN: none feasible)
   double feasible_fraction = 0.0; // of the population
   double hypervolume = 0.0;       // several objectives; NaN otherwise
   double evaluations_per_second = 0.0;
@@ -49,21 +51,29 @@ struct RunOptions {
 // kAlreadyFinished: resumed a finished run without more generations; nothing was written.
 enum class RunOutcome { kFinished, kInterrupted, kAlreadyFinished };
 
-// Reads and checks `run_file` (InputError on bad input, before anything is written) and
-// creates `run_dir` holding run.yaml and base_design.yaml. An existing directory is refused
-// (InputError) unless `overwrite`, which empties it first.
-void create_run_directory(const std::string& run_file, const std::string& run_dir,
-                          bool overwrite);
+// Launches a new run: reads and checks `run_file` (InputError on bad input, before anything
+// is written), creates `run_dir` holding run.yaml, base_design.yaml and launch.yaml, and runs
+// it as resume_optimization() does, holding the directory's lock from before the first file
+// is written to the end. An existing non-empty `run_dir` is refused (InputError) unless
+// `overwrite`; even then it is refused when it is not a FlapIR run directory (no run.yaml, or
+// files FlapIR does not write) or another process holds it, and nothing is deleted.
+RunOutcome launch_optimization(const std::string& run_file, const std::string& run_dir,
+                               bool overwrite, const RunOptions& options);
 
-// Runs the run in `run_dir` from its checkpoint (or from the start when it has none) until
-// a stopping rule holds, then refines the best design with NLopt when the run file asks for it
-// and writes the final outputs. `extra_generations` > 0 extends the limits of a run by that
-// many generations (and its evaluation budget, if any, by as many populations).
-// `use_previous_checkpoint` resumes from checkpoint.prev. Throws InputError for a damaged
-// checkpoint or logs, or a run file changed since the checkpoint; std::runtime_error when
-// another process holds the run directory or files cannot be written.
-RunOutcome run_optimization(const std::string& run_dir, const RunOptions& options,
-                            int extra_generations = 0, bool use_previous_checkpoint = false);
+// Continues the run in `run_dir` from its checkpoint (from the start when its first
+// generation never completed) until a stopping rule holds, then refines the best design with
+// NLopt when the run file asks for it and writes the final outputs. `extra_generations` > 0
+// extends the limits of a run by that many generations (and its evaluation budget, if any,
+// by as many populations). `use_previous_checkpoint` resumes from checkpoint.prev (the
+// damaged `checkpoint` is kept as checkpoint.damaged). A stop request lets the generation in
+// flight finish, or stops the refinement before its next evaluation (a resumed run restarts
+// the refinement from the same start, so its result equals an uninterrupted run's).
+// Throws InputError for a damaged or missing checkpoint of a run that has logged generations,
+// damaged logs, or a run file changed since the checkpoint; std::runtime_error when another
+// process holds the run directory or files cannot be written (status.yaml then says
+// "failed" and why, when it can still be written).
+RunOutcome resume_optimization(const std::string& run_dir, const RunOptions& options,
+                               int extra_generations = 0, bool use_previous_checkpoint = false);
 
 // A run as it stands on disk (running, stopped, killed or finished), for reports.
 struct RunSnapshot {
@@ -72,7 +82,8 @@ struct RunSnapshot {
   Checkpoint checkpoint;                           // the latest
   std::vector<opt::Individual> designs;            // the rows of pareto.csv, in order
   std::size_t chosen = 0;                          // the one in best.yaml
-  std::string state;      // finished | interrupted | running | stopped (killed or crashed)
+  std::string state;      // finished | interrupted | running | failed | stopped (killed or crashed)
+  std::string failure;    // why, when failed
   std::string run_file;   // the run file launched (launch.yaml; empty when unknown)
   std::string design_file;  // the base design it named (launch.yaml; else run.yaml's copy)
   std::string launched;   // UTC time of the launch, ISO 8601
