@@ -94,6 +94,25 @@ TEST(AirfoilPolar, BadFilesNameFileAndLine) {
   }
   EXPECT_THROW(io::read_polar(write_temp("flapir_one.dat", "0 0 0 0\n")), io::InputError);
   EXPECT_THROW(io::read_polar("/nonexistent/polar.pol"), io::InputError);
+  // An XFOIL polar whose header was cut: 9 columns, the 4th CDp, not CM.
+  try {
+    io::read_polar(write_temp("flapir_cut.pol", "  -2.000  -0.0210   0.00610   0.00192  -0.0024  1.0  1.0\n"
+                                                "   0.000   0.2230   0.00590   0.00180  -0.0540  1.0  1.0\n"));
+    FAIL();
+  } catch (const io::InputError& e) {
+    EXPECT_EQ(e.line(), 1);
+    EXPECT_NE(e.message().find("without a header line must have the plain columns"), std::string::npos) << e.what();
+  }
+  try {
+    io::read_polar(write_temp("flapir_huge.dat", "# alpha cl\n0 0\n1e300 1\n"));
+    FAIL();
+  } catch (const io::InputError& e) {
+    EXPECT_EQ(e.line(), 3);
+    EXPECT_EQ(e.key(), "alpha");
+    EXPECT_NE(e.message().find("physical range [-180, 180] deg"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(io::read_polar(write_temp("flapir_cl.dat", "0 0\n2 50\n")), io::InputError);
+  EXPECT_THROW(io::read_polar(std::filesystem::temp_directory_path().string()), io::InputError);
   try {
     io::read_polar(write_temp("flapir_short.dat", "alpha cd cl\n0 0.01\n"));
     FAIL();

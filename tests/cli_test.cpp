@@ -72,7 +72,7 @@ TEST(Cli, BadInputExitsWithCode2AndOneMessageNamingFileLineKey) {
   const CommandResult r = flapir("simulate " + cfg.string() + " -o " + (flapir::test::scratch_directory() / "bad_out").string());
   EXPECT_EQ(r.code, 2);
   EXPECT_EQ(r.err, "flapir: " + cfg.string() +
-                       ":7: wings[0].geometry.root_chord: must be > 0 m (got -1)\n");
+                       ":7: wings[0].geometry.root_chord: must be within [1e-6, 100] m (got -1)\n");
   EXPECT_EQ(r.err.find("terminate"), std::string::npos);
 }
 

@@ -101,13 +101,63 @@ TEST(ConfigLoader, WrongType) {
 
 TEST(ConfigLoader, NonPhysicalValues) {
   expect_error(replace(kGood, "root_chord: 0.05", "root_chord: -0.05"),
-               {14, "wings[0].geometry.root_chord", "must be > 0 m (got -0.05)"});
+               {14, "wings[0].geometry.root_chord", "must be within [1e-6, 100] m (got -0.05)"});
   expect_error(replace(kGood, "steps_per_cycle: 40", "steps_per_cycle: 0"),
-               {6, "simulation.steps_per_cycle", "must be >= 4"});
-  expect_error(replace(kGood, "  speed: 10.0", "  speed: .nan"), {2, "flight.speed", "must be >= 0"});
-  expect_error(replace(kGood, "density: 1.225", "density: 0"), {3, "flight.density", "must be > 0"});
+               {6, "simulation.steps_per_cycle", "must be between 4 and 1000000"});
+  expect_error(replace(kGood, "  speed: 10.0", "  speed: .nan"), {2, "flight.speed", "must be within [0, 150] m/s"});
+  expect_error(replace(kGood, "density: 1.225", "density: 0"), {3, "flight.density", "must be within [1e-6, 2000]"});
   expect_error(replace(kGood, "flap: {amplitude_deg: 20}", "flap: {amplitude_deg: 20, multiple: -1}"),
-               {16, "wings[0].kinematics.flap.harmonics[0].multiple", "must be > 0"});
+               {16, "wings[0].kinematics.flap.harmonics[0].multiple", "a whole number from 1 to 20"});
+}
+
+TEST(ConfigLoader, AbsurdValuesAreRefusedWithTheirRange) {
+  expect_error(replace(kGood, "flap: {amplitude_deg: 20}", "flap: {amplitude_deg: 1000000}"),
+               {16, "wings[0].kinematics.flap.harmonics[0].amplitude_deg", "within [-180, 180] deg (got 1e+06)"});
+  // A fractional multiple: the motion would not repeat from cycle to cycle.
+  expect_error(replace(kGood, "flap: {amplitude_deg: 20}", "flap: {amplitude_deg: 20, multiple: 1.5}"),
+               {16, "wings[0].kinematics.flap.harmonics[0].multiple", "a whole number from 1 to 20 (got 1.5)"});
+  expect_error(replace(kGood, "frequency_hz: 5.0", "frequency_hz: 1e9"), {4, "frequency_hz", "within (0, 1000] Hz"});
+  expect_error(replace(kGood, "span: 0.3", "span: 1e300"), {13, "wings[0].geometry.span", "within [1e-6, 100] m"});
+  expect_error(replace(kGood, "  speed: 10.0", "  speed: 1000"), {2, "flight.speed", "incompressible"});
+  expect_error(replace(kGood, "pitch: {mean_deg: 3}", "pitch: {mean_deg: 3, phase_deg: 1e5}"),
+               {17, "wings[0].kinematics.pitch.harmonics[0].phase_deg", "within [-360, 360] deg"});
+}
+
+TEST(ConfigLoader, DuplicateKeysAreRefusedNamingBothLines) {
+  expect_error(kGood + "frequency_hz: 7.0\n", {18, "frequency_hz", "duplicate key (first given on line 4)"});
+  expect_error(replace(kGood, "  density: 1.225", "  density: 1.225\n  speed: 12"),
+               {4, "flight.speed", "duplicate key (first given on line 2)"});
+  expect_error(replace(kGood, "flap: {amplitude_deg: 20}", "flap: {amplitude_deg: 20, amplitude_deg: 30}"),
+               {16, "wings[0].kinematics.flap.amplitude_deg", "duplicate key (first given on line 16)"});
+}
+
+TEST(ConfigLoader, NamesMustBePrintableUtf8) {
+  expect_error(replace(kGood, "name: main", "name: \"ma\\x01in\""), {10, "wings[0].name", "control characters"});
+  expect_error(replace(kGood, "name: main", "name: ma\xc3in"), {10, "wings[0].name", "UTF-8"});
+  expect_error(replace(kGood, "name: main", "name: \"a,b\""), {10, "wings[0].name", "without commas"});
+  // Valid UTF-8 passes.
+  EXPECT_NO_THROW(io::load_design(write_config(replace(kGood, "name: main", "name: aile_\xc3\xa9"))));
+}
+
+TEST(ConfigLoader, DirectoriesAndHugeFilesAreRefusedBeforeReading) {
+  const fs::path dir = test::scratch_directory() / "a_directory.yaml";
+  fs::create_directories(dir);
+  try {
+    io::load_design(dir.string());
+    FAIL();
+  } catch (const io::InputError& e) {
+    EXPECT_EQ(e.file(), dir.string());
+    EXPECT_NE(e.message().find("is a directory"), std::string::npos) << e.what();
+  }
+  const std::string big = write_config(kGood + "# " + std::string(5u << 20, 'x') + "\n", "big.yaml");
+  try {
+    io::load_design(big);
+    FAIL();
+  } catch (const io::InputError& e) {
+    EXPECT_NE(e.message().find("at most 4 MiB"), std::string::npos) << e.what();
+  }
+  expect_error(replace(kGood, "airfoil: thin_airfoil", "airfoil: " + test::scratch_directory().string()),
+               {11, "wings[0].airfoil", "not a polar file"});
 }
 
 TEST(ConfigLoader, DuplicateWingNamesAreRefused) {
@@ -116,8 +166,8 @@ TEST(ConfigLoader, DuplicateWingNamesAreRefused) {
 }
 
 TEST(ConfigLoader, SizesThatWouldExhaustMemoryAreRefused) {
-  expect_error(replace(kGood, "steps_per_cycle: 40", "steps_per_cycle: 2000000000"),
-               {6, "simulation.steps_per_cycle", "is at most 2000000000 (got 4e+10)"});
+  expect_error(replace(replace(kGood, "steps_per_cycle: 40", "steps_per_cycle: 1000000"), "cycles: 2", "cycles: 300"),
+               {6, "simulation.steps_per_cycle", "is at most 2000000000 (got 3e+09)"});
   expect_error(replace(kGood, "elements: 10", "elements: 100000"),
                {8, "simulation.elements", "between 1 and 2000"});
 }
@@ -133,7 +183,7 @@ TEST(ConfigLoader, MissingFilesAndSyntax) {
                {11, "wings[0].airfoil", "polar file not found"});
   expect_error(replace(kGood, "frequency_hz: 5.0", "frequency_hz: [5.0"), {5, "", "YAML syntax error"});
   expect_error(replace(kGood, "      pitch: {mean_deg: 3}", "      pitch: {table: missing.csv}"),
-               {17, "wings[0].kinematics.pitch.table", "cannot open the motion table"});
+               {17, "wings[0].kinematics.pitch.table", "missing.csv: motion table not found"});
 }
 
 TEST(ConfigLoader, MotionTableFileWithBadRowNamesItsLine) {

@@ -77,6 +77,32 @@ void expect_error(const std::string& text, int line, const std::string& key,
   }
 }
 
+TEST(RunConfig, SetFixesDesignValuesForTheRun) {
+  const std::string path = write_run(replace(kRun, "variables:", "set:\n  wings[0].geometry.span: 0.4\n  flight.speed: 12\nvariables:"));
+  const RunConfig c = load_run_config(path);
+  EXPECT_EQ(c.base.wings[0].geometry.span, 0.4);
+  EXPECT_EQ(c.base.flight.speed, 12.0);
+  ASSERT_EQ(c.fixed.size(), 2u);
+  // Written back and read again: the same design.
+  const std::string copy = (test::scratch_directory() / "copy.yaml").string();
+  write_run_config(c, "design.yaml", copy);
+  EXPECT_EQ(load_run_config(copy).base.wings[0].geometry.span, 0.4);
+  expect_error(replace(kRun, "variables:", "set:\n  wings[0].geometry.spam: 0.4\nvariables:"), 3,
+               "set.wings[0].geometry.spam", "span");
+  expect_error(replace(kRun, "variables:", "set:\n  wings[0].geometry.span: -1\nvariables:"), 3,
+               "set.wings[0].geometry.span", "design is invalid");
+  expect_error(replace(kRun, "variables:", "set:\n  frequency_hz: 4\nvariables:"), 5, "variables[0].path",
+               "fixed by set");
+}
+
+TEST(RunConfig, DuplicateKeysAndBoundsOutsideThePhysicalRangeAreRefused) {
+  expect_error(replace(kRun, "  seed: 3", "  seed: 3\n  seed: 4"), 17, "optimizer.seed",
+               "duplicate key (first given on line 16)");
+  expect_error(kRun + "design: other.yaml\n", 21, "design", "duplicate key (first given on line 1)");
+  expect_error(replace(kRun, "max: 40}", "max: 1e6}"), 6, "variables[1].max",
+               "within [-180, 180] deg");
+}
+
 TEST(RunConfig, LoadsAGoodFile) {
   const RunConfig c = load_run_config(write_run(kRun));
   ASSERT_EQ(c.variables.size(), 2u);

@@ -33,9 +33,13 @@ using detail::Section;
 // Reads a motion table file: rows "phase angle_deg" (phase in [0, 1) of a cycle).
 std::vector<AngleSample> read_motion_table(const std::string& path, const std::string& key,
                                            const std::string& config, int config_line) {
-  std::ifstream in(path);
-  if (!in)
-    throw InputError(config, config_line, key, "cannot open the motion table '" + path + "'");
+  std::string text;
+  try {
+    text = read_input_file(path, "motion table", kMaxTableFileBytes);
+  } catch (const InputError& e) {
+    throw InputError(config, config_line, key, path + ": " + e.message());
+  }
+  std::istringstream in(text);
   std::vector<AngleSample> out;
   int line_no = 0;
   for (std::string line; std::getline(in, line);) {
@@ -128,15 +132,18 @@ WingDesign read_wing(const Section& s, const std::string& base_dir, std::size_t 
   s.only({"name", "airfoil", "geometry", "kinematics"});
   WingDesign w;
   w.name = s.text("name", "wing" + std::to_string(index));
+  if (w.name.empty() || w.name.find_first_of(",\"") != std::string::npos)
+    throw InputError(s.file(), line_of(s.raw("name")), s.key("name"),
+                     "a wing name must be non-empty, without commas or quotes (it prefixes CSV columns)");
   s.require("airfoil", "a polar file (XFOIL, XFLR5 or columns) or 'thin_airfoil'");
   const std::string airfoil = s.text("airfoil", "");
   if (airfoil == "thin_airfoil") {
     w.airfoil = std::make_shared<const AirfoilPolar>(AirfoilPolar::thin_airfoil());
   } else {
     const std::string path = resolve(base_dir, airfoil);
-    if (!fs::exists(path))
+    if (!fs::is_regular_file(path))
       throw InputError(s.file(), line_of(s.raw("airfoil")), s.key("airfoil"),
-                       "polar file not found: " + path);
+                       (fs::exists(path) ? "not a polar file: " : "polar file not found: ") + path);
     w.airfoil = read_polar(path);
     for (const std::string& n : w.airfoil->notes()) notes.push_back(path + ": " + n);
   }

@@ -14,6 +14,10 @@ namespace flapir::io {
 
 namespace {
 
+// Largest magnitude of a section coefficient accepted (a flat plate normal to the flow has
+// c_d about 2).
+constexpr double kMaxCoefficient = 10.0;
+
 std::vector<std::string> split(const std::string& line) {
   std::string s = line;
   std::replace(s.begin(), s.end(), ',', ' ');
@@ -57,8 +61,7 @@ bool header_columns(const std::vector<std::string>& toks, Columns& cols) {
 }  // namespace
 
 std::shared_ptr<const AirfoilPolar> read_polar(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw InputError(path, 0, "", "cannot open the polar file");
+  std::istringstream in(read_input_file(path, "polar file", kMaxTableFileBytes));
   std::vector<std::string> lines;
   for (std::string line; std::getline(in, line);) {
     if (!line.empty() && line.back() == '\r') line.pop_back();
@@ -104,8 +107,25 @@ std::shared_ptr<const AirfoilPolar> read_polar(const std::string& path) {
     if (static_cast<int>(v.size()) < need)
       throw InputError(path, line_no, "", "expected at least " + std::to_string(need) +
                                               " columns, got " + std::to_string(v.size()));
+    // Without a header the columns can only be the plain ones: an XFOIL polar whose header
+    // was cut has CDp in the fourth column, which would be read as CM.
+    if (!has_header && (v.size() < 2 || v.size() > 4))
+      throw InputError(path, line_no, "",
+                       "a polar without a header line must have the plain columns 'alpha_deg cl "
+                       "[cd [cm]]'; this row has " + std::to_string(v.size()) +
+                           " (an XFOIL or XFLR5 polar needs its header line 'alpha CL CD ...')");
     auto get = [&](int c) { return (c >= 0 && c < static_cast<int>(v.size())) ? v[c] : 0.0; };
-    rows.push_back({v[cols.alpha], v[cols.cl], get(cols.cd), get(cols.cm)});
+    const PolarRow row{v[cols.alpha], v[cols.cl], get(cols.cd), get(cols.cm)};
+    const auto out_of_range = [&](const char* what, double value, const char* range) {
+      std::ostringstream os;
+      os << value << " is outside the physical range " << range;
+      throw InputError(path, line_no, what, os.str());
+    };
+    if (std::abs(row.alpha_deg) > 180.0) out_of_range("alpha", row.alpha_deg, "[-180, 180] deg");
+    if (std::abs(row.cl) > kMaxCoefficient) out_of_range("cl", row.cl, "[-10, 10]");
+    if (row.cd < -0.1 || row.cd > kMaxCoefficient) out_of_range("cd", row.cd, "[-0.1, 10]");
+    if (std::abs(row.cm) > kMaxCoefficient) out_of_range("cm", row.cm, "[-10, 10]");
+    rows.push_back(row);
   }
   try {
     return std::make_shared<const AirfoilPolar>(path, std::move(rows));

@@ -91,7 +91,7 @@ RunConfig load_run_config(const std::string& path) {
   const YAML::Node root = detail::load_yaml_file(path, "run file");
   std::map<std::string, int> lines;
   const Section top(root, "", path, lines);
-  top.only({"design", "variables", "objectives", "constraints", "optimizer", "refinement",
+  top.only({"design", "set", "variables", "objectives", "constraints", "optimizer", "refinement",
             "evaluation"});
   RunConfig c;
   c.file = path;
@@ -106,6 +106,22 @@ RunConfig load_run_config(const std::string& path) {
     throw;
   }
 
+  if (top.has("set")) {
+    // Fixed design values: the base design with these changed, for this run only.
+    const Section set = top.child("set");
+    for (const std::string& field : set.keys()) {
+      const double value = set.number(field, 0.0);
+      const int line = line_of(set.raw(field));
+      std::string error;
+      if (!study::set_design_value(c.base, field, value, &error))
+        throw InputError(path, line, set.key(field), error);
+      const std::string invalid = validate(c.base);
+      if (!invalid.empty())
+        throw InputError(path, line, set.key(field), "with this value the design is invalid: " + invalid);
+      c.fixed.emplace_back(field, value);
+    }
+  }
+
   top.require("variables", "a list of {path, min, max[, integer]}");
   for (const Section& v : items(top, "variables", "design variable")) {
     v.only({"path", "min", "max", "integer"});
@@ -118,6 +134,9 @@ RunConfig load_run_config(const std::string& path) {
     dv.upper = v.number("max", 0.0);
     dv.integer = v.boolean("integer", study::is_integer_field(dv.path));
     const int path_line = line_of(v.raw("path"));
+    for (const auto& [field, value] : c.fixed)
+      if (field == dv.path)
+        throw InputError(path, path_line, v.key("path"), "'" + dv.path + "' is fixed by set: it cannot also vary");
     for (const study::DesignVariable& other : c.variables)
       if (other.path == dv.path)
         throw InputError(path, path_line, v.key("path"), "'" + dv.path + "' is already a variable");
@@ -242,6 +261,11 @@ void write_run_config(const RunConfig& c, const std::string& design_file, const 
   e.SetDoublePrecision(17);
   e << YAML::BeginMap;
   e << YAML::Key << "design" << YAML::Value << design_file;
+  if (!c.fixed.empty()) {  // already applied to the design written beside it: idempotent
+    e << YAML::Key << "set" << YAML::Value << YAML::BeginMap;
+    for (const auto& [field, value] : c.fixed) e << YAML::Key << field << YAML::Value << value;
+    e << YAML::EndMap;
+  }
   e << YAML::Key << "variables" << YAML::Value << YAML::BeginSeq;
   for (const study::DesignVariable& v : c.variables)
     e << YAML::Flow << YAML::BeginMap << YAML::Key << "path" << YAML::Value << v.path

@@ -51,6 +51,32 @@ inline std::string join(const std::vector<std::string>& v) {
 
 inline int line_of(const YAML::Node& n) { return n.Mark().line + 1; }
 
+// Whether `s` is well-formed UTF-8 (no overlong forms, surrogates or code points past
+// U+10FFFF) without ASCII control characters.
+inline bool printable_utf8(const std::string& s) {
+  for (std::size_t i = 0; i < s.size();) {
+    const auto b = static_cast<unsigned char>(s[i]);
+    if (b < 0x80) {
+      if (b < 0x20 || b == 0x7f) return false;
+      ++i;
+      continue;
+    }
+    const int n = b >= 0xf0 ? 3 : b >= 0xe0 ? 2 : b >= 0xc2 ? 1 : -1;
+    if (n < 0 || b > 0xf4 || i + static_cast<std::size_t>(n) >= s.size()) return false;
+    unsigned code = b & (0x3fu >> n);
+    for (int k = 1; k <= n; ++k) {
+      const auto c = static_cast<unsigned char>(s[i + k]);
+      if ((c & 0xc0) != 0x80) return false;
+      code = (code << 6) | (c & 0x3fu);
+    }
+    if ((n == 2 && code < 0x800) || (n == 3 && (code < 0x10000 || code > 0x10ffff)) ||
+        (code >= 0xd800 && code <= 0xdfff))
+      return false;
+    i += static_cast<std::size_t>(n) + 1;
+  }
+  return true;
+}
+
 // A YAML mapping at a key path, with typed accessors that raise InputError.
 class Section {
  public:
@@ -61,9 +87,31 @@ class Section {
       throw InputError(file_, line_of(node_), path_.empty() ? "(top level)" : path_,
                        "expected a mapping of keys to values");
     lines_[path_] = line_of(node_);
+    refuse_duplicate_keys(node_, path_, file_);
+  }
+
+  // yaml-cpp keeps every duplicate key of a mapping and answers lookups with the first, so a
+  // later edit of a repeated key would be ignored: refused, naming both lines.
+  static void refuse_duplicate_keys(const YAML::Node& map, const std::string& path,
+                                    const std::string& file) {
+    std::map<std::string, int> seen;
+    for (const auto& kv : map) {
+      const std::string k = kv.first.Scalar();
+      const auto [at, fresh] = seen.emplace(k, line_of(kv.first));
+      if (!fresh)
+        throw InputError(file, line_of(kv.first), path.empty() ? k : path + "." + k,
+                         "duplicate key (first given on line " + std::to_string(at->second) +
+                             "): remove one of them");
+    }
   }
 
   std::string key(const std::string& k) const { return path_.empty() ? k : path_ + "." + k; }
+  // The mapping's keys, in file order.
+  std::vector<std::string> keys() const {
+    std::vector<std::string> out;
+    for (const auto& kv : node_) out.push_back(kv.first.Scalar());
+    return out;
+  }
   bool has(const std::string& k) const { return static_cast<bool>(node_[k]); }
   YAML::Node raw(const std::string& k) const { return node_[k]; }
   int line() const { return line_of(node_); }
@@ -114,11 +162,17 @@ class Section {
                      "expected an integer, got '" + (n.IsScalar() ? n.as<std::string>() : "a collection") + "'");
   }
 
+  // A text value; refused unless it is valid UTF-8 without control characters (text ends up
+  // in CSV headers, file names and messages).
   std::string text(const std::string& k, const std::string& fallback) const {
     if (!has(k)) return fallback;
     const YAML::Node n = entry(k);
     if (!n.IsScalar()) throw InputError(file_, line_of(n), key(k), "expected a text value");
-    return n.as<std::string>();
+    const std::string v = n.as<std::string>();
+    if (!printable_utf8(v))
+      throw InputError(file_, line_of(n), key(k),
+                       "expected text in UTF-8 without control characters");
+    return v;
   }
 
   bool boolean(const std::string& k, bool fallback) const {
@@ -171,18 +225,22 @@ class Section {
   std::map<std::string, int>& lines_;
 };
 
+// `name` (a file named in a file in `base_dir`) as an absolute path, so that every message
+// about it says where it was looked for.
 inline std::string resolve(const std::string& base_dir, const std::string& name) {
   const std::filesystem::path p(name);
-  return p.is_absolute() ? name : (std::filesystem::path(base_dir) / p).lexically_normal().string();
+  if (p.is_absolute()) return p.lexically_normal().string();
+  return std::filesystem::absolute(std::filesystem::path(base_dir) / p).lexically_normal().string();
 }
 
 // The YAML document of the file at `path` (`what` names it in messages, e.g. "run file"):
-// InputError for a missing file, a syntax error (with its line) or an empty document.
+// InputError for a missing, unreadable or oversized file (read_input_file), a syntax error
+// (with its line) or an empty document.
 inline YAML::Node load_yaml_file(const std::string& path, const std::string& what) {
-  if (!std::filesystem::exists(path)) throw InputError(path, 0, "", what + " not found");
+  const std::string text = read_input_file(path, what, kMaxYamlFileBytes);
   YAML::Node root;
   try {
-    root = YAML::LoadFile(path);
+    root = YAML::Load(text);
   } catch (const YAML::ParserException& e) {
     throw InputError(path, e.mark.line + 1, "", "YAML syntax error: " + e.msg);
   } catch (const YAML::Exception& e) {

@@ -28,21 +28,32 @@ class Checker {
 
 bool finite(double v) { return std::isfinite(v); }
 
+// Whether v lies in [lo, hi] (false for NaN).
+bool within(double v, double lo, double hi) { return v >= lo && v <= hi; }
+
 void check_motion(Checker& c, const AngleMotion& m, const std::string& path) {
-  c.require(finite(m.mean_deg), path + ".mean_deg", "finite", m.mean_deg);
+  c.require(within(m.mean_deg, -kMaxAngleDeg, kMaxAngleDeg), path + ".mean_deg",
+            "within [-360, 360] deg", m.mean_deg);
   for (std::size_t i = 0; i < m.harmonics.size(); ++i) {
     const Harmonic& h = m.harmonics[i];
     const std::string p = path + ".harmonics[" + std::to_string(i) + "]";
-    c.require(finite(h.amplitude_deg), p + ".amplitude_deg", "finite", h.amplitude_deg);
-    c.require(finite(h.phase_deg), p + ".phase_deg", "finite", h.phase_deg);
-    c.require(finite(h.multiple) && h.multiple > 0.0, p + ".multiple", "> 0", h.multiple);
+    c.require(within(h.amplitude_deg, -kMaxAmplitudeDeg, kMaxAmplitudeDeg), p + ".amplitude_deg",
+              "within [-180, 180] deg", h.amplitude_deg);
+    c.require(within(h.phase_deg, -kMaxAngleDeg, kMaxAngleDeg), p + ".phase_deg",
+              "within [-360, 360] deg", h.phase_deg);
+    // A fractional multiple would make the motion differ from one cycle to the next, and the
+    // averaged cycles would not be periodic.
+    c.require(within(h.multiple, 1.0, kMaxHarmonicMultiple) && h.multiple == std::floor(h.multiple),
+              p + ".multiple", "a whole number from 1 to " + std::to_string(static_cast<int>(kMaxHarmonicMultiple)),
+              h.multiple);
   }
   for (std::size_t i = 0; i < m.table.size(); ++i) {
     const AngleSample& s = m.table[i];
     const std::string p = path + ".table[" + std::to_string(i) + "]";
     c.require(finite(s.phase) && s.phase >= 0.0 && s.phase < 1.0, p + ".phase", "in [0, 1)",
               s.phase);
-    c.require(finite(s.angle_deg), p + ".angle_deg", "finite", s.angle_deg);
+    c.require(within(s.angle_deg, -kMaxAngleDeg, kMaxAngleDeg), p + ".angle_deg",
+              "within [-360, 360] deg", s.angle_deg);
     if (i > 0) {
       c.require(s.phase > m.table[i - 1].phase, p + ".phase",
                 "greater than the previous sample's phase", s.phase);
@@ -55,20 +66,21 @@ void check_motion(Checker& c, const AngleMotion& m, const std::string& path) {
 
 std::string validate(const Design& d) {
   Checker c;
-  c.require(finite(d.flight.speed) && d.flight.speed >= 0.0, "flight.speed", ">= 0 m/s",
-            d.flight.speed);
-  c.require(finite(d.flight.density) && d.flight.density > 0.0, "flight.density",
-            "> 0 kg/m^3", d.flight.density);
-  c.require(finite(d.flight.axis_angle_deg) && std::abs(d.flight.axis_angle_deg) <= 90.0,
-            "flight.axis_angle_deg", "within [-90, 90] deg", d.flight.axis_angle_deg);
-  c.require(finite(d.flight.hover_reference_speed) && d.flight.hover_reference_speed >= 0.0,
-            "flight.hover_reference_speed", ">= 0 m/s", d.flight.hover_reference_speed);
-  c.require(finite(d.frequency_hz) && d.frequency_hz > 0.0, "frequency_hz", "> 0 Hz",
-            d.frequency_hz);
+  c.require(within(d.flight.speed, 0.0, kMaxSpeed), "flight.speed",
+            "within [0, 150] m/s (the model is incompressible)", d.flight.speed);
+  c.require(within(d.flight.density, 1e-6, kMaxDensity), "flight.density",
+            "within [1e-6, 2000] kg/m^3", d.flight.density);
+  c.require(within(d.flight.axis_angle_deg, -90.0, 90.0), "flight.axis_angle_deg",
+            "within [-90, 90] deg", d.flight.axis_angle_deg);
+  c.require(within(d.flight.hover_reference_speed, 0.0, kMaxSpeed),
+            "flight.hover_reference_speed", "within [0, 150] m/s", d.flight.hover_reference_speed);
+  c.require(within(d.frequency_hz, 1e-6, kMaxFrequencyHz) && d.frequency_hz > 0.0, "frequency_hz",
+            "within (0, 1000] Hz", d.frequency_hz);
 
   const SimulationSettings& s = d.simulation;
-  c.require(s.steps_per_cycle >= 4, "simulation.steps_per_cycle", ">= 4", s.steps_per_cycle);
-  c.require(s.cycles >= 1, "simulation.cycles", ">= 1", s.cycles);
+  c.require(s.steps_per_cycle >= 4 && s.steps_per_cycle <= 1000000, "simulation.steps_per_cycle",
+            "between 4 and 1000000", s.steps_per_cycle);
+  c.require(s.cycles >= 1 && s.cycles <= 10000, "simulation.cycles", "between 1 and 10000", s.cycles);
   c.require(s.cycles_averaged >= 1 && s.cycles_averaged <= s.cycles,
             "simulation.cycles_averaged", "between 1 and simulation.cycles", s.cycles_averaged);
   c.require(s.elements >= 1 && s.elements <= kMaxElements, "simulation.elements",
@@ -76,7 +88,8 @@ std::string validate(const Design& d) {
   c.require(finite(s.lifting_line_tolerance) && s.lifting_line_tolerance > 0.0 &&
                 s.lifting_line_tolerance < 1.0,
             "simulation.lifting_line_tolerance", "in (0, 1)", s.lifting_line_tolerance);
-  c.require(s.lifting_line_max_iterations >= 1, "simulation.lifting_line_max_iterations", ">= 1",
+  c.require(s.lifting_line_max_iterations >= 1 && s.lifting_line_max_iterations <= 1000,
+            "simulation.lifting_line_max_iterations", "between 1 and 1000",
             s.lifting_line_max_iterations);
   const double element_steps = static_cast<double>(s.steps_per_cycle) * s.cycles *
                                s.elements * static_cast<double>(d.wings.size());
@@ -95,13 +108,13 @@ std::string validate(const Design& d) {
     const WingDesign& w = d.wings[i];
     const std::string p = "wings[" + std::to_string(i) + "]";
     const WingGeometry& g = w.geometry;
-    c.require(finite(g.span) && g.span > 0.0, p + ".geometry.span", "> 0 m", g.span);
+    c.require(within(g.span, 1e-6, kMaxLength), p + ".geometry.span", "within [1e-6, 100] m", g.span);
     if (g.planform == Planform::kTabulated) {
       if (g.chord_table.size() < 2) c.fail(p + ".geometry.chord_table needs at least 2 stations");
       for (std::size_t k = 0; k < g.chord_table.size(); ++k) {
         const ChordStation& st = g.chord_table[k];
         const std::string q = p + ".geometry.chord_table[" + std::to_string(k) + "]";
-        c.require(finite(st.chord) && st.chord > 0.0, q + ".chord", "> 0 m", st.chord);
+        c.require(within(st.chord, 1e-6, kMaxLength), q + ".chord", "within [1e-6, 100] m", st.chord);
         c.require(finite(st.r_over_R) && st.r_over_R >= 0.0 && st.r_over_R <= 1.0,
                   q + ".r_over_R", "in [0, 1]", st.r_over_R);
         if (k > 0)
@@ -109,18 +122,22 @@ std::string validate(const Design& d) {
                     "increasing", st.r_over_R);
       }
     } else {
-      c.require(finite(g.root_chord) && g.root_chord > 0.0, p + ".geometry.root_chord", "> 0 m",
-                g.root_chord);
+      c.require(within(g.root_chord, 1e-6, kMaxLength), p + ".geometry.root_chord",
+                "within [1e-6, 100] m", g.root_chord);
     }
     if (g.planform == Planform::kTapered)
-      c.require(finite(g.taper_ratio) && g.taper_ratio > 0.0, p + ".geometry.taper_ratio",
-                "> 0", g.taper_ratio);
+      c.require(within(g.taper_ratio, 1e-3, 10.0), p + ".geometry.taper_ratio",
+                "within [0.001, 10]", g.taper_ratio);
     c.require(finite(g.pitch_axis) && g.pitch_axis >= 0.0 && g.pitch_axis <= 1.0,
               p + ".geometry.pitch_axis", "in [0, 1] (fraction of chord)", g.pitch_axis);
     c.require(finite(g.moment_axis) && g.moment_axis >= 0.0 && g.moment_axis <= 1.0,
               p + ".geometry.moment_axis", "in [0, 1] (fraction of chord)", g.moment_axis);
-    c.require(finite(g.root_x) && finite(g.root_y) && finite(g.root_z), p + ".geometry.root",
-              "finite", g.root_x + g.root_y + g.root_z);
+    c.require(within(g.root_x, -kMaxLength, kMaxLength), p + ".geometry.root_x",
+              "within [-100, 100] m", g.root_x);
+    c.require(within(g.root_y, -kMaxLength, kMaxLength), p + ".geometry.root_y",
+              "within [-100, 100] m", g.root_y);
+    c.require(within(g.root_z, -kMaxLength, kMaxLength), p + ".geometry.root_z",
+              "within [-100, 100] m", g.root_z);
     if (!w.airfoil) c.fail(p + ".airfoil is required");
     check_motion(c, w.kinematics.flap, p + ".kinematics.flap");
     check_motion(c, w.kinematics.sweep, p + ".kinematics.sweep");

@@ -15,7 +15,8 @@ namespace flapir::io {
 struct RunConfig {
   std::string file;         // the run file read
   std::string design_file;  // the base design file (resolved path)
-  Design base;
+  Design base;              // the design file's design with `fixed` applied
+  std::vector<std::pair<std::string, double>> fixed;  // `set:` design values, by path, in order
   std::vector<study::DesignVariable> variables;
   std::vector<study::Objective> objectives;
   std::vector<study::Constraint> constraints;
@@ -31,7 +32,8 @@ struct RunConfig {
 // Throws InputError naming the file, the line and the key for everything load_design()
 // refuses and for: an unknown design-variable path (listing the valid fields), bounds not
 // increasing or giving an invalid design, an unknown output name (nearest one suggested),
-// a constraint without exactly one of min/max, and invalid optimiser settings.
+// a constraint without exactly one of min/max, invalid optimiser settings, and a `set:` value
+// whose path does not exist or that makes the design invalid.
 RunConfig load_run_config(const std::string& path);
 
 // The run-file names of a DE strategy ("rand/1", "best/1", "current-to-best/1", "rand/2") and

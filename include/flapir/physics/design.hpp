@@ -96,6 +96,15 @@ struct Design {
   SimulationSettings simulation;
 };
 
+// Physical ranges of a design's values (validate(); configs/README.md lists them).
+inline constexpr double kMaxSpeed = 150.0;          // m/s: flight and hover reference speed
+inline constexpr double kMaxDensity = 2000.0;       // kg/m^3 (air to water)
+inline constexpr double kMaxFrequencyHz = 1000.0;
+inline constexpr double kMaxLength = 100.0;         // m: span, chords, root positions
+inline constexpr double kMaxAngleDeg = 360.0;       // mean angles, phases, tabulated angles
+inline constexpr double kMaxAmplitudeDeg = 180.0;   // harmonic amplitudes
+inline constexpr double kMaxHarmonicMultiple = 20.0;
+
 // Upper bound on blade elements x steps the solver accepts (memory and time guard).
 inline constexpr long long kMaxElementSteps = 2'000'000'000LL;
 inline constexpr int kMaxElements = 2000;
