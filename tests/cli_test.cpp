@@ -27,6 +27,14 @@ TEST(Cli, SimulateWritesHistorySummaryAndDesign) {
   EXPECT_NE(r.out.find("mean"), std::string::npos);
   const std::string history = slurp(dir / "history.csv");
   EXPECT_EQ(history.rfind("time_s,phase,", 0), 0u);
+  // The phase comes from the step index: the first averaged row is at phase 0 exactly, the
+  // middle one at 0.5 (t f would give 0.9999999999999998 and 0.5000000000000002).
+  std::istringstream rows(history);
+  std::string header, first;
+  std::getline(rows, header);
+  std::getline(rows, first);
+  EXPECT_EQ(first.substr(first.find(',') + 1, 2), "0,") << first;
+  EXPECT_NE(history.find(",0.5,"), std::string::npos);
   for (const char* col : {"lift_N", "thrust_N", "power_W", "CL", "CT", "wing.flap_deg"})
     EXPECT_NE(history.find(col), std::string::npos) << col;
   const std::string summary = slurp(dir / "summary.yaml");
@@ -95,6 +103,48 @@ TEST(Cli, FailedRunLeavesEarlierOutputIntact) {
                         "wings:\n  - airfoil: thin_airfoil\n    geometry: {span: 0.3, root_chord: 0.1}\n";
   EXPECT_EQ(flapir("simulate " + cfg.string() + " -o " + dir.string()).code, 2);
   EXPECT_EQ(slurp(dir / "summary.yaml"), before);
+}
+
+TEST(Cli, AHistoryThatWouldExhaustMemoryOrDiskIsRefusedBeforeAllocating) {
+  const fs::path cfg = flapir::test::scratch_directory() / "huge.yaml";
+  const auto write = [&](const std::string& simulation) {
+    std::ofstream(cfg) << "flight: {speed: 10, density: 1.2}\nfrequency_hz: 5\nsimulation:\n" << simulation
+                       << "wings:\n  - airfoil: thin_airfoil\n    geometry: {span: 0.3, root_chord: 0.1}\n";
+  };
+  const fs::path out = flapir::test::scratch_directory() / "out";
+  // 5 million rows: about 6 GiB of memory (values, spanwise lift, the CSV text).
+  write("  steps_per_cycle: 1000000\n  cycles: 5\n  cycles_averaged: 5\n  elements: 20\n");
+  CommandResult r = flapir("simulate " + cfg.string() + " -o " + out.string());
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find(cfg.string() + ":6: simulation.cycles_averaged: the history needs about"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("--max-memory"), std::string::npos) << r.err;
+  // 2000 elements over 800,000 rows: the spanwise lift is what fills memory.
+  write("  steps_per_cycle: 800000\n  cycles: 1\n  elements: 2000\n");
+  r = flapir("simulate " + cfg.string() + " -o " + out.string());
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find(":6: simulation.elements: the history needs about"), std::string::npos) << r.err;
+  // Memory allowed, but history.csv above its limit.
+  write("  steps_per_cycle: 1000000\n  cycles: 5\n  cycles_averaged: 5\n  elements: 20\n");
+  r = flapir("simulate " + cfg.string() + " -o " + out.string() + " --max-memory 100000");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("simulation.cycles_averaged: history.csv would take up to"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(out / "history.csv"));
+}
+
+TEST(Cli, ADirectoryGivenAsTheDesignIsBadInput) {
+  const CommandResult r = flapir("simulate " + flapir::test::scratch_directory().string());
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("is a directory; expected the design file"), std::string::npos) << r.err;
+  const CommandResult o = flapir("optimize " + flapir::test::scratch_directory().string());
+  EXPECT_EQ(o.code, 2);
+  EXPECT_NE(o.err.find("is a directory; expected the run file"), std::string::npos) << o.err;
+}
+
+TEST(Cli, VersionNamesTheProjectVersionAndCommit) {
+  const CommandResult r = flapir("--version");
+  EXPECT_EQ(r.code, 0);
+  EXPECT_EQ(r.out.rfind("flapir 0.", 0), 0u) << r.out;
+  EXPECT_NE(r.out.find("(commit "), std::string::npos) << r.out;
 }
 
 TEST(Cli, UnwritableOutputDirectoryIsARunFailureNotACrash) {

@@ -27,8 +27,10 @@ namespace {
 constexpr int kExitRunFailure = 1;
 constexpr int kExitBadInput = 2;
 
-int run_simulate(const std::string& config, std::string out_dir) {
+int run_simulate(const std::string& config, std::string out_dir, double max_memory_mib,
+                 double max_output_mib) {
   const flapir::io::LoadedDesign loaded = flapir::io::load_design(config);
+  flapir::io::check_history_size(loaded, config, max_memory_mib, max_output_mib);
   for (const std::string& note : loaded.notes) std::fprintf(stderr, "note: %s\n", note.c_str());
   if (out_dir.empty()) out_dir = (fs::path("results") / fs::path(config).stem()).string();
   std::error_code ec;
@@ -138,6 +140,11 @@ int main(int argc, char** argv) {
   CLI::App* simulate = app.add_subcommand("simulate", "run one design from a YAML file");
   simulate->add_option("config", config, "design file (YAML)")->required();
   simulate->add_option("-o,--output", out_dir, "output directory (default results/<config name>)");
+  double max_memory_mib = flapir::io::kDefaultMaxMemoryMiB, max_output_mib = flapir::io::kDefaultMaxOutputMiB;
+  simulate->add_option("--max-memory", max_memory_mib, "refuse a history needing more memory, MiB")
+      ->check(CLI::PositiveNumber)->capture_default_str();
+  simulate->add_option("--max-output", max_output_mib, "refuse a history.csv larger than this, MiB")
+      ->check(CLI::PositiveNumber)->capture_default_str();
 
   std::string run_file, run_dir;
   int threads = 0, extra_generations = 0;
@@ -172,7 +179,7 @@ int main(int argc, char** argv) {
     return kExitBadInput;
   }
   try {
-    if (*simulate) return run_simulate(config, out_dir);
+    if (*simulate) return run_simulate(config, out_dir, max_memory_mib, max_output_mib);
     if (*optimize) {
       if (run_dir.empty()) run_dir = (fs::path("results") / fs::path(run_file).stem()).string();
       return run_optimization(run_dir, threads, [&](const flapir::run::RunOptions& options) {

@@ -276,6 +276,7 @@ LoadedDesign load_design(const std::string& path) {
 
   const std::string error = validate(d);
   if (!error.empty()) raise_invalid(path, error, lines);
+  out.lines = std::move(lines);
   return out;
 }
 

@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <sstream>
 
+#include "flapir/io/input_error.hpp"
 #include "flapir/io/number_text.hpp"
 
 namespace flapir::io {
@@ -21,7 +22,43 @@ void emit_number(YAML::Emitter& e, double v) {
   }
 }
 
+std::string mib_text(double bytes) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.0f MiB", bytes / 1048576.0);
+  return buf;
+}
+
 }  // namespace
+
+void check_history_size(const LoadedDesign& loaded, const std::string& file,
+                        double max_memory_mib, double max_output_mib) {
+  const HistorySize h = history_size(loaded.design);
+  const bool spanwise_dominates = h.spanwise > h.columns;
+  const std::string key = spanwise_dominates && h.memory_bytes > max_memory_mib * 1048576.0
+                              ? "simulation.elements"
+                              : "simulation.cycles_averaged";
+  const auto line = [&](const std::string& k) {
+    const auto it = loaded.lines.find(k);
+    if (it != loaded.lines.end()) return it->second;
+    const auto sim = loaded.lines.find("simulation");
+    return sim != loaded.lines.end() ? sim->second : 0;
+  };
+  const std::string shape = std::to_string(h.rows) + " rows (steps_per_cycle x cycles_averaged) of " +
+                            std::to_string(h.columns) + " columns and " + std::to_string(h.spanwise) +
+                            " spanwise values";
+  if (h.memory_bytes > max_memory_mib * 1048576.0)
+    throw InputError(file, line(key), key,
+                     "the history needs about " + mib_text(h.memory_bytes) + " of memory (" + shape +
+                         "), above the limit of " + mib_text(max_memory_mib * 1048576.0) +
+                         ": average fewer cycles, use fewer steps or elements, or raise the limit "
+                         "with --max-memory MIB");
+  if (h.csv_bytes > max_output_mib * 1048576.0)
+    throw InputError(file, line("simulation.cycles_averaged"), "simulation.cycles_averaged",
+                     "history.csv would take up to " + mib_text(h.csv_bytes) + " (" + shape +
+                         "), above the limit of " + mib_text(max_output_mib * 1048576.0) +
+                         ": average fewer cycles or use fewer steps, or raise the limit with "
+                         "--max-output MIB");
+}
 
 std::string history_csv(const History& h) {
   std::string out;

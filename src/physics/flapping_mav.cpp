@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <iterator>
 #include <cmath>
 #include <limits>
 #include <numbers>
@@ -65,6 +66,23 @@ constexpr const char* kTotalColumns[] = {"Fx_N", "Fy_N", "Fz_N", "Mx_Nm", "My_Nm
                                          "lift_N", "thrust_N", "power_W", "CL", "CT", "CFx",
                                          "CFz", "CMy", "CP"};
 }  // namespace
+
+HistorySize history_size(const Design& design) {
+  const SimulationSettings& sim = design.simulation;
+  HistorySize h;
+  h.rows = static_cast<long long>(sim.steps_per_cycle) * sim.cycles_averaged;
+  h.columns = 2 + design.wings.size() * std::size(kWingColumns) + std::size(kTotalColumns);
+  h.spanwise = static_cast<std::size_t>(sim.elements);
+  const double rows = static_cast<double>(h.rows);
+  // Up to 24 characters per number and a separator (history_csv, shortest round trip).
+  h.csv_bytes = rows * static_cast<double>(h.columns) * 25.0;
+  // The history's values and spanwise lift, the CSV text built from them, and each wing's
+  // lifting-line matrices (influence and Jacobian, elements^2 each).
+  const double elements = static_cast<double>(sim.elements);
+  h.memory_bytes = 8.0 * rows * static_cast<double>(h.columns + h.spanwise) + h.csv_bytes +
+                   static_cast<double>(design.wings.size()) * 2.0 * 8.0 * elements * elements;
+  return h;
+}
 
 FlappingMAV::FlappingMAV(Design design) : design_(std::move(design)) {
   const std::string error = validate(design_);
@@ -207,7 +225,8 @@ Summary FlappingMAV::simulate(History* history) {
                               pair.thrust,  pair.power,  2.0 * ws.axis_moment};
         if (w == 0) {
           history->values.push_back(t);
-          history->values.push_back(std::fmod(t * design_.frequency_hz, 1.0));
+          // From the step index: t f rounds to just below a whole number at cycle starts.
+          history->values.push_back(static_cast<double>(k % sim.steps_per_cycle) / sim.steps_per_cycle);
           for (std::size_t i = 0; i < history->radii_m.size(); ++i) {
             const Eigen::Vector3d f = wings_[0].force_per_span(i);
             history->lift_per_span.push_back(path.lift(f.x(), f.z()));

@@ -1,6 +1,7 @@
 // Loading a design from YAML (the `flapir simulate` file; schema in configs/README.md).
 #pragma once
 
+#include <map>
 #include <string>
 #include <vector>
 
@@ -12,6 +13,7 @@ namespace flapir::io {
 struct LoadedDesign {
   Design design;
   std::vector<std::string> notes;
+  std::map<std::string, int> lines;  // the line of each key path read, for later messages
 };
 
 // Reads and validates the design file at `path`. Relative file names inside it (airfoil

@@ -89,6 +89,17 @@ struct History {
   std::vector<double> lift_per_span;  // row-major, radii_m.size() per row: lift per unit span, N/m
 };
 
+// The size of simulate(&history)'s history of `design` and what writing it takes, estimated
+// from the settings alone (before anything is allocated).
+struct HistorySize {
+  long long rows = 0;         // steps_per_cycle * cycles_averaged
+  std::size_t columns = 0;    // History::columns
+  std::size_t spanwise = 0;   // values per row of History::lift_per_span
+  double memory_bytes = 0.0;  // the history, its CSV text and the lifting-line matrices
+  double csv_bytes = 0.0;     // history.csv, at most
+};
+HistorySize history_size(const Design& design);
+
 class FlappingMAV {
  public:
   // Builds the design. Throws std::invalid_argument with validate()'s message when invalid.
