@@ -103,13 +103,25 @@ def kinematics_and_loads(data, meta, out):
     plt.close(fig)
 
     fig, axes = plt.subplots(3, 1, figsize=(8, 8), sharex=True)
+    units = {"lift_N": "N", "thrust_N": "N", "power_W": "W"}
     for ax, col, title in zip(axes, ["lift_N", "thrust_N", "power_W"], ["lift", "thrust", "power"]):
         ax.plot(best["phase"], best[col], color=BEST, lw=2, label="reported design")
         ax.plot(base["phase"], base[col], color=BASE, lw=1.2, ls="--", label="base design")
         ax.axhline(0.0, color="0.3", lw=0.6)
+        # Constraint bounds on this quantity (its mean or its extremes), dashed.
+        for c in meta.get("constraints", []):
+            if c["output"].split(".")[-1].replace("_max", "").replace("_min", "") == col:
+                ax.axhline(c["bound"], color="tab:red", lw=1.0, ls=(0, (4, 3)),
+                           label="constraint %s %s %.4g %s" % (c["output"], ">=" if c["min"] else "<=",
+                                                               c["bound"], units[col]))
         ax.set_ylabel(label(col))
-        ax.set_title(title + " (mean: %.4g reported, %.4g base)"
-                     % (sum(best[col]) / len(best[col]), sum(base[col]) / len(base[col])), fontsize=10)
+        # The means are the summaries' (the averaged cycles), not re-averaged plotted points.
+        ax.set_title(title + " (mean: %.4g %s reported, %.4g %s base)"
+                     % (meta["best_means"][col], units[col], meta["base_means"][col], units[col]),
+                     fontsize=10)
+        if any(c["output"].split(".")[-1].replace("_max", "").replace("_min", "") == col
+               for c in meta.get("constraints", [])):
+            ax.legend(fontsize=7, loc="best")
     axes[0].legend(fontsize=8)
     axes[-1].set_xlabel("phase (fraction of a cycle)")
     fig.savefig(os.path.join(out, "loads.png"))

@@ -3,6 +3,8 @@
 # Usage: scripts/test.sh [ctest arguments, e.g. -L unit]
 set -euo pipefail
 cd "$(dirname "$0")/.."
+# chromium: the report test opens report.html headless (a test dependency, not the main job's).
+scripts/deps.sh chromium
 scripts/build.sh
 cd build
 exec ctest --output-on-failure --timeout 600 "$@"

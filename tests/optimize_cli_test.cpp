@@ -219,6 +219,9 @@ TEST(Optimize, TwoObjectivesGiveAParetoFrontWithHypervolume) {
   const CommandResult r = flapir("optimize " + (dir / "front.yaml").string() + " -o " + (dir / "run").string());
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_NE(r.err.find("hypervolume"), std::string::npos);
+  // The progress line shows the best of every objective.
+  EXPECT_NE(r.err.find("  best mean.thrust_N "), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find(",  mean.power_W "), std::string::npos) << r.err;
   EXPECT_GT(count_lines(dir / "run" / "pareto.csv"), 3);
   const std::string status = slurp(dir / "run" / "status.yaml");
   EXPECT_NE(status.find("hypervolume: "), std::string::npos) << status;

@@ -22,11 +22,11 @@ const char* kSections[] = {"## Run", "## NLopt refinement", "## Convergence", "#
                            "## Kinematics over one cycle", "## Loads over one cycle",
                            "## Spanwise lift", "## Files"};
 
-// The report's way of showing a number.
-std::string shown(double v) {
+// The report's way of showing a number: 4 significant digits and the unit.
+std::string shown(double v, const std::string& unit = "") {
   char buf[32];
-  std::snprintf(buf, sizeof buf, "%.6g", v);
-  return buf;
+  std::snprintf(buf, sizeof buf, "%.4g", v);
+  return unit.empty() ? std::string(buf) : std::string(buf) + " " + unit;
 }
 
 // First data row of a CSV file as column -> value.
@@ -84,19 +84,21 @@ TEST(Report, OneObjectiveShowsTheRunTheBestDesignAndTheRefinement) {
   const fs::path run = run_and_report(small_run(6, 10));
   expect_sections_and_pictures(run, {"convergence.png", "kinematics.png", "loads.png", "spanwise.png"});
   const std::string md = slurp(run / "report" / "report.md");
-  EXPECT_NE(md.find("## Best design"), std::string::npos);
-  // The numbers are the logs' numbers.
+  // The answer leads: the design, its objective, then the run's facts.
+  EXPECT_LT(md.find("## Answer: the best design"), md.find("## Run"));
+  EXPECT_NE(md.find("**The best design is feasible.** mean.thrust_N "), std::string::npos) << md;
+  // The numbers are the logs' numbers, with units.
   const auto best = first_row(run / "pareto.csv");
-  EXPECT_NE(md.find("| `mean.thrust_N` | maximize | " + shown(best.at("mean.thrust_N")) + " |"),
+  EXPECT_NE(md.find("| `mean.thrust_N` | maximize | " + shown(best.at("mean.thrust_N"), "N") + " |"),
             std::string::npos) << md;
-  EXPECT_NE(md.find("| `frequency_hz` | 3 | " + shown(best.at("frequency_hz")) + " | 10 |"), std::string::npos);
-  EXPECT_NE(md.find("| `mean.lift_N` | >= 2 | " + shown(best.at("constraint:mean.lift_N")) + " | " +
-                    shown(best.at("constraint:mean.lift_N") - 2.0) + " |"),
+  EXPECT_NE(md.find("| `frequency_hz` | 3 Hz | " + shown(best.at("frequency_hz"), "Hz") + " | 10 Hz |"), std::string::npos) << md;
+  EXPECT_NE(md.find("| `mean.lift_N` | >= 2 N | " + shown(best.at("constraint:mean.lift_N"), "N") + " | " +
+                    shown(best.at("constraint:mean.lift_N") - 2.0, "N") + " |"),
             std::string::npos) << md;
   EXPECT_NE(md.find("| evaluations (DE) | 70 |"), std::string::npos);
   EXPECT_NE(md.find("| evaluations (refinement) | 30 |"), std::string::npos);
-  EXPECT_NE(md.find("| wall time (s) | " + shown(status_value(run, "wall_time_s")) + " |"), std::string::npos);
-  EXPECT_NE(md.find("| gain | " + shown(status_value(run, "gain")) + " |"), std::string::npos) << md;
+  EXPECT_NE(md.find("| wall time | " + shown(status_value(run, "wall_time_s"), "s") + " |"), std::string::npos);
+  EXPECT_NE(md.find("| gain | " + shown(status_value(run, "gain"), "N") + " |"), std::string::npos) << md;
   EXPECT_NE(md.find("| seed | 11 |"), std::string::npos);
   EXPECT_NE(md.find("| state | finished |"), std::string::npos);
   EXPECT_NE(md.find("| sessions | 1 (never resumed) |"), std::string::npos);
@@ -125,16 +127,33 @@ TEST(Report, TwoObjectivesShowTheFrontAndTheChosenPoint) {
   expect_sections_and_pictures(run, {"convergence.png", "pareto.png", "kinematics.png", "loads.png", "spanwise.png"});
   const std::string md = slurp(run / "report" / "report.md");
   const int designs = count_lines(run / "pareto.csv") - 1;
-  EXPECT_NE(md.find("of pareto.csv (" + std::to_string(designs) + " designs, rows from 0)"), std::string::npos) << md;
+  EXPECT_NE(md.find(" of pareto.csv, " + std::to_string(designs) + " designs, rows from 0)"), std::string::npos) << md;
+  // The front as a table sorted by the first objective (thrust), one row per design.
+  const std::string table = md.substr(md.find("| row | `mean.thrust_N` | `mean.power_W` |"));
+  double previous = -1e300;
+  int rows = 0;
+  for (std::size_t at = table.find("\n| "); at != std::string::npos && rows < designs; at = table.find("\n| ", at + 1)) {
+    const std::size_t cell = table.find("| ", at + 3) + 2;
+    const double thrust = std::stod(table.substr(cell));
+    if (table.compare(at, 5, "\n|---") == 0) continue;
+    EXPECT_GE(thrust, previous);
+    previous = thrust;
+    ++rows;
+  }
+  EXPECT_EQ(rows, designs);
   EXPECT_NE(md.find("The compromise point"), std::string::npos);
   EXPECT_NE(md.find("Not applicable: refinement is for single-objective runs."), std::string::npos);
   EXPECT_NE(md.find("GDE3"), std::string::npos);
   // Another point of the front on request.
-  const CommandResult r = flapir("report " + run.string() + " --point 1");
+  // Another point of the front on request, into its own directory beside the first.
+  const fs::path other = scratch_directory() / "point1";
+  const CommandResult r = flapir("report " + run.string() + " --point 1 -o " + other.string());
   ASSERT_EQ(r.code, 0) << r.err;
   const auto second = first_row(run / "pareto.csv", 1);
-  EXPECT_NE(slurp(run / "report" / "report.md").find("| `mean.power_W` | minimize | " + shown(second.at("mean.power_W")) + " |"),
+  EXPECT_NE(slurp(other / "report.md").find("| `mean.power_W` | minimize | " + shown(second.at("mean.power_W"), "W")),
             std::string::npos);
+  EXPECT_TRUE(fs::exists(other / "loads.png"));
+  EXPECT_EQ(slurp(run / "report" / "report.md"), md) << "the first report stays as it was";
   const CommandResult bad = flapir("report " + run.string() + " --point 9999");
   EXPECT_EQ(bad.code, 2);
   EXPECT_NE(bad.err.find("--point"), std::string::npos) << bad.err;
@@ -157,7 +176,32 @@ TEST(Report, NoFeasibleDesignIsSaidPlainly) {
   EXPECT_NE(md.find("**No feasible design was found.**"), std::string::npos) << md;
   const auto best = first_row(run / "pareto.csv");
   EXPECT_EQ(best.at("feasible"), 0.0);
-  EXPECT_NE(md.find(" | " + shown(best.at("constraint:mean.lift_N") - 1000.0) + " |"), std::string::npos) << md;
+  EXPECT_NE(md.find(" | " + shown(best.at("constraint:mean.lift_N") - 1000.0, "N") + " | violated |"), std::string::npos) << md;
+}
+
+TEST(Report, AnInfeasibleBaseDesignIsFlaggedAndBindingConstraintsNamed) {
+  const fs::path dir = scratch_directory();
+  std::ofstream(dir / "design.yaml") << kSmallDesign;
+  std::string text = run_text("design.yaml", 10, 12);
+  // The base design flaps 30 deg: 1.5 N of lift at most is out of its reach.
+  text.replace(text.find("  - {output: mean.lift_N, min: 2.0}"), 35,
+               "  - {output: mean.lift_N, min: 2.0}\n  - {output: extremes.power_max_W, max: 10.0}");
+  std::ofstream(dir / "capped.yaml") << text;
+  const fs::path run = run_and_report((dir / "capped.yaml").string());
+  const std::string md = slurp(run / "report" / "report.md");
+  const std::string json = slurp(run / "report" / "data" / "plot.json");
+  EXPECT_NE(json.find("\"constraints\": [{\"output\": \"mean.lift_N\", \"bound\": 2, \"min\": true}"), std::string::npos) << json;
+  EXPECT_NE(json.find("\"best_means\": {\"lift_N\": "), std::string::npos) << json;
+  // What the answer says binds is what the logged numbers say: within 0.1 % of the bound.
+  const auto best = first_row(run / "pareto.csv");
+  ASSERT_EQ(best.at("feasible"), 1.0);
+  const bool lift_binds = best.at("constraint:mean.lift_N") - 2.0 <= 2e-3;
+  const bool power_binds = 10.0 - best.at("constraint:extremes.power_max_W") <= 1e-2;
+  EXPECT_EQ(md.find("mean.lift_N >= 2 N") != std::string::npos && md.find("Binding constraints") != std::string::npos,
+            lift_binds) << md;
+  EXPECT_EQ(md.find("No constraint binds.") != std::string::npos, !lift_binds && !power_binds) << md;
+  EXPECT_NE(md.find("**The base design is infeasible** (it violates extremes.power_max_W <= 10 W)"), std::string::npos) << md;
+  EXPECT_NE(md.find("(infeasible) |"), std::string::npos) << md;
 }
 
 TEST(Report, AKilledRunIsReportedFromItsCheckpoint) {

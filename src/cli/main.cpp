@@ -168,6 +168,8 @@ int main(int argc, char** argv) {
   report->add_option("run_dir", run_dir, "run directory")->required();
   report->add_option("--point", point, "row of pareto.csv to report (0-based; default: best.yaml's)")
       ->check(CLI::NonNegativeNumber);
+  std::string report_dir;
+  report->add_option("-o,--output", report_dir, "report directory (default RUN_DIR/report)");
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -193,6 +195,7 @@ int main(int argc, char** argv) {
     if (*report) {
       flapir::run::ReportOptions options;
       options.point = point;
+      options.output_dir = report_dir;
       const flapir::run::ReportResult r = flapir::run::write_report(run_dir, options);
       if (!r.missing.empty())
         std::fprintf(stderr, "warning: %zu pictures not drawn: %s\n", r.missing.size(), r.plot_error.c_str());

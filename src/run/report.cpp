@@ -1,10 +1,13 @@
 // The best-design report (see report.hpp). The content is built once as a list of blocks
 // (headings, paragraphs, tables, pictures) and rendered twice, as Markdown and as HTML.
-// Numbers are shown to 6 significant digits (display()); the logs hold them exactly.
+// Numbers are shown to 4 significant digits with their units (display()); the logs hold them
+// exactly. The report leads with the answer: the design, feasible or not, its objectives
+// against the base design and which constraints bind.
 #include "flapir/run/report.hpp"
 
 #include <sys/wait.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -32,12 +35,30 @@ using io::detail::number_text;
 
 namespace {
 
-// A number for people: 6 significant digits ("nan" when undefined).
-std::string display(double v) {
+// A number for people: 4 significant digits ("nan" when undefined), with its unit if any.
+std::string display(double v, const std::string& unit = "") {
   if (std::isnan(v)) return "nan";
   char buf[32];
-  std::snprintf(buf, sizeof buf, "%.6g", v);
-  return buf;
+  std::snprintf(buf, sizeof buf, "%.4g", v);
+  return unit.empty() ? std::string(buf) : std::string(buf) + " " + unit;
+}
+
+// The unit of an output or design field, from its name ("" when dimensionless).
+std::string unit_of(const std::string& name) {
+  const auto ends = [&](const char* tail) {
+    const std::string t(tail);
+    return name.size() >= t.size() && name.compare(name.size() - t.size(), t.size(), t) == 0;
+  };
+  if (ends("_Nm")) return "N m";
+  if (ends("_N")) return "N";
+  if (ends("_W")) return "W";
+  if (ends("_hz")) return "Hz";
+  if (ends("_deg")) return "deg";
+  if (ends("_s")) return "s";
+  if (ends(".span") || ends("_chord") || ends("root_x") || ends("root_y") || ends("root_z")) return "m";
+  if (ends("speed")) return "m/s";
+  if (ends("density")) return "kg/m^3";
+  return "";
 }
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
@@ -234,6 +255,13 @@ long mid_stroke(const std::vector<double>& flap_rate, int sign) {
   return (best_start + best_length / 2) % n;
 }
 
+std::string detail_join(const std::vector<std::string>& items) {
+  std::string out;
+  for (std::size_t i = 0; i < items.size(); ++i)
+    out += (i == 0 ? "" : i + 1 == items.size() ? " and " : ", ") + items[i];
+  return out;
+}
+
 struct Simulated {
   Summary summary;
   History history;
@@ -270,6 +298,27 @@ std::string run_plots(const ReportOptions& o, const fs::path& run_dir, const fs:
 
 }  // namespace
 
+namespace {
+
+// The means of the load plots, from the summary (the averaged cycles), as JSON.
+std::string means_json(const Summary& summary) {
+  std::string out = "{";
+  for (const SummaryOutput& o : summary_outputs(summary))
+    if (o.name == "mean.lift_N" || o.name == "mean.thrust_N" || o.name == "mean.power_W")
+      out += (out.size() > 1 ? ", \"" : "\"") + o.name.substr(5) + "\": " + number_text(o.value);
+  return out + "}";
+}
+
+// Where a constraint stands: "violated" outside its bound, "binding" within 0.1 % of it
+// (of |bound|, or 1e-6 for a zero bound), "met" otherwise.
+std::string constraint_status(const study::Constraint& c, double value) {
+  const double margin = c.is_lower_bound ? value - c.bound : c.bound - value;
+  if (!(margin >= 0.0)) return "violated";
+  return margin <= 1e-3 * std::max(std::abs(c.bound), 1e-3) ? "binding" : "met";
+}
+
+}  // namespace
+
 ReportResult write_report(const std::string& run_dir_text, const ReportOptions& options) {
   const fs::path run_dir(run_dir_text);
   const RunSnapshot run = read_run(run_dir_text);
@@ -284,8 +333,11 @@ ReportResult write_report(const std::string& run_dir_text, const ReportOptions& 
   const opt::Individual& best = run.designs[point];
   const bool multi = cfg.objectives.size() > 1;
 
-  const fs::path dir = run_dir / "report", data = dir / "data";
-  fs::create_directories(data);
+  const fs::path dir = options.output_dir.empty() ? run_dir / "report" : fs::path(options.output_dir);
+  const fs::path data = dir / "data";
+  std::error_code made;
+  fs::create_directories(data, made);
+  if (made) throw std::runtime_error("cannot create " + data.string() + ": " + made.message());
   for (const auto& entry : fs::directory_iterator(dir))  // pictures of an earlier report
     if (entry.path().extension() == ".png") fs::remove(entry.path());
 
@@ -316,13 +368,11 @@ ReportResult write_report(const std::string& run_dir_text, const ReportOptions& 
         long k = mid_stroke(cycle_rate, sign);
         if (k < 0) k = static_cast<long>(per_cycle) * (sign < 0 ? 1 : 3) / 4;  // no flapping
         const std::size_t row = first + static_cast<std::size_t>(k);
-        // Phase to 3 decimals, 1 read as 0 (the same instant of the cycle).
-        const double phase = std::fmod(std::round(phase_of[row] * 1000.0) / 1000.0, 1.0);
         std::vector<double> c;
         for (std::size_t i = 0; i < h.radii_m.size(); ++i) c.push_back(h.lift_per_span[row * h.radii_m.size() + i]);
         cols.push_back(c);
         phases += (phases.empty() ? "" : ", ") + std::string(s == &sb ? "best " : "base ") +
-                  (sign < 0 ? "mid-downstroke" : "mid-upstroke") + " at phase " + display(phase);
+                  (sign < 0 ? "mid-downstroke" : "mid-upstroke") + " at phase " + display(phase_of[row]);
       }
     }
     csv << ",best_downstroke_N_per_m,best_upstroke_N_per_m,base_downstroke_N_per_m,base_upstroke_N_per_m\n";
@@ -341,7 +391,13 @@ ReportResult write_report(const std::string& run_dir_text, const ReportOptions& 
     for (std::size_t k = 0; k < cfg.objectives.size(); ++k)
       js << (k ? ", " : "") << "{\"output\": \"" << cfg.objectives[k].output << "\", \"goal\": \""
          << (cfg.objectives[k].maximize ? "maximize" : "minimize") << "\"}";
-    js << "], \"phases\": \"" << phases << "\"}\n";
+    js << "], \"constraints\": [";
+    for (std::size_t k = 0; k < cfg.constraints.size(); ++k)
+      js << (k ? ", " : "") << "{\"output\": \"" << cfg.constraints[k].output << "\", \"bound\": "
+         << number_text(cfg.constraints[k].bound) << ", \"min\": "
+         << (cfg.constraints[k].is_lower_bound ? "true" : "false") << "}";
+    js << "], \"best_means\": " << means_json(sb.summary) << ", \"base_means\": " << means_json(s0.summary)
+       << ", \"phases\": \"" << phases << "\"}\n";
     write_file_atomically((data / "plot.json").string(), js.str());
   }
 
@@ -349,19 +405,110 @@ ReportResult write_report(const std::string& run_dir_text, const ReportOptions& 
   result.directory = dir.string();
   result.plot_error = run_plots(options, run_dir, dir);
 
-  // The document.
   Document doc;
   const std::string title = "FlapIR optimisation report: " + run_dir.filename().string();
   doc.heading(title, 1);
-  const int refine_evals = ck.refinement ? ck.refinement->evaluations : 0;
-  const double rate = static_cast<double>(ck.state.evaluations + refine_evals) / std::max(ck.wall_time_s, 1e-9);
   std::string state = run.state;
   if (state == "running") state = "still running (this report is of generation " + std::to_string(ck.state.generation) + ")";
   if (state == "stopped") state = "stopped without finishing (killed or crashed); `flapir resume` continues it";
   if (state == "interrupted") state = "interrupted (SIGINT/SIGTERM); `flapir resume` continues it";
+  if (state == "failed") state = "failed: " + run.failure + "; `flapir resume` continues it once the cause is fixed";
   doc.paragraph("Run directory `" + run_dir.string() + "`, reported from its checkpoint after generation " +
-                std::to_string(ck.state.generation) + " and its logs.");
+                std::to_string(ck.state.generation) + " and its logs; the run " + state + ".");
+
+  // The answer first: the design, feasible or not, its objectives against the base design,
+  // and which constraints bind.
+  const std::string best_label = multi ? "chosen" : "best";
+  doc.heading(multi ? "Answer: the chosen Pareto design (row " + std::to_string(point) + " of pareto.csv, " +
+                          std::to_string(run.designs.size()) + " designs, rows from 0)"
+                    : "Answer: the best design");
+  std::vector<std::string> base_violated, binding;
+  for (std::size_t k = 0; k < cfg.constraints.size(); ++k) {
+    const auto& c = cfg.constraints[k];
+    const std::string bound = c.output + (c.is_lower_bound ? " >= " : " <= ") + display(c.bound, unit_of(c.output));
+    if (!base_eval.ok || constraint_status(c, problem.constraint_output(k, base_eval)) == "violated")
+      base_violated.push_back(bound);
+    if (best.evaluation.ok && constraint_status(c, problem.constraint_output(k, best.evaluation)) == "binding")
+      binding.push_back(bound);
+  }
+  std::string answer;
+  if (!best.evaluation.ok) {
+    answer = "**No design could be evaluated:** " + best.evaluation.failure + ".";
+  } else if (!best.evaluation.feasible()) {
+    answer = "**No feasible design was found.** The design shown violates the constraints least (total scaled violation " +
+             display(best.evaluation.violation()) + ").";
+  } else {
+    answer = "**The " + best_label + " design is feasible.**";
+    for (std::size_t k = 0; k < cfg.objectives.size(); ++k) {
+      const std::string& o = cfg.objectives[k].output;
+      answer += std::string(k ? ";" : "") + " " + o + " " +
+                display(problem.objective_value(k, best.evaluation), unit_of(o)) + " (" +
+                (cfg.objectives[k].maximize ? "maximised" : "minimised") + ")";
+    }
+    answer += ".";
+  }
+  if (!cfg.constraints.empty() && best.evaluation.feasible())
+    answer += binding.empty() ? " No constraint binds." : " Binding constraints (within 0.1 % of the bound): " + detail_join(binding) + ".";
+  if (!base_eval.ok)
+    answer += " The base design could not be evaluated (" + base_eval.failure + "): there is no baseline to compare with.";
+  else if (!base_violated.empty())
+    answer += " **The base design is infeasible** (it violates " + detail_join(base_violated) +
+              "), so the change against it is not a like-for-like gain.";
+  doc.paragraph(answer);
+  std::vector<std::vector<std::string>> objs = {{"objective", "goal", best_label, "base design", "change"}};
+  for (std::size_t k = 0; k < cfg.objectives.size(); ++k) {
+    const std::string unit = unit_of(cfg.objectives[k].output);
+    const double b = problem.objective_value(k, best.evaluation), o = problem.objective_value(k, base_eval);
+    objs.push_back({"`" + cfg.objectives[k].output + "`", cfg.objectives[k].maximize ? "maximize" : "minimize",
+                    display(b, unit), display(o, unit) + (base_violated.empty() ? "" : " (infeasible)"),
+                    display(b - o, unit)});
+  }
+  doc.table(objs);
+  if (!cfg.constraints.empty()) {
+    std::vector<std::vector<std::string>> cons = {
+        {"constraint", "bound", best_label, "margin", "status", "base design", "base margin", "base status"}};
+    for (std::size_t k = 0; k < cfg.constraints.size(); ++k) {
+      const auto& c = cfg.constraints[k];
+      const std::string unit = unit_of(c.output);
+      const double b = problem.constraint_output(k, best.evaluation), o = problem.constraint_output(k, base_eval);
+      const auto margin = [&](double v) { return c.is_lower_bound ? v - c.bound : c.bound - v; };
+      cons.push_back({"`" + c.output + "`", std::string(c.is_lower_bound ? ">= " : "<= ") + display(c.bound, unit),
+                      display(b, unit), display(margin(b), unit), constraint_status(c, b), display(o, unit),
+                      display(margin(o), unit), constraint_status(c, o)});
+    }
+    doc.table(cons);
+    doc.paragraph("A margin is how far the output is inside its bound (negative: violated); binding: within 0.1 % of the bound.");
+  }
+  if (ck.refinement && !multi)
+    doc.paragraph("The NLopt refinement changed the objective by " +
+                  display(problem.objective_value(0, ck.refinement->best) - problem.objective_value(0, ck.refinement->start),
+                          unit_of(cfg.objectives[0].output)) +
+                  (ck.refinement->improved ? "." : " (no gain: the DE's best stands)."));
+  if (multi)
+    doc.paragraph(options.point >= 0 ? "Chosen with `--point`."
+                                     : "The compromise point: nearest the ideal point with each objective scaled over the front (best.yaml).");
+
+  doc.heading("Design variables");
+  std::vector<std::vector<std::string>> vars = {{"variable", "lower bound", best_label, "upper bound", "base design", "note"}};
+  for (std::size_t i = 0; i < cfg.variables.size(); ++i) {
+    const auto& v = cfg.variables[i];
+    const std::string unit = unit_of(v.path);
+    const double span = v.upper - v.lower, x = best.x[i];
+    std::string note;
+    if (x - v.lower <= 1e-3 * span) note = "**at the lower bound**";
+    if (v.upper - x <= 1e-3 * span) note = "**at the upper bound**";
+    vars.push_back({"`" + v.path + "`", display(v.lower, unit), display(x, unit), display(v.upper, unit),
+                    display(base_x[i], unit), note});
+  }
+  doc.table(vars);
+  doc.paragraph(point == run.chosen
+                    ? "`best.yaml` in the run directory is this design as a design file (`flapir simulate` runs it as it is)."
+                    : "`best.yaml` in the run directory holds row " + std::to_string(run.chosen) +
+                          " (the compromise point), not this design.");
+
   doc.heading("Run");
+  const int refine_evals = ck.refinement ? ck.refinement->evaluations : 0;
+  const double rate = static_cast<double>(ck.state.evaluations + refine_evals) / std::max(ck.wall_time_s, 1e-9);
   const opt::DeSettings& de = cfg.optimizer;
   const std::string algorithm =
       std::string(multi ? "GDE3 (Pareto-based DE), " : "Differential Evolution ") +
@@ -386,65 +533,22 @@ ReportResult write_report(const std::string& run_dir_text, const ReportOptions& 
              {"generations done", std::to_string(ck.state.generation)},
              {"evaluations (DE)", std::to_string(ck.state.evaluations)},
              {"evaluations (refinement)", std::to_string(refine_evals)},
-             {"wall time (s)", display(ck.wall_time_s)},
+             {"wall time", display(ck.wall_time_s, "s")},
              {"evaluations per second", display(rate)},
              {"sessions", std::to_string(ck.sessions) + (ck.sessions > 1 ? " (resumed " + std::to_string(ck.sessions - 1) + " times)" : " (never resumed)")}},
             false);
 
-  doc.heading(multi ? "Chosen Pareto design: row " + std::to_string(point) + " of pareto.csv (" +
-                          std::to_string(run.designs.size()) + " designs, rows from 0)"
-                    : "Best design");
-  if (multi)
-    doc.paragraph(options.point >= 0 ? "Chosen with `--point`."
-                                     : "The compromise point: nearest the ideal point with each objective scaled over the front (best.yaml).");
-  const std::string best_label = multi ? "chosen" : "best";
-  if (!best.evaluation.feasible())
-    doc.paragraph(best.evaluation.ok
-                      ? "**No feasible design was found.** The design shown violates the constraints least (total scaled violation " +
-                            display(best.evaluation.violation()) + ")."
-                      : "**No design could be evaluated:** " + best.evaluation.failure);
-  std::vector<std::vector<std::string>> vars = {{"variable", "lower bound", best_label, "upper bound", "base design", "note"}};
-  for (std::size_t i = 0; i < cfg.variables.size(); ++i) {
-    const auto& v = cfg.variables[i];
-    const double span = v.upper - v.lower, x = best.x[i];
-    std::string note;
-    if (x - v.lower <= 1e-3 * span) note = "**at the lower bound**";
-    if (v.upper - x <= 1e-3 * span) note = "**at the upper bound**";
-    vars.push_back({"`" + v.path + "`", display(v.lower), display(x), display(v.upper),
-                    display(base_x[i]), note});
-  }
-  doc.table(vars);
-  std::vector<std::vector<std::string>> objs = {{"objective", "goal", best_label, "base design", "change"}};
-  for (std::size_t k = 0; k < cfg.objectives.size(); ++k)
-    objs.push_back({"`" + cfg.objectives[k].output + "`", cfg.objectives[k].maximize ? "maximize" : "minimize",
-                    display(problem.objective_value(k, best.evaluation)), display(problem.objective_value(k, base_eval)),
-                    display(problem.objective_value(k, best.evaluation) - problem.objective_value(k, base_eval))});
-  doc.table(objs);
-  if (!cfg.constraints.empty()) {
-    std::vector<std::vector<std::string>> cons = {{"constraint", "bound", best_label, "margin", "base design", "base margin"}};
-    for (std::size_t k = 0; k < cfg.constraints.size(); ++k) {
-      const auto& c = cfg.constraints[k];
-      const double b = problem.constraint_output(k, best.evaluation), o = problem.constraint_output(k, base_eval);
-      const auto margin = [&](double v) { return c.is_lower_bound ? v - c.bound : c.bound - v; };
-      cons.push_back({"`" + c.output + "`", std::string(c.is_lower_bound ? ">= " : "<= ") + display(c.bound),
-                      display(b), display(margin(b)), display(o), display(margin(o))});
-    }
-    doc.table(cons);
-    doc.paragraph("A margin is how far the output is inside its bound (negative: violated).");
-  }
-  if (!base_eval.ok) doc.paragraph("The base design could not be evaluated: " + base_eval.failure);
-  doc.paragraph("`best.yaml` in the run directory is this design as a design file (`flapir simulate` runs it as it is).");
-
   doc.heading("NLopt refinement");
   if (ck.refinement) {
     const opt::RefinementResult& r = *ck.refinement;
+    const std::string unit = unit_of(cfg.objectives[0].output);
     doc.table({{"item", "value"},
                {"algorithm", r.algorithm},
                {"evaluations", std::to_string(r.evaluations)},
                {"NLopt result", r.nlopt_result},
-               {"objective before", display(problem.objective_value(0, r.start))},
-               {"objective after", display(problem.objective_value(0, r.best))},
-               {"gain", display(problem.objective_value(0, r.best) - problem.objective_value(0, r.start))},
+               {"objective before", display(problem.objective_value(0, r.start), unit)},
+               {"objective after", display(problem.objective_value(0, r.best), unit)},
+               {"gain", display(problem.objective_value(0, r.best) - problem.objective_value(0, r.start), unit)},
                {"improved", r.improved ? "yes" : "no (the DE's best stands)"}},
               false);
   } else {
@@ -458,17 +562,37 @@ ReportResult write_report(const std::string& run_dir_text, const ReportOptions& 
   doc.heading("Pareto front");
   if (multi) {
     doc.picture("pareto.png", "The archive's non-dominated designs, every pair of objectives; the reported design is marked");
+    // The front as a table, sorted by the first objective.
+    std::vector<std::size_t> order(run.designs.size());
+    for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+    const auto value = [&](std::size_t i, std::size_t k) { return problem.objective_value(k, run.designs[i].evaluation); };
+    std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return value(a, 0) < value(b, 0); });
+    std::vector<std::string> header = {"row"};
+    for (const auto& o : cfg.objectives) header.push_back("`" + o.output + "`");
+    for (const auto& v : cfg.variables) header.push_back("`" + v.path + "`");
+    header.push_back("");
+    std::vector<std::vector<std::string>> front = {header};
+    for (const std::size_t i : order) {
+      std::vector<std::string> row = {std::to_string(i)};
+      for (std::size_t k = 0; k < cfg.objectives.size(); ++k) row.push_back(display(value(i, k), unit_of(cfg.objectives[k].output)));
+      for (std::size_t v = 0; v < cfg.variables.size(); ++v) row.push_back(display(run.designs[i].x[v], unit_of(cfg.variables[v].path)));
+      row.push_back(i == point ? "**reported**" : i == run.chosen ? "compromise" : "");
+      front.push_back(row);
+    }
+    doc.paragraph("The " + std::to_string(run.designs.size()) + " designs of the front, sorted by " + cfg.objectives[0].output +
+                  " (row: the row of pareto.csv; `flapir report RUN_DIR --point ROW -o DIR` reports another one).");
+    doc.table(front);
   } else {
     doc.paragraph("One objective: the front is the single best design.");
   }
   doc.heading("Kinematics over one cycle");
   doc.picture("kinematics.png", "Flap, sweep, root pitch and tip pitch of the reported design over its last simulated cycle, against the base design");
   doc.heading("Loads over one cycle");
-  doc.picture("loads.png", "Lift, thrust and aerodynamic power of the vehicle (both wings) over one cycle, reported design against base design");
+  doc.picture("loads.png", "Lift, thrust and aerodynamic power of the vehicle (both wings) over one cycle, reported design against base design; means from the summaries, constraint bounds dashed");
   doc.heading("Spanwise lift");
   doc.picture("spanwise.png", "Lift per unit span of the right wing at mid-downstroke and mid-upstroke (" + phases + ")");
   doc.heading("Files");
-  doc.paragraph("Data behind the pictures: `report/data/` (`best_history.csv`, `base_history.csv`, `spanwise.csv`); "
+  doc.paragraph("Data behind the pictures: `data/` beside this report (`best_history.csv`, `base_history.csv`, `spanwise.csv`, `plot.json`); "
                 "logs: `fitness.csv`, `evaluations.csv`, `pareto.csv`, `status.yaml` in the run directory.");
   doc.set_missing_note(result.plot_error.empty() ? "the plotting script did not write it" : result.plot_error);
 

@@ -10,19 +10,21 @@ namespace flapir::run {
 
 struct ReportOptions {
   int point = -1;  // row of pareto.csv to report (0-based); -1: the chosen one (best.yaml)
+  std::string output_dir;  // empty: RUN_DIR/report
   // The plotting tool: Debian's python3 with matplotlib running scripts/plot_report.py.
   std::string python = "/usr/bin/python3";
   std::string plot_script;  // empty: the copy in the source tree's scripts/
 };
 
 struct ReportResult {
-  std::string directory;                    // RUN_DIR/report
+  std::string directory;                    // where it was written
   std::vector<std::string> pictures;        // written
   std::vector<std::string> missing;         // not drawn (each has a note in the report)
   std::string plot_error;                   // why, when any is missing
 };
 
-// Writes the report of the run in `run_dir` as it stands (finished, interrupted, killed or
+// Writes the report of the run in `run_dir` (into options.output_dir, default RUN_DIR/report)
+// as it stands (finished, interrupted, killed or
 // still running: from its latest checkpoint and logs). The best design and the base design
 // are simulated again for their cycle histories. Without the plotting tool the report is
 // still written, with a note in place of each picture. Throws InputError when `run_dir` is
