@@ -208,6 +208,47 @@ TEST(RunFaults, ASignalDuringTheRefinementStopsItAndResumeGivesTheUninterruptedR
   EXPECT_EQ(slurp(stopped / "pareto.csv"), slurp(whole / "pareto.csv"));
 }
 
+TEST(RunFaults, ASigkillDuringTheRefinementResumesToTheUninterruptedResult) {
+  const std::string file = default_run(12, "max_evaluations: 1500\n  relative_tolerance: 0");
+  const fs::path whole = scratch_directory() / "whole", killed = scratch_directory() / "killed";
+  const auto t0 = std::chrono::steady_clock::now();
+  ASSERT_EQ(flapir("optimize " + file + " -o " + whole.string()).code, 0);
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const int status = optimize_then_signal(file, killed, 13, SIGKILL,
+                                          std::chrono::microseconds(static_cast<long>(2e5 * seconds)));
+  ASSERT_TRUE(WIFSIGNALED(status)) << "the run ended before it was killed";
+  const run::Checkpoint at_kill = run::read_checkpoint((killed / "checkpoint").string());
+  EXPECT_EQ(at_kill.state.generation, 12);
+  EXPECT_FALSE(at_kill.refinement.has_value()) << "killed inside the refinement";
+  ASSERT_EQ(flapir("resume " + killed.string()).code, 0);
+  EXPECT_EQ(logs(killed), logs(whole));
+  EXPECT_EQ(slurp(killed / "best.yaml"), slurp(whole / "best.yaml"));
+}
+
+// status.yaml is rewritten at every durable point (once a second): after a SIGKILL it is at
+// most that second of generations behind the checkpoint, never ahead.
+TEST(RunFaults, AfterASigkillStatusLagsTheCheckpointByAtMostTheDurabilityInterval) {
+  const std::string file = default_run(2000);
+  const fs::path run = scratch_directory() / "run";
+  const int status = optimize_then_signal(file, run, 20, SIGKILL, std::chrono::milliseconds(1700));
+  ASSERT_TRUE(WIFSIGNALED(status)) << "the run ended before it was killed";
+  const run::Checkpoint ck = run::read_checkpoint((run / "checkpoint").string());
+  const std::string text = slurp(run / "status.yaml");
+  const auto value = [&](const std::string& key) {
+    const auto at = text.find("\n" + key + ": ");
+    EXPECT_NE(at, std::string::npos) << key;
+    return std::stod(text.substr(at + key.size() + 3));
+  };
+  EXPECT_LE(value("generation"), ck.state.generation);
+  const double per_generation = ck.wall_time_s / (ck.state.generation + 1);
+  EXPECT_LE(ck.wall_time_s - value("wall_time_s"), 1.0 + 2 * per_generation) << text;
+  EXPECT_NE(text.find("state: running"), std::string::npos);
+  // Read as the report reads it: killed, not running.
+  const CommandResult r = flapir("report " + run.string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(slurp(run / "report" / "report.md").find("stopped without finishing"), std::string::npos);
+}
+
 TEST(RunFaults, AFullDiskEndsTheRunAsFailedWithTheReasonAndItResumes) {
   const std::string file = small_run(60, 10);
   const fs::path full = scratch_directory() / "full", whole = scratch_directory() / "whole";

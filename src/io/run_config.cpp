@@ -210,11 +210,15 @@ RunConfig load_run_config(const std::string& path) {
                          "expected " + std::to_string(c.objectives.size()) +
                              " numbers (one per objective, in the objectives' units)");
       for (const YAML::Node& v : r) {
+        double value = 0.0;
         try {
-          c.hypervolume_reference.push_back(v.as<double>());
+          value = v.as<double>();
         } catch (const YAML::Exception&) {
           throw InputError(path, line_of(v), s.key("hypervolume_reference"), "expected a number");
         }
+        if (!std::isfinite(value))
+          throw InputError(path, line_of(v), s.key("hypervolume_reference"), "expected a finite number");
+        c.hypervolume_reference.push_back(value);
       }
     }
     if (c.objectives.size() > 1 && de.max_generations == 0 && de.max_evaluations == 0)

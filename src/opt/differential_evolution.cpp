@@ -50,7 +50,7 @@ std::string DeSettings::validate() const {
   if (max_generations == 0 && max_evaluations == 0 && !(tolerance > 0.0))
     return "max_generations, max_evaluations and tolerance are all 0: no stopping rule (set a "
            "generation limit, an evaluation budget or a tolerance)";
-  if (!(tolerance >= 0.0)) return "tolerance must be >= 0";
+  if (!(tolerance >= 0.0 && std::isfinite(tolerance))) return "tolerance must be a finite number >= 0";
   if (archive_capacity < 0) return "archive_capacity must be >= 0";
   if (archive_capacity > kMaxPopulation)
     return "archive_capacity must be at most " + std::to_string(kMaxPopulation) + " (memory)";
