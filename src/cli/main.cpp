@@ -10,6 +10,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
+#include <new>
 
 #include "flapir/physics/flapping_mav.hpp"
 #include "flapir/io/atomic_file.hpp"
@@ -30,7 +31,7 @@ constexpr int kExitBadInput = 2;
 int run_simulate(const std::string& config, std::string out_dir, double max_memory_mib,
                  double max_output_mib) {
   const flapir::io::LoadedDesign loaded = flapir::io::load_design(config);
-  flapir::io::check_history_size(loaded, config, max_memory_mib, max_output_mib);
+  flapir::io::check_history_size(loaded.design, loaded.lines, config, max_memory_mib, max_output_mib);
   for (const std::string& note : loaded.notes) std::fprintf(stderr, "note: %s\n", note.c_str());
   if (out_dir.empty()) out_dir = (fs::path("results") / fs::path(config).stem()).string();
   std::error_code ec;
@@ -208,6 +209,9 @@ int main(int argc, char** argv) {
   } catch (const std::invalid_argument& e) {
     std::fprintf(stderr, "flapir: invalid design: %s\n", e.what());
     return kExitBadInput;
+  } catch (const std::bad_alloc&) {
+    std::fprintf(stderr, "flapir: out of memory\n");
+    return kExitRunFailure;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "flapir: %s\n", e.what());
     return kExitRunFailure;

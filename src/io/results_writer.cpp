@@ -30,18 +30,18 @@ std::string mib_text(double bytes) {
 
 }  // namespace
 
-void check_history_size(const LoadedDesign& loaded, const std::string& file,
-                        double max_memory_mib, double max_output_mib) {
-  const HistorySize h = history_size(loaded.design);
+void check_history_size(const Design& design, const std::map<std::string, int>& lines,
+                        const std::string& file, double max_memory_mib, double max_output_mib) {
+  const HistorySize h = history_size(design);
   const bool spanwise_dominates = h.spanwise > h.columns;
   const std::string key = spanwise_dominates && h.memory_bytes > max_memory_mib * 1048576.0
                               ? "simulation.elements"
                               : "simulation.cycles_averaged";
   const auto line = [&](const std::string& k) {
-    const auto it = loaded.lines.find(k);
-    if (it != loaded.lines.end()) return it->second;
-    const auto sim = loaded.lines.find("simulation");
-    return sim != loaded.lines.end() ? sim->second : 0;
+    const auto it = lines.find(k);
+    if (it != lines.end()) return it->second;
+    const auto sim = lines.find("simulation");
+    return sim != lines.end() ? sim->second : 0;
   };
   const std::string shape = std::to_string(h.rows) + " rows (steps_per_cycle x cycles_averaged) of " +
                             std::to_string(h.columns) + " columns and " + std::to_string(h.spanwise) +

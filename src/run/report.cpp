@@ -345,6 +345,8 @@ ReportResult write_report(const std::string& run_dir_text, const ReportOptions& 
   std::vector<double> base_x;
   for (const auto& v : cfg.variables) base_x.push_back(study::design_value(cfg.base, v.path));
   const Design best_design = problem.design_at(best.x);
+  for (const Design* d : {&best_design, &cfg.base})  // both histories are simulated below
+    io::check_history_size(*d, {}, (run_dir / (d == &cfg.base ? "base_design.yaml" : "best.yaml")).string());
   const Simulated sb = simulate(best_design), s0 = simulate(cfg.base);
   const opt::Evaluation base_eval = problem.evaluation_of(s0.summary);
   write_file_atomically((data / "best_history.csv").string(), history_csv(sb.history));

@@ -1,9 +1,9 @@
 // Writing simulation results: time history (CSV), summary (YAML), and the printed table.
 #pragma once
 
+#include <map>
 #include <string>
 
-#include "flapir/io/config_loader.hpp"
 #include "flapir/physics/flapping_mav.hpp"
 
 namespace flapir::io {
@@ -12,12 +12,14 @@ namespace flapir::io {
 inline constexpr double kDefaultMaxMemoryMiB = 4096.0;
 inline constexpr double kDefaultMaxOutputMiB = 1024.0;
 
-// Refuses the history of `loaded` (read from `file`) when history_size() says it needs more
-// than `max_memory_mib` of memory or writes more than `max_output_mib` of history.csv: an
-// InputError naming the key that drives the size (simulation.cycles_averaged, or
-// simulation.elements when the spanwise lift dominates) at its line, with the estimate.
-void check_history_size(const LoadedDesign& loaded, const std::string& file,
-                        double max_memory_mib, double max_output_mib);
+// Refuses the history of `design` (read from `file`, `lines`: its keys' lines, may be empty)
+// when history_size() says it needs more than `max_memory_mib` of memory or writes more than
+// `max_output_mib` of history.csv: an InputError naming the key that drives the size
+// (simulation.cycles_averaged, or simulation.elements when the spanwise lift dominates) at its
+// line, with the estimate.
+void check_history_size(const Design& design, const std::map<std::string, int>& lines,
+                        const std::string& file, double max_memory_mib = kDefaultMaxMemoryMiB,
+                        double max_output_mib = kDefaultMaxOutputMiB);
 
 // CSV with one header row of column names (units in the names) and one row per step.
 std::string history_csv(const History& history);
