@@ -103,6 +103,15 @@ TEST(RunConfig, DuplicateKeysAndBoundsOutsideThePhysicalRangeAreRefused) {
                "within [-180, 180] deg");
 }
 
+TEST(RunConfig, AHarmonicMultipleIsAnIntegerVariable) {
+  const std::string multiple = "  - {path: \"wings[0].kinematics.flap.multiple\", min: 1, max: 3}\nobjectives:";
+  const RunConfig c = load_run_config(write_run(replace(kRun, "objectives:", multiple)));
+  EXPECT_TRUE(c.variables.back().integer);
+  expect_error(replace(kRun, "objectives:",
+                       "  - {path: \"wings[0].kinematics.flap.multiple\", min: 1, max: 3, integer: false}\nobjectives:"),
+               7, "variables[2].integer", "whole numbers only");
+}
+
 TEST(RunConfig, LoadsAGoodFile) {
   const RunConfig c = load_run_config(write_run(kRun));
   ASSERT_EQ(c.variables.size(), 2u);

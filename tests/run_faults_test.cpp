@@ -184,16 +184,21 @@ TEST(RunFaults, ACheckpointWithAValidChecksumButImpossibleContentIsRefused) {
   EXPECT_EQ(flapir("resume " + run.string() + " --generations 1").code, 0);
 }
 
-TEST(RunFaults, ASignalDuringTheRefinementStopsItAndResumeGivesTheUninterruptedResult) {
-  // 12 generations, then up to 1500 refinement evaluations (about a second): the SIGINT lands
-  // inside the refinement.
+// Runs 12 generations and up to 1500 refinement evaluations (most of the run) into `whole`,
+// then the same run into `signalled`, sending it `signal` a fifth of the whole run's time after
+// its last generation was logged: inside the refinement. Returns the wait status.
+int signal_during_refinement(const fs::path& whole, const fs::path& signalled, int signal) {
   const std::string file = default_run(12, "max_evaluations: 1500\n  relative_tolerance: 0");
-  const fs::path whole = scratch_directory() / "whole", stopped = scratch_directory() / "stopped";
   const auto t0 = std::chrono::steady_clock::now();
-  ASSERT_EQ(flapir("optimize " + file + " -o " + whole.string()).code, 0);
+  EXPECT_EQ(flapir("optimize " + file + " -o " + whole.string()).code, 0);
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  const int status = optimize_then_signal(file, stopped, 13, SIGINT,
-                                          std::chrono::microseconds(static_cast<long>(2e5 * seconds)));
+  return optimize_then_signal(file, signalled, 13, signal,
+                              std::chrono::microseconds(static_cast<long>(2e5 * seconds)));
+}
+
+TEST(RunFaults, ASignalDuringTheRefinementStopsItAndResumeGivesTheUninterruptedResult) {
+  const fs::path whole = scratch_directory() / "whole", stopped = scratch_directory() / "stopped";
+  const int status = signal_during_refinement(whole, stopped, SIGINT);
   ASSERT_TRUE(WIFEXITED(status));
   EXPECT_EQ(WEXITSTATUS(status), 130);
   const std::string state = slurp(stopped / "status.yaml");
@@ -209,13 +214,8 @@ TEST(RunFaults, ASignalDuringTheRefinementStopsItAndResumeGivesTheUninterruptedR
 }
 
 TEST(RunFaults, ASigkillDuringTheRefinementResumesToTheUninterruptedResult) {
-  const std::string file = default_run(12, "max_evaluations: 1500\n  relative_tolerance: 0");
   const fs::path whole = scratch_directory() / "whole", killed = scratch_directory() / "killed";
-  const auto t0 = std::chrono::steady_clock::now();
-  ASSERT_EQ(flapir("optimize " + file + " -o " + whole.string()).code, 0);
-  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  const int status = optimize_then_signal(file, killed, 13, SIGKILL,
-                                          std::chrono::microseconds(static_cast<long>(2e5 * seconds)));
+  const int status = signal_during_refinement(whole, killed, SIGKILL);
   ASSERT_TRUE(WIFSIGNALED(status)) << "the run ended before it was killed";
   const run::Checkpoint at_kill = run::read_checkpoint((killed / "checkpoint").string());
   EXPECT_EQ(at_kill.state.generation, 12);

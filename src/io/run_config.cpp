@@ -133,6 +133,9 @@ RunConfig load_run_config(const std::string& path) {
     dv.lower = v.number("min", 0.0);
     dv.upper = v.number("max", 0.0);
     dv.integer = v.boolean("integer", study::is_integer_field(dv.path));
+    if (!dv.integer && study::is_integer_field(dv.path))
+      throw InputError(path, line_of(v.raw("integer")), v.key("integer"),
+                       "'" + dv.path + "' takes whole numbers only: integer must be true");
     const int path_line = line_of(v.raw("path"));
     for (const auto& [field, value] : c.fixed)
       if (field == dv.path)

@@ -107,7 +107,12 @@ double* motion_field(AngleMotion& m, const std::vector<std::string>& parts, std:
 
 }  // namespace
 
-bool is_integer_field(const std::string& path) { return integer_field(path) != nullptr; }
+bool is_integer_field(const std::string& path) {
+  const std::string multiple = ".multiple";
+  const bool harmonic_multiple = path.size() > multiple.size() &&
+                                 path.compare(path.size() - multiple.size(), multiple.size(), multiple) == 0;
+  return integer_field(path) != nullptr || harmonic_multiple;
+}
 
 namespace {
 

@@ -27,7 +27,7 @@ bool set_design_value(Design& design, const std::string& path, double value,
 double design_value(const Design& design, const std::string& path);
 
 // True for paths of integer settings (simulation.steps_per_cycle, cycles, cycles_averaged,
-// elements).
+// elements) and of harmonic multiples (whole numbers, so that every cycle repeats).
 bool is_integer_field(const std::string& path);
 
 struct DesignVariable {
