@@ -255,7 +255,8 @@ long mid_stroke(const std::vector<double>& flap_rate, int sign) {
   return (best_start + best_length / 2) % n;
 }
 
-std::string detail_join(const std::vector<std::string>& items) {
+// "a", "a and b", "a, b and c".
+std::string join_words(const std::vector<std::string>& items) {
   std::string out;
   for (std::size_t i = 0; i < items.size(); ++i)
     out += (i == 0 ? "" : i + 1 == items.size() ? " and " : ", ") + items[i];
@@ -450,11 +451,11 @@ ReportResult write_report(const std::string& run_dir_text, const ReportOptions& 
     answer += ".";
   }
   if (!cfg.constraints.empty() && best.evaluation.feasible())
-    answer += binding.empty() ? " No constraint binds." : " Binding constraints (within 0.1 % of the bound): " + detail_join(binding) + ".";
+    answer += binding.empty() ? " No constraint binds." : " Binding constraints (within 0.1 % of the bound): " + join_words(binding) + ".";
   if (!base_eval.ok)
     answer += " The base design could not be evaluated (" + base_eval.failure + "): there is no baseline to compare with.";
   else if (!base_violated.empty())
-    answer += " **The base design is infeasible** (it violates " + detail_join(base_violated) +
+    answer += " **The base design is infeasible** (it violates " + join_words(base_violated) +
               "), so the change against it is not a like-for-like gain.";
   doc.paragraph(answer);
   std::vector<std::vector<std::string>> objs = {{"objective", "goal", best_label, "base design", "change"}};
