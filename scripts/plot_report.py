@@ -109,18 +109,18 @@ def kinematics_and_loads(data, meta, out):
         ax.plot(base["phase"], base[col], color=BASE, lw=1.2, ls="--", label="base design")
         ax.axhline(0.0, color="0.3", lw=0.6)
         # Constraint bounds on this quantity (its mean or its extremes), dashed.
-        for c in meta.get("constraints", []):
-            if c["output"].split(".")[-1].replace("_max", "").replace("_min", "") == col:
-                ax.axhline(c["bound"], color="tab:red", lw=1.0, ls=(0, (4, 3)),
-                           label="constraint %s %s %.4g %s" % (c["output"], ">=" if c["min"] else "<=",
-                                                               c["bound"], units[col]))
+        bounds = [c for c in meta.get("constraints", [])
+                  if c["output"].split(".")[-1].replace("_max", "").replace("_min", "") == col]
+        for c in bounds:
+            ax.axhline(c["bound"], color="tab:red", lw=1.0, ls=(0, (4, 3)),
+                       label="constraint %s %s %.4g %s" % (c["output"], ">=" if c["min"] else "<=",
+                                                           c["bound"], units[col]))
         ax.set_ylabel(label(col))
         # The means are the summaries' (the averaged cycles), not re-averaged plotted points.
         ax.set_title(title + " (mean: %.4g %s reported, %.4g %s base)"
                      % (meta["best_means"][col], units[col], meta["base_means"][col], units[col]),
                      fontsize=10)
-        if any(c["output"].split(".")[-1].replace("_max", "").replace("_min", "") == col
-               for c in meta.get("constraints", [])):
+        if bounds:
             ax.legend(fontsize=7, loc="best")
     axes[0].legend(fontsize=8)
     axes[-1].set_xlabel("phase (fraction of a cycle)")

@@ -6,9 +6,12 @@
 
 #include <cerrno>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
+
+#include "flapir/io/input_error.hpp"
 
 namespace flapir::io {
 
@@ -46,6 +49,24 @@ std::optional<std::string> read_file(const std::string& path) {
   std::ostringstream os;
   os << in.rdbuf();
   return os.str();
+}
+
+std::string read_input_file(const std::string& path, const std::string& what,
+                            std::uintmax_t max_bytes) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  const fs::file_status status = fs::status(path, ec);
+  if (!fs::exists(status)) throw InputError(path, 0, "", what + " not found");
+  if (fs::is_directory(status)) throw InputError(path, 0, "", "is a directory; expected the " + what);
+  if (!fs::is_regular_file(status)) throw InputError(path, 0, "", "is not a regular file; expected the " + what);
+  const std::uintmax_t size = fs::file_size(path, ec);
+  if (!ec && size > max_bytes)
+    throw InputError(path, 0, "",
+                     "the " + what + " is " + std::to_string(size >> 20) + " MiB; at most " +
+                         std::to_string(max_bytes >> 20) + " MiB is read");
+  std::optional<std::string> text = read_file(path);
+  if (ec || !text) throw InputError(path, 0, "", "cannot read the " + what);
+  return std::move(*text);
 }
 
 void sync_path(const std::string& path) {

@@ -8,6 +8,7 @@
 #include <sstream>
 #include <vector>
 
+#include "flapir/io/atomic_file.hpp"
 #include "flapir/io/input_error.hpp"
 
 namespace flapir::io {

@@ -33,10 +33,10 @@ std::string mib_text(double bytes) {
 void check_history_size(const Design& design, const std::map<std::string, int>& lines,
                         const std::string& file, double max_memory_mib, double max_output_mib) {
   const HistorySize h = history_size(design);
-  const bool spanwise_dominates = h.spanwise > h.columns;
-  const std::string key = spanwise_dominates && h.memory_bytes > max_memory_mib * 1048576.0
-                              ? "simulation.elements"
-                              : "simulation.cycles_averaged";
+  // history_csv: up to 24 characters per number and a separator (shortest round trip); the
+  // text is built in memory before it is written.
+  const double csv_bytes = static_cast<double>(h.rows) * static_cast<double>(h.columns) * 25.0;
+  const double memory_bytes = h.memory_bytes + csv_bytes;
   const auto line = [&](const std::string& k) {
     const auto it = lines.find(k);
     if (it != lines.end()) return it->second;
@@ -46,15 +46,18 @@ void check_history_size(const Design& design, const std::map<std::string, int>& 
   const std::string shape = std::to_string(h.rows) + " rows (steps_per_cycle x cycles_averaged) of " +
                             std::to_string(h.columns) + " columns and " + std::to_string(h.spanwise) +
                             " spanwise values";
-  if (h.memory_bytes > max_memory_mib * 1048576.0)
+  if (memory_bytes > max_memory_mib * 1048576.0) {
+    // The spanwise lift (elements per row) or the rows themselves fill the memory.
+    const std::string key = h.spanwise > h.columns ? "simulation.elements" : "simulation.cycles_averaged";
     throw InputError(file, line(key), key,
-                     "the history needs about " + mib_text(h.memory_bytes) + " of memory (" + shape +
+                     "the history needs about " + mib_text(memory_bytes) + " of memory (" + shape +
                          "), above the limit of " + mib_text(max_memory_mib * 1048576.0) +
                          ": average fewer cycles, use fewer steps or elements, or raise the limit "
                          "with --max-memory MIB");
-  if (h.csv_bytes > max_output_mib * 1048576.0)
+  }
+  if (csv_bytes > max_output_mib * 1048576.0)
     throw InputError(file, line("simulation.cycles_averaged"), "simulation.cycles_averaged",
-                     "history.csv would take up to " + mib_text(h.csv_bytes) + " (" + shape +
+                     "history.csv would take up to " + mib_text(csv_bytes) + " (" + shape +
                          "), above the limit of " + mib_text(max_output_mib * 1048576.0) +
                          ": average fewer cycles or use fewer steps, or raise the limit with "
                          "--max-output MIB");

@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "flapir/io/atomic_file.hpp"
 #include "flapir/io/input_error.hpp"
 
 namespace flapir::io::detail {

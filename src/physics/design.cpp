@@ -44,8 +44,7 @@ void check_motion(Checker& c, const AngleMotion& m, const std::string& path) {
     // A fractional multiple would make the motion differ from one cycle to the next, and the
     // averaged cycles would not be periodic.
     c.require(within(h.multiple, 1.0, kMaxHarmonicMultiple) && h.multiple == std::floor(h.multiple),
-              p + ".multiple", "a whole number from 1 to " + std::to_string(static_cast<int>(kMaxHarmonicMultiple)),
-              h.multiple);
+              p + ".multiple", "a whole number from 1 to 20", h.multiple);
   }
   for (std::size_t i = 0; i < m.table.size(); ++i) {
     const AngleSample& s = m.table[i];

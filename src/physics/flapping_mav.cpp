@@ -73,13 +73,10 @@ HistorySize history_size(const Design& design) {
   h.rows = static_cast<long long>(sim.steps_per_cycle) * sim.cycles_averaged;
   h.columns = 2 + design.wings.size() * std::size(kWingColumns) + std::size(kTotalColumns);
   h.spanwise = static_cast<std::size_t>(sim.elements);
-  const double rows = static_cast<double>(h.rows);
-  // Up to 24 characters per number and a separator (history_csv, shortest round trip).
-  h.csv_bytes = rows * static_cast<double>(h.columns) * 25.0;
-  // The history's values and spanwise lift, the CSV text built from them, and each wing's
-  // lifting-line matrices (influence and Jacobian, elements^2 each).
+  // The history's values and spanwise lift, and each wing's lifting-line matrices (influence
+  // and Jacobian, elements^2 each).
   const double elements = static_cast<double>(sim.elements);
-  h.memory_bytes = 8.0 * rows * static_cast<double>(h.columns + h.spanwise) + h.csv_bytes +
+  h.memory_bytes = 8.0 * static_cast<double>(h.rows) * static_cast<double>(h.columns + h.spanwise) +
                    static_cast<double>(design.wings.size()) * 2.0 * 8.0 * elements * elements;
   return h;
 }

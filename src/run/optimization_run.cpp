@@ -58,9 +58,9 @@ bool run_directory_entry(const std::string& name) {
   return names.count(base) > 0 || base.rfind("checkpoint.", 0) == 0;
 }
 
-// Empties the FlapIR run directory `dir` for --overwrite, or refuses (InputError) when it is
-// not one; the caller holds its lock. The lock file stays.
-void empty_run_directory(const fs::path& dir) {
+// Refuses (InputError) to replace `dir` with --overwrite unless it is a FlapIR run directory
+// (it has run.yaml) holding nothing but what FlapIR writes there (run_directory_entry).
+void require_replaceable(const fs::path& dir) {
   if (!fs::exists(dir / "run.yaml"))
     throw InputError(dir.string(), 0, "",
                      "is not a FlapIR run directory (no run.yaml): --overwrite deletes only "
@@ -77,6 +77,10 @@ void empty_run_directory(const fs::path& dir) {
                      "holds files FlapIR does not write (" + list +
                          "): not deleting anything; move them or choose another directory with -o");
   }
+}
+
+// Deletes everything in the run directory `dir` but its lock file (the caller holds the lock).
+void remove_run_files(const fs::path& dir) {
   for (const auto& entry : fs::directory_iterator(dir))
     if (entry.path().filename() != ".lock") fs::remove_all(entry.path());
 }
@@ -204,21 +208,40 @@ class Session {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - started_).count();
   }
 
+  // The checkpoint at `file`, read (read_checkpoint) and checked against this run's content
+  // (check_fits): InputError when it is damaged or cannot belong to the run.
+  Checkpoint read_fitting(const fs::path& file) const {
+    Checkpoint c = read_checkpoint(file.string());
+    check_fits(c, files_, file.string());
+    return c;
+  }
+
+  // "the previous checkpoint (generation N) is intact: resume from it with
+  // --use-previous-checkpoint" when checkpoint.prev can continue this run; "" when it cannot.
+  std::string previous_checkpoint_way_on() const {
+    if (!fs::exists(fs::symlink_status(previous_link()))) return "";
+    try {
+      const Checkpoint previous = read_fitting(previous_link());
+      if (previous.config_hash != files_.config_hash()) return "";
+      return "the previous checkpoint (generation " + std::to_string(previous.state.generation) +
+             ") is intact: resume from it with --use-previous-checkpoint";
+    } catch (const InputError&) {
+      return "";
+    }
+  }
+
   // True when the run has no checkpoint and nothing says it ever had one: its first
   // generation never completed, so it starts again. A run whose logs hold generations or
   // that has a previous checkpoint is refused instead of being restarted.
   bool first_generation_never_completed(bool use_previous) const {
     if (use_previous || fs::exists(fs::symlink_status(checkpoint_link()))) return false;
     if (fs::exists(fs::symlink_status(previous_link()))) {
-      std::string how = "resume from it with --use-previous-checkpoint";
-      try {
-        how = "the previous checkpoint (generation " +
-              std::to_string(read_checkpoint(previous_link().string()).state.generation) +
-              ") is intact: " + how;
-      } catch (const InputError&) {
-        how = "the previous checkpoint is damaged too; start again with flapir optimize --overwrite";
-      }
-      throw InputError(checkpoint_link().string(), 0, "", "the checkpoint is missing; " + how);
+      const std::string way_on = previous_checkpoint_way_on();
+      throw InputError(checkpoint_link().string(), 0, "",
+                       "the checkpoint is missing; " +
+                           (way_on.empty() ? "the previous checkpoint is damaged too; start again "
+                                             "with flapir optimize --overwrite"
+                                           : way_on));
     }
     const long rows = data_rows(dir_ / "fitness.csv");
     if (rows > 0)
@@ -249,38 +272,28 @@ class Session {
     const fs::path path = use_previous ? previous_link() : checkpoint_link();
     if (use_previous && !fs::exists(fs::symlink_status(path)))
       throw InputError(path.string(), 0, "", "no previous checkpoint to resume from");
-    const std::string hash = files_.config_hash();
-    const auto read_checked = [&](const fs::path& file) {
-      Checkpoint c = read_checkpoint(file.string());
-      check_fits(c, files_, file.string());
-      if (c.config_hash != hash)
-        throw InputError(file.string(), 0, "config",
-                         "written for another run.yaml or base_design.yaml than this directory's");
-      return c;
-    };
     try {
-      ck_ = read_checked(path);
+      ck_ = read_fitting(path);
     } catch (const InputError& e) {
-      int previous = -1;
-      if (!use_previous && fs::exists(fs::symlink_status(previous_link()))) {
-        try {
-          previous = read_checked(previous_link()).state.generation;
-        } catch (const InputError&) {
-        }
-      }
-      if (previous >= 0)
-        throw InputError(e.file(), e.line(), e.key(),
-                         e.message() + "; the previous checkpoint (generation " +
-                             std::to_string(previous) +
-                             ") is intact: resume from it with --use-previous-checkpoint");
-      if (e.key() == "config")
+      const std::string way_on = use_previous ? "" : previous_checkpoint_way_on();
+      if (way_on.empty()) throw;
+      throw InputError(e.file(), e.line(), e.key(), e.message() + "; " + way_on);
+    }
+    if (ck_.config_hash != files_.config_hash()) {
+      // A previous checkpoint of this config says the checkpoint is another run's; none says
+      // the run files changed.
+      const std::string way_on = use_previous ? "" : previous_checkpoint_way_on();
+      if (way_on.empty())
         throw InputError((dir_ / "run.yaml").string(), 0, "",
                          "run.yaml or base_design.yaml changed since the checkpoint was written; "
                          "start a new run with flapir optimize instead");
-      throw;
+      throw InputError(path.string(), 0, "config",
+                       "written for another run.yaml or base_design.yaml than this directory's; " + way_on);
     }
-    for (const auto& [name, size] : {std::pair{"fitness.csv", ck_.fitness_log_bytes},
-                                     std::pair{"evaluations.csv", ck_.evaluations_log_bytes}}) {
+    // The logs and the sizes the checkpoint records for them.
+    const std::pair<const char*, std::uint64_t> logs[] = {{"fitness.csv", ck_.fitness_log_bytes},
+                                                          {"evaluations.csv", ck_.evaluations_log_bytes}};
+    for (const auto& [name, size] : logs) {
       const fs::path log = dir_ / name;
       if (!fs::is_regular_file(log) || fs::file_size(log) < size)
         throw InputError(log.string(), 0, "",
@@ -295,9 +308,7 @@ class Session {
       return false;
     }
     if (use_previous) set_aside_damaged_checkpoint();
-    for (const auto& [name, size] : {std::pair{"fitness.csv", ck_.fitness_log_bytes},
-                                     std::pair{"evaluations.csv", ck_.evaluations_log_bytes}})
-      fs::resize_file(dir_ / name, size);  // drop rows written after the checkpoint
+    for (const auto& [name, size] : logs) fs::resize_file(dir_ / name, size);  // rows after the checkpoint
     ++ck_.sessions;
     if (extra_generations > 0) {
       ck_.max_generations = std::max(ck_.max_generations, ck_.state.generation) + extra_generations;
@@ -501,13 +512,12 @@ RunOutcome launch_optimization(const std::string& run_file, const std::string& r
     throw InputError(run_dir, 0, "",
                      "the run directory exists; resume it with 'flapir resume " + run_dir +
                          "', choose another with -o, or pass --overwrite to replace it");
-  if (!empty && !fs::exists(dir / "run.yaml"))
-    empty_run_directory(dir);  // refuses, before a lock file is left in a foreign directory
+  if (!empty) require_replaceable(dir);  // before a lock file is left in a foreign directory
   std::error_code ec;
   fs::create_directories(dir, ec);
   if (ec) throw std::runtime_error("cannot create " + run_dir + ": " + ec.message());
   DirectoryLock lock(dir);  // before anything is deleted or written
-  if (!empty) empty_run_directory(dir);
+  if (!empty) remove_run_files(dir);
   io::write_design(config.base, (dir / "base_design.yaml").string());
   io::write_run_config(config, "base_design.yaml", (dir / "run.yaml").string());
   write_launch_file(dir, run_file, config.design_file);

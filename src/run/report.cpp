@@ -297,23 +297,21 @@ std::string run_plots(const ReportOptions& o, const fs::path& run_dir, const fs:
   return "";
 }
 
-}  // namespace
-
-namespace {
-
 // The means of the load plots, from the summary (the averaged cycles), as JSON.
 std::string means_json(const Summary& summary) {
-  std::string out = "{";
-  for (const SummaryOutput& o : summary_outputs(summary))
-    if (o.name == "mean.lift_N" || o.name == "mean.thrust_N" || o.name == "mean.power_W")
-      out += (out.size() > 1 ? ", \"" : "\"") + o.name.substr(5) + "\": " + number_text(o.value);
-  return out + "}";
+  return "{\"lift_N\": " + number_text(summary.mean.lift) + ", \"thrust_N\": " +
+         number_text(summary.mean.thrust) + ", \"power_W\": " + number_text(summary.mean.power) + "}";
+}
+
+// How far `value` is inside the constraint's bound (negative: violated), in its units.
+double constraint_margin(const study::Constraint& c, double value) {
+  return c.is_lower_bound ? value - c.bound : c.bound - value;
 }
 
 // Where a constraint stands: "violated" outside its bound, "binding" within 0.1 % of it
 // (of |bound|, or 1e-6 for a zero bound), "met" otherwise.
 std::string constraint_status(const study::Constraint& c, double value) {
-  const double margin = c.is_lower_bound ? value - c.bound : c.bound - value;
+  const double margin = constraint_margin(c, value);
   if (!(margin >= 0.0)) return "violated";
   return margin <= 1e-3 * std::max(std::abs(c.bound), 1e-3) ? "binding" : "met";
 }
@@ -474,10 +472,9 @@ ReportResult write_report(const std::string& run_dir_text, const ReportOptions& 
       const auto& c = cfg.constraints[k];
       const std::string unit = unit_of(c.output);
       const double b = problem.constraint_output(k, best.evaluation), o = problem.constraint_output(k, base_eval);
-      const auto margin = [&](double v) { return c.is_lower_bound ? v - c.bound : c.bound - v; };
       cons.push_back({"`" + c.output + "`", std::string(c.is_lower_bound ? ">= " : "<= ") + display(c.bound, unit),
-                      display(b, unit), display(margin(b), unit), constraint_status(c, b), display(o, unit),
-                      display(margin(o), unit), constraint_status(c, o)});
+                      display(b, unit), display(constraint_margin(c, b), unit), constraint_status(c, b),
+                      display(o, unit), display(constraint_margin(c, o), unit), constraint_status(c, o)});
     }
     doc.table(cons);
     doc.paragraph("A margin is how far the output is inside its bound (negative: violated); binding: within 0.1 % of the bound.");

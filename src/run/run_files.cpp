@@ -99,27 +99,31 @@ bool DirectoryLock::held(const fs::path& dir) {
   return locked;
 }
 
+namespace {
+// hash_text of the run directory's run.yaml + base_design.yaml.
+std::string hash_run_files(const fs::path& dir) {
+  std::string text;
+  for (const char* name : {"run.yaml", "base_design.yaml"}) {
+    const std::optional<std::string> part = io::read_file((dir / name).string());
+    if (!part) throw io::InputError((dir / name).string(), 0, "", "cannot read the file");
+    text += *part;
+  }
+  return hash_text(text);
+}
+}  // namespace
+
 RunFiles::RunFiles(const fs::path& dir)
     : dir_(dir),
       config_(io::load_run_config((dir / "run.yaml").string())),
       problem_(config_.base, config_.variables, config_.objectives, config_.constraints,
-               config_.max_out_of_polar_fraction) {}
+               config_.max_out_of_polar_fraction),
+      config_hash_(hash_run_files(dir)) {}
 
 opt::DeSettings RunFiles::settings(const Checkpoint& c) const {
   opt::DeSettings s = config_.optimizer;
   s.max_generations = c.max_generations;
   s.max_evaluations = c.max_evaluations;
   return s;
-}
-
-std::string RunFiles::config_hash() const {
-  std::string text;
-  for (const char* name : {"run.yaml", "base_design.yaml"}) {
-    const std::optional<std::string> part = io::read_file((dir_ / name).string());
-    if (!part) throw io::InputError((dir_ / name).string(), 0, "", "cannot read the file");
-    text += *part;
-  }
-  return hash_text(text);
 }
 
 // ",<path>...,<output>...,constraint:<output>...": the columns of append_variables() +
@@ -282,6 +286,7 @@ std::vector<opt::Individual> RunFiles::results(const Checkpoint& c, std::size_t 
 void RunFiles::write_results(const Checkpoint& c, std::size_t best, const std::string& state,
                              const std::string& failure,
                              const opt::RefinementResult* refinement) const {
+  if (!refinement && c.refinement) refinement = &*c.refinement;
   std::size_t chosen = 0;
   const std::vector<opt::Individual> designs = results(c, best, &chosen, refinement);
   std::string csv = "chosen" + design_columns_header() + ",feasible\n";
@@ -293,7 +298,7 @@ void RunFiles::write_results(const Checkpoint& c, std::size_t best, const std::s
   }
   io::write_file_atomically((dir_ / "pareto.csv").string(), csv);
   io::write_design(problem_.design_at(designs[chosen].x), (dir_ / "best.yaml").string());
-  write_status(c, designs[chosen], state, failure, refinement ? refinement : c.refinement ? &*c.refinement : nullptr);
+  write_status(c, designs[chosen], state, failure, refinement);
 }
 
 void RunFiles::write_status(const Checkpoint& c, const opt::Individual& best,

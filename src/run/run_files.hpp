@@ -67,7 +67,7 @@ struct GenerationStats {
 // The run in memory: config, problem, and the text of the files it writes.
 class RunFiles {
  public:
-  // Reads `dir`/run.yaml (InputError when it is bad).
+  // Reads `dir`/run.yaml (InputError when it or base_design.yaml is bad or unreadable).
   explicit RunFiles(const std::filesystem::path& dir);
 
   const io::RunConfig& config() const { return config_; }
@@ -75,8 +75,8 @@ class RunFiles {
   const std::filesystem::path& dir() const { return dir_; }
   // The run file's optimiser settings with the limits the checkpoint holds (resume can extend).
   opt::DeSettings settings(const Checkpoint& c) const;
-  // hash_text of run.yaml + base_design.yaml as they are on disk now.
-  std::string config_hash() const;
+  // hash_text of run.yaml + base_design.yaml as they were read by the constructor.
+  const std::string& config_hash() const { return config_hash_; }
 
   std::string evaluations_header() const;
   std::string fitness_header() const;
@@ -114,6 +114,7 @@ class RunFiles {
   std::filesystem::path dir_;
   io::RunConfig config_;
   study::FlappingProblem problem_;
+  std::string config_hash_;
 };
 
 // The lines of a CSV text field: quoted when it holds a comma, a quote or a line break.

@@ -1,7 +1,8 @@
 // Whole files: atomic output (write to a temporary file beside the target, flush, fsync,
-// rename), reading, and syncing.
+// rename), reading (of any file, and of input files with their checks), and syncing.
 #pragma once
 
+#include <cstdint>
 #include <optional>
 #include <string>
 
@@ -19,6 +20,17 @@ void write_file_atomically(const std::string& path, const std::string& contents,
 
 // The contents of the file at `path`, or nullopt when it cannot be opened.
 std::optional<std::string> read_file(const std::string& path);
+
+// Largest input files read: YAML design and run files, and polar or motion-table files.
+inline constexpr std::uintmax_t kMaxYamlFileBytes = 4u << 20;
+inline constexpr std::uintmax_t kMaxTableFileBytes = 16u << 20;
+
+// The contents of the input file at `path` (`what` names it in messages, e.g. "polar file").
+// Throws InputError naming the path when it is missing, is not a regular file (a directory),
+// is larger than `max_bytes` (before reading it), or cannot be read.
+std::string read_input_file(const std::string& path, const std::string& what,
+                            std::uintmax_t max_bytes);
+
 
 // Makes what was written to the file or directory `path` (a directory: its entries, e.g.
 // renames) reach the disk. Throws std::runtime_error naming the path on failure.

@@ -1,7 +1,6 @@
 // The one error type for bad input files: which file, which line, which key, what was expected.
 #pragma once
 
-#include <cstdint>
 #include <stdexcept>
 #include <string>
 
@@ -22,15 +21,5 @@ class InputError : public std::runtime_error {
   int line_;
   std::string key_, message_;
 };
-
-// Largest input files read: YAML design and run files, and polar or motion-table files.
-inline constexpr std::uintmax_t kMaxYamlFileBytes = 4u << 20;
-inline constexpr std::uintmax_t kMaxTableFileBytes = 16u << 20;
-
-// The contents of the input file at `path` (`what` names it in messages, e.g. "polar file").
-// Throws InputError naming the path when it is missing, is not a regular file (a directory),
-// is larger than `max_bytes` (before reading it), or cannot be read.
-std::string read_input_file(const std::string& path, const std::string& what,
-                            std::uintmax_t max_bytes);
 
 }  // namespace flapir::io

@@ -13,8 +13,8 @@ inline constexpr double kDefaultMaxMemoryMiB = 4096.0;
 inline constexpr double kDefaultMaxOutputMiB = 1024.0;
 
 // Refuses the history of `design` (read from `file`, `lines`: its keys' lines, may be empty)
-// when history_size() says it needs more than `max_memory_mib` of memory or writes more than
-// `max_output_mib` of history.csv: an InputError naming the key that drives the size
+// when the history (history_size()) and its CSV text need more than `max_memory_mib` of memory,
+// or history.csv would be larger than `max_output_mib`: an InputError naming the key that drives the size
 // (simulation.cycles_averaged, or simulation.elements when the spanwise lift dominates) at its
 // line, with the estimate.
 void check_history_size(const Design& design, const std::map<std::string, int>& lines,

@@ -89,14 +89,13 @@ struct History {
   std::vector<double> lift_per_span;  // row-major, radii_m.size() per row: lift per unit span, N/m
 };
 
-// The size of simulate(&history)'s history of `design` and what writing it takes, estimated
-// from the settings alone (before anything is allocated).
+// The size of simulate(&history)'s history of `design`, from the settings alone (before
+// anything is allocated).
 struct HistorySize {
   long long rows = 0;         // steps_per_cycle * cycles_averaged
   std::size_t columns = 0;    // History::columns
   std::size_t spanwise = 0;   // values per row of History::lift_per_span
-  double memory_bytes = 0.0;  // the history, its CSV text and the lifting-line matrices
-  double csv_bytes = 0.0;     // history.csv, at most
+  double memory_bytes = 0.0;  // the history and the lifting-line matrices
 };
 HistorySize history_size(const Design& design);
 
