@@ -176,6 +176,36 @@ TEST(DynamicStall, TrialSlopeIsTheDerivativeOfTheTrialLift) {
   EXPECT_GT(checked, 200);
 }
 
+TEST(DynamicStall, TrialLiftRisesWithTheAngleThroughAStallCycleOnARaggedLowReynoldsPolar) {
+  // The lifting line needs c_l rising with the trial angle within a step. XFOIL's NACA 8306 at
+  // Re 60,000 (the default design's polar) rises only 1.6/rad between -6 and -5.5 deg, next to
+  // alpha0 (-5.83 deg), where Kirchhoff's inversion divides by alpha - alpha0: a separation
+  // curve jumping there from row to row made c_l fall with the angle by up to 1.7/rad near
+  // alpha0 while the flow reattached, and the lifting line stalled on 14 of 80 steps of the
+  // default design. Pitching 8 +- 16 deg (through stall at 9.5 deg and back through alpha0),
+  // every later step's trial c_l over +-5 deg around its angle does not fall.
+  const auto airfoil = std::make_shared<const LeishmanBeddoesAirfoil>(
+      flapir::io::read_polar(std::string(FLAPIR_SOURCE_DIR) + "/configs/airfoils/naca8306_re60k.pol"),
+      std::vector<ParameterOverride>{});
+  LeishmanBeddoesArray a(1, airfoil);
+  a.start();
+  const double ds = 0.15, d_alpha = 0.05 * kDeg;
+  double cl = 0.0, cd = 0.0, cm = 0.0, steepest_fall = 0.0;
+  for (int k = 0; k < 600; ++k) {
+    if (k > 0) a.begin_step(&ds);
+    const double alpha = (8.0 + 16.0 * std::sin(2.0 * std::numbers::pi * k / 200.0)) * kDeg;
+    double last = a.coefficients_at(0, alpha - 5.0 * kDeg).cl;
+    // (Not on the first step: it holds the steady state at each trial angle, the table.)
+    for (int j = -99; j <= 100 && k > 0; ++j) {
+      const double next = a.coefficients_at(0, alpha + j * d_alpha).cl;
+      steepest_fall = std::min(steepest_fall, (next - last) / d_alpha);
+      last = next;
+    }
+    a.update(&alpha, &cl, &cd, &cm);
+  }
+  EXPECT_GE(steepest_fall, 0.0);
+}
+
 // The measured loops. Tolerances: the figures this model reaches (results/validation/README.md
 // has all of them), rounded up in the third decimal, so that a change for the worse fails;
 // OpenFAST UnsteadyAero's best variant per case, run on the same two cases, gives the

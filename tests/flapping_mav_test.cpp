@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "fixtures.hpp"
+#include "flapir/io/config_loader.hpp"
 #include "flapir/physics/theory.hpp"
 #include "flapir/physics/wagner.hpp"
 
@@ -265,6 +266,20 @@ TEST(FlappingMAV, AveragesConvergeWithTimeStep) {
 TEST(FlappingMAV, AveragesConvergeWithElementCount) {
   expect_contracting_changes("elements", {10, 20, 40, 80},
                              [](SimulationSettings& s, int n) { s.elements = n; }, 2.5);
+}
+
+// The shipped default design (XFOIL polar at Re 60,000, dynamic stall on) converges on
+// every step at 20 strips (its setting) and at 50, with and without dynamic stall.
+TEST(FlappingMAV, DefaultDesignConvergesOnEveryStepWithAndWithoutDynamicStall) {
+  for (const bool dynamic_stall : {true, false}) {
+    for (const int elements : {20, 50}) {
+      Design d = io::load_design(std::string(FLAPIR_SOURCE_DIR) + "/configs/default_design.yaml").design;
+      if (!dynamic_stall) d.wings[0].dynamic_stall = nullptr;
+      d.simulation.elements = elements;
+      const auto result = FlappingMAV(d).simulate();
+      EXPECT_EQ(result.lifting_line_failures, 0) << elements << " strips, dynamic stall " << dynamic_stall;
+    }
+  }
 }
 
 // An invalid design is refused with the offending field named.

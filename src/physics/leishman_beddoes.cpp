@@ -20,8 +20,10 @@ namespace flapir {
 
 namespace {
 constexpr double kDeg = std::numbers::pi / 180.0;
-// Rows this close to alpha0 take f = 1 (the inversion divides by alpha - alpha0).
-constexpr double kNearZeroLift = 0.5 * kDeg;
+// Rows this close to alpha0 take f interpolated linearly between the nearest rows outside
+// (the inversion divides by alpha - alpha0: there a 0.1 deg error in alpha0 moves the ratio
+// by 5 %, and a ragged table's f would jump between 0 and 1 from row to row).
+constexpr double kNearZeroLift = 2.0 * kDeg;
 // The attached-flow line is fitted over windows this wide inside +-kAttachedRange; a table
 // zero crossing within kOnLine of its intercept is taken as alpha0. Where a polar has no c_l
 // extreme, the stall angles are where f falls to 0.7 beyond its highest value within
@@ -136,11 +138,19 @@ int first_row(const PolarTable& t, int rows, double alpha0, int dir) {
 std::vector<double> separation_points(const PolarTable& t, int rows, double alpha0, double c_na,
                                       double cd0) {
   std::vector<double> f(rows, 1.0);
+  int below = -1, above = rows;  // the nearest rows outside the band around alpha0
   for (int i = 0; i < rows; ++i) {
     const double d = t.alpha[i] - alpha0;
     if (std::abs(d) < kNearZeroLift) continue;
+    if (d < 0.0) below = i;
+    if (d > 0.0 && above == rows) above = i;
     const double ratio = normal_force(t.alpha[i], t.cl[i], t.cd[i], cd0) / (c_na * d);
     f[i] = ratio <= 0.25 ? 0.0 : std::min(1.0, square(2.0 * std::sqrt(ratio) - 1.0));
+  }
+  for (int i = below + 1; i < above; ++i) {
+    if (below < 0 || above == rows) break;  // a band at the table's end keeps f = 1
+    const double w = (t.alpha[i] - t.alpha[below]) / (t.alpha[above] - t.alpha[below]);
+    f[i] = f[below] + w * (f[above] - f[below]);
   }
   for (int i = first_row(t, rows, alpha0, +1), seen = 0; i < rows; ++i)
     seen = seen || f[i] == 0.0, f[i] *= !seen;
@@ -170,13 +180,15 @@ double stall_angle(const PolarTable& t, int rows, double alpha0, int dir) {
 
 // The first angle, going from alpha0 in direction `dir` (+1, -1), where f falls to `level`
 // after its highest value within kSlopeWindow (measured tables can dip near alpha0, where
-// c_l is small and noisy); NaN if it does not inside the table.
+// c_l is small and noisy); that value's angle if it is already at or below `level`; NaN if f
+// does not fall to `level` inside the table.
 double separation_angle(const PolarTable& t, int rows, const std::vector<double>& f, double alpha0,
                         int dir, double level) {
   int top = -1;
   for (int k = first_row(t, rows, alpha0, dir); k >= 0 && k < rows && dir * (t.alpha[k] - alpha0) <= kSlopeWindow; k += dir)
     if (top < 0 || f[k] > f[top]) top = k;
   if (top < 0) return std::nan("");
+  if (f[top] <= level) return t.alpha[top];  // separated to `level` from alpha0 on
   for (int k = top + dir; k >= 0 && k < rows; k += dir) {
     if (f[k] <= level) {
       const int j = k - dir;
@@ -456,11 +468,15 @@ FLAPIR_ALWAYS_INLINE ElementStep element_step(const LeishmanBeddoesParameters& p
 
   n.d_alpha_f = h.d_alpha_f * ef + (n.alpha_f - h.alpha_f) * ehf;
   const double alpha_ff = n.alpha_f - n.d_alpha_f;
-  double tau = h.tau_v > 0.0 || le_sep ? h.tau_v + ds : 0.0;
+  // (The conditions below use & and |, not && and ||: without short-circuit branches GCC
+  // vectorises the element loop.)
   const double t_sh = 2.0 * (1.0 - h.f_pp) / p.St_sh;
-  // A new vortex while the attached load still grows (a vortex is not born on the way down).
-  if (le_sep && separating && loading && tau >= p.T_VL + t_sh) tau = 0.0;
-  if (!le_sep && tau > 2.0 * p.T_VL) tau = 0.0;  // the vortex has gone
+  const double running = (h.tau_v > 0.0) | le_sep ? h.tau_v + ds : 0.0;
+  // A new vortex while the attached load still grows (a vortex is not born on the way down);
+  // the vortex has gone after twice its travel time with the leading edge reattached.
+  const bool reborn = le_sep & separating & loading & (running >= p.T_VL + t_sh);
+  const bool gone = !le_sep & (running > 2.0 * p.T_VL);
+  const double tau = reborn | gone ? 0.0 : running;
   n.tau_v = tau;
   const double travel = tau < p.T_VL ? tau / p.T_VL : 1.0;
   const double cm_v =
@@ -470,9 +486,12 @@ FLAPIR_ALWAYS_INLINE ElementStep element_step(const LeishmanBeddoesParameters& p
   s.out.cd = cd + w * (st.cd - cd);
   s.out.cm = cm + w * (st.cm - cm);
 
-  n.le_separated = cn_prime > p.Cn1 || cn_prime < p.Cn2 ? 1.0 : 0.0;
+  n.le_separated = (cn_prime > p.Cn1) | (cn_prime < p.Cn2) ? 1.0 : 0.0;
   n.separating = n.f_p < n.f_pp ? 1.0 : 0.0;
-  n.loading = (n.cn_pot >= 0.0 ? n.cn_pot > h.cn_pot : n.cn_pot < h.cn_pot) ? 1.0 : 0.0;
+  n.loading =
+      ((n.cn_pot >= 0.0) & (n.cn_pot > h.cn_pot)) | ((n.cn_pot < 0.0) & (n.cn_pot < h.cn_pot))
+          ? 1.0
+          : 0.0;
   return s;
 }
 
