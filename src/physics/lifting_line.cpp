@@ -70,6 +70,8 @@ LiftingLine::LiftingLine(const std::vector<double>& edges, const std::vector<dou
   gamma_ = Eigen::VectorXd::Zero(n);
   residual_.resize(n);
   previous_.resize(n);
+  last_solution_.resize(n);
+  solution_before_.resize(n);
   best_.resize(n);
   trial_alpha_.resize(n);
   trial_cl_.resize(n);
@@ -110,6 +112,28 @@ double LiftingLine::evaluate(const double* speed, const double* alpha_unsteady,
 int LiftingLine::solve(const double* speed, const double* alpha_unsteady,
                        const SectionLiftCurves& lift, double tolerance, int max_iterations,
                        double* alpha_induced) {
+  // Start from the circulation extrapolated linearly from the last two solutions; where
+  // that does not converge (past stall the equations can have several solutions, and the
+  // extrapolation can start near another), start again from the last solution.
+  converged_ = false;
+  last_solution_ = gamma_;
+  int iterations = 0;
+  if (solutions_ >= 2) {
+    gamma_ = 2.0 * last_solution_ - solution_before_;
+    iterations = newton(speed, alpha_unsteady, lift, tolerance, max_iterations, alpha_induced);
+  }
+  if (!converged_) {
+    gamma_ = last_solution_;
+    iterations += newton(speed, alpha_unsteady, lift, tolerance, max_iterations, alpha_induced);
+  }
+  solution_before_ = last_solution_;
+  ++solutions_;
+  return iterations;
+}
+
+int LiftingLine::newton(const double* speed, const double* alpha_unsteady,
+                        const SectionLiftCurves& lift, double tolerance, int max_iterations,
+                        double* alpha_induced) {
   converged_ = false;
   double norm = evaluate(speed, alpha_unsteady, lift, alpha_induced);
   double last_norm = std::numeric_limits<double>::infinity();

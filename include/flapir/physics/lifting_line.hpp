@@ -65,12 +65,14 @@ class LiftingLine {
               const std::vector<double>& chords, bool mirror);
 
   // Solves for the circulation given each strip's speed U_n (m/s), unsteady angle (rad) and
-  // lift curve (`lift`, e.g. a SectionArray with dynamic stall), warm-started from the
-  // previous solution. Writes the induced angles (rad) into `alpha_induced` (size n,
-  // preallocated). Returns the Newton iterations used (capped at
-  // max_iterations, or fewer when 6 iterations in a row bring no 1 % progress; converged()
-  // says whether the tolerance was met; if not, the circulation and induced angles are those
-  // of the iterate with the smallest residual). Allocates nothing.
+  // lift curve (`lift`, e.g. a SectionArray with dynamic stall). It starts from the
+  // circulation extrapolated linearly from the last two solutions (since reset()), and, if
+  // that does not converge, again from the last solution. Writes the induced angles (rad)
+  // into `alpha_induced` (size n, preallocated). Returns the Newton iterations used (each
+  // start capped at max_iterations, or fewer when 6 iterations in a row bring no 1 %
+  // progress); converged() says whether the tolerance was met; if not, the circulation and
+  // induced angles are those of the second start's iterate with the smallest residual.
+  // Allocates nothing.
   int solve(const double* speed, const double* alpha_unsteady, const SectionLiftCurves& lift,
             double tolerance, int max_iterations, double* alpha_induced);
 
@@ -79,10 +81,16 @@ class LiftingLine {
   const Eigen::VectorXd& circulation() const { return gamma_; }
   // Influence matrix: induced downwash velocity (m/s) at strip n per unit Gamma_m.
   const Eigen::MatrixXd& influence() const { return k_; }
-  void reset() { gamma_.setZero(); }
+  void reset() {
+    gamma_.setZero();
+    solutions_ = 0;
+  }
 
  private:
   void factor(const Eigen::VectorXd& slopes);
+  // Newton's iteration from the current circulation (the contract of solve, one start).
+  int newton(const double* speed, const double* alpha_unsteady, const SectionLiftCurves& lift,
+             double tolerance, int max_iterations, double* alpha_induced);
   // Residual F(Gamma) at the current Gamma into residual_, slopes and induced angles; max |F|.
   double evaluate(const double* speed, const double* alpha_unsteady,
                   const SectionLiftCurves& lift, double* alpha_induced);
@@ -92,6 +100,8 @@ class LiftingLine {
   Eigen::MatrixXd jacobian_;
   Eigen::PartialPivLU<Eigen::MatrixXd> lu_;
   bool converged_ = false;
+  Eigen::VectorXd last_solution_, solution_before_;  // the last two solutions (predictor)
+  int solutions_ = 0;                                // solves since reset()
 };
 
 }  // namespace flapir
