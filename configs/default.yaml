@@ -1,4 +1,4 @@
-# FlapIR default optimisation run (the README main job, about 45 s on 2 cores):
+# FlapIR default optimisation run (the README main job, about 25 s on 2 cores):
 # the most thrust the Fritz & Long gull-sized wing pair of default_design.yaml can make while
 # carrying a 0.25 kg vehicle (2.45 N) within a 35 W peak aerodynamic power.
 # Schema: configs/README.md ("Run files"). Outputs: flapir optimize writes the run directory.
