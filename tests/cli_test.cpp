@@ -7,6 +7,8 @@
 #include <fstream>
 #include <sstream>
 
+#include <yaml-cpp/yaml.h>
+
 #include "cli_support.hpp"
 
 namespace {
@@ -48,6 +50,52 @@ TEST(Cli, SimulateWritesHistorySummaryAndDesign) {
             s2.substr(s2.find("mean:"), s2.find("solver:") - s2.find("mean:")));
   for (const auto& e : fs::directory_iterator(dir))
     EXPECT_EQ(e.path().string().find(".tmp."), std::string::npos) << "left behind " << e.path();
+}
+
+// Effective angles beyond the polar's range (the inviscid NACA 8306 covers -20 .. 20 deg;
+// pitched 22 deg nose-up the wing reaches beyond): simulate still succeeds, and says so on
+// stderr per wing, with the angles reached and the range; summary.yaml has the fraction and
+// the angles, history.csv the wing's least and greatest effective angle at every step.
+TEST(Cli, LeavingThePolarIsWarnedPerWingWithTheAnglesReached) {
+  const fs::path dir = flapir::test::scratch_directory();
+  std::string design = flapir::test::kSmallDesign;
+  design.replace(design.find("pitch: {mean_deg: -3}"), 21, "pitch: {mean_deg: 22}");
+  { std::ofstream(dir / "steep.yaml") << design; }
+  const CommandResult r = flapir("simulate " + (dir / "steep.yaml").string() + " -o " + (dir / "run").string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.err.find("warning: wing 'wing': "), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("outside the polar"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("the polar covers -20 .. 20 deg"), std::string::npos) << r.err;
+  const YAML::Node summary = YAML::LoadFile((dir / "run" / "summary.yaml").string());
+  const YAML::Node use = summary["polar_use"][0];
+  EXPECT_EQ(use["wing"].as<std::string>(), "wing");
+  const double fraction = use["out_of_polar_fraction"].as<double>();
+  EXPECT_GT(fraction, 0.0);
+  EXPECT_EQ(fraction, summary["solver"]["out_of_polar_fraction"].as<double>());  // one wing
+  EXPECT_GT(use["alpha_eff_max_deg"].as<double>(), 20.0);
+  EXPECT_EQ(use["polar_alpha_max_deg"].as<double>(), 20.0);
+  // The history's greatest effective angle over the steps is the summary's.
+  std::istringstream rows(slurp(dir / "run" / "history.csv"));
+  std::string line;
+  std::getline(rows, line);
+  std::size_t column = 0;
+  for (std::size_t at = 0; line.substr(at, line.find(',', at) - at) != "wing.alpha_eff_max_deg"; ++column) {
+    at = line.find(',', at);
+    ASSERT_NE(at, std::string::npos) << "no wing.alpha_eff_max_deg column";
+    ++at;
+  }
+  double greatest = -1e9;
+  while (std::getline(rows, line)) {
+    std::istringstream cells(line);
+    std::string cell;
+    for (std::size_t c = 0; c <= column; ++c) std::getline(cells, cell, ',');
+    greatest = std::max(greatest, std::stod(cell));
+  }
+  EXPECT_NEAR(greatest, use["alpha_eff_max_deg"].as<double>(), 1e-7);  // (10 digits in the YAML)
+  // Inside the polar: no warning.
+  const CommandResult quiet = flapir("simulate " + kDefault + " -o " + (dir / "default").string());
+  ASSERT_EQ(quiet.code, 0) << quiet.err;
+  EXPECT_EQ(quiet.err.find("outside the polar"), std::string::npos) << quiet.err;
 }
 
 // The element loops run as AVX2 code when the processor has it; FLAPIR_NO_AVX2 selects the

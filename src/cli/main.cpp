@@ -48,7 +48,7 @@ int run_simulate(const std::string& config, std::string out_dir, double max_memo
   flapir::io::write_file_atomically((dir / "history.csv").string(),
                                     flapir::io::history_csv(history));
   flapir::io::write_file_atomically((dir / "summary.yaml").string(),
-                                    flapir::io::summary_yaml(summary, config));
+                                    flapir::io::summary_yaml(summary, mav.polar_use(), config));
   flapir::io::write_design(loaded.design, (dir / "design.yaml").string());
   std::printf("%s", flapir::io::summary_table(summary).c_str());
   std::printf("wrote %s/{history.csv, summary.yaml, design.yaml}\n", out_dir.c_str());
@@ -59,6 +59,7 @@ int run_simulate(const std::string& config, std::string out_dir, double max_memo
   if (summary.lifting_line_failures > 0)
     std::fprintf(stderr, "warning: the lifting line did not converge on %d steps\n",
                  summary.lifting_line_failures);
+  std::fprintf(stderr, "%s", flapir::io::polar_use_warnings(mav.polar_use()).c_str());
   return 0;
 }
 

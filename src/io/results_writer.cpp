@@ -78,7 +78,8 @@ std::string history_csv(const History& h) {
   return out;
 }
 
-std::string summary_yaml(const Summary& s, const std::string& design_file) {
+std::string summary_yaml(const Summary& s, const std::vector<PolarUse>& polar_use,
+                         const std::string& design_file) {
   YAML::Emitter e;
   e.SetDoublePrecision(10);
   e << YAML::Comment("FlapIR summary. Lift is perpendicular to the flight path (up), thrust along "
@@ -112,6 +113,17 @@ std::string summary_yaml(const Summary& s, const std::string& design_file) {
     << YAML::Key << "lifting_line_failures" << YAML::Value << s.lifting_line_failures
     << YAML::Key << "finite" << YAML::Value << s.finite
     << YAML::Key << "run_time_s" << YAML::Value << s.run_time_s << YAML::EndMap;
+  e << YAML::Key << "polar_use" << YAML::Value << YAML::BeginSeq;
+  for (const PolarUse& u : polar_use) {
+    e << YAML::BeginMap << YAML::Key << "wing" << YAML::Value << u.wing
+      << YAML::Key << "polar" << YAML::Value << u.polar
+      << YAML::Key << "out_of_polar_fraction" << YAML::Value << u.out_of_range_fraction
+      << YAML::Key << "alpha_eff_min_deg" << YAML::Value << u.alpha_min_deg
+      << YAML::Key << "alpha_eff_max_deg" << YAML::Value << u.alpha_max_deg
+      << YAML::Key << "polar_alpha_min_deg" << YAML::Value << u.polar_min_deg
+      << YAML::Key << "polar_alpha_max_deg" << YAML::Value << u.polar_max_deg << YAML::EndMap;
+  }
+  e << YAML::EndSeq;
   e << YAML::EndMap;
   return std::string(e.c_str()) + "\n";
 }
@@ -152,6 +164,22 @@ std::string summary_table(const Summary& s) {
                 s.steps, s.run_time_s * 1e3, 100.0 * s.out_of_range_fraction);
   os << line;
   return os.str();
+}
+
+std::string polar_use_warnings(const std::vector<PolarUse>& polar_use) {
+  std::string out;
+  for (const PolarUse& u : polar_use) {
+    if (!(u.out_of_range_fraction > 0.0)) continue;
+    char line[512];
+    std::snprintf(line, sizeof line,
+                  "warning: wing '%s': %.3g%% of element-steps outside the polar %s (effective "
+                  "angles %.4g .. %.4g deg reached, the polar covers %.4g .. %.4g deg; outside it "
+                  "the end rows hold)\n",
+                  u.wing.c_str(), 100.0 * u.out_of_range_fraction, u.polar.c_str(),
+                  u.alpha_min_deg, u.alpha_max_deg, u.polar_min_deg, u.polar_max_deg);
+    out += line;
+  }
+  return out;
 }
 
 }  // namespace flapir::io

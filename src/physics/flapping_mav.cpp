@@ -61,7 +61,8 @@ bool all_finite(const Loads& l) {
 constexpr const char* kWingColumns[] = {
     "flap_deg", "flap_rate_deg_s", "sweep_deg", "pitch_root_deg", "pitch_tip_deg", "tip_x_m",
     "tip_y_m", "tip_z_m", "Fx_N", "Fz_N", "My_Nm", "lift_N", "thrust_N", "power_W",
-    "axis_moment_Nm"};
+    "axis_moment_Nm", "alpha_eff_min_deg", "alpha_eff_max_deg", "alpha_eff_r25_deg",
+    "alpha_eff_r50_deg", "alpha_eff_r75_deg"};
 constexpr const char* kTotalColumns[] = {"Fx_N", "Fy_N", "Fz_N", "Mx_Nm", "My_Nm", "Mz_Nm",
                                          "lift_N", "thrust_N", "power_W", "CL", "CT", "CFx",
                                          "CFz", "CMy", "CP"};
@@ -87,6 +88,12 @@ FlappingMAV::FlappingMAV(Design design) : design_(std::move(design)) {
   for (const WingDesign& w : design_.wings) {
     wings_.emplace_back(w, design_.flight, design_.frequency_hz, design_.simulation);
     reference_area_ += 2.0 * wings_.back().area();
+    PolarUse use;
+    use.wing = w.name;
+    use.polar = w.airfoil->name();
+    use.polar_min_deg = w.airfoil->alpha_min_rad() / kDeg;
+    use.polar_max_deg = w.airfoil->alpha_max_rad() / kDeg;
+    polar_use_.push_back(use);
   }
   double chord_area = 0.0;
   for (const Wing& w : wings_) chord_area += 2.0 * w.area() * w.mean_chord();
@@ -200,6 +207,11 @@ Summary FlappingMAV::simulate(History* history) {
   s.min_lift = s.min_thrust = s.min_power = std::numeric_limits<double>::infinity();
   int down_count = 0, up_count = 0;
   long long out_of_range = 0, ll_iterations = 0;
+  for (PolarUse& use : polar_use_) {
+    use.out_of_range_fraction = 0.0;  // a count until the end
+    use.alpha_min_deg = std::numeric_limits<double>::infinity();
+    use.alpha_max_deg = -std::numeric_limits<double>::infinity();
+  }
 
   for (int k = 0; k < total; ++k) {
     const double t = k * dt;
@@ -213,13 +225,20 @@ Summary FlappingMAV::simulate(History* history) {
       total_loads += pair;
       if (w == 0) flap_rate = ws.flap_rate;
       out_of_range += ws.out_of_range;
+      PolarUse& use = polar_use_[w];
+      use.out_of_range_fraction += ws.out_of_range;
+      use.alpha_min_deg = std::min(use.alpha_min_deg, ws.alpha_eff_min_deg);
+      use.alpha_max_deg = std::max(use.alpha_max_deg, ws.alpha_eff_max_deg);
       ll_iterations += ws.lifting_line_iterations;
       if (!ws.lifting_line_converged) ++s.lifting_line_failures;
       if (history) {
         const double row[] = {ws.flap_deg,  ws.flap_rate / kDeg, ws.sweep_deg, ws.pitch_root_deg,
                               ws.pitch_tip_deg, ws.tip.x(), ws.tip.y(),  ws.tip.z(),
                               pair.fx,      pair.fz,     pair.my,     pair.lift,
-                              pair.thrust,  pair.power,  2.0 * ws.axis_moment};
+                              pair.thrust,  pair.power,  2.0 * ws.axis_moment,
+                              ws.alpha_eff_min_deg, ws.alpha_eff_max_deg,
+                              ws.alpha_eff_station_deg[0], ws.alpha_eff_station_deg[1],
+                              ws.alpha_eff_station_deg[2]};
         if (w == 0) {
           history->values.push_back(t);
           // From the step index: t f rounds to just below a whole number at cycle starts.
@@ -278,6 +297,9 @@ Summary FlappingMAV::simulate(History* history) {
   for (const Wing& w : wings_) elements += w.elements();
   s.out_of_range_fraction =
       static_cast<double>(out_of_range) / (static_cast<double>(elements) * s.averaged_steps);
+  for (std::size_t w = 0; w < n_wings; ++w)
+    polar_use_[w].out_of_range_fraction /=
+        static_cast<double>(wings_[w].elements()) * s.averaged_steps;
   s.mean_lifting_line_iterations =
       static_cast<double>(ll_iterations) / (static_cast<double>(n_wings) * s.averaged_steps);
   s.run_time_s =

@@ -8,6 +8,7 @@
 // Element velocity r de_s/dt and acceleration r d2e_s/dt2 are analytic in the angle rates.
 #include "flapir/physics/wing.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 
@@ -77,6 +78,12 @@ Wing::Wing(const WingDesign& design, const FlightCondition& flight, double frequ
     chord_sq += chords[k] * chords[k] * dr_.back();
   }
   mean_chord_ = chord_sq / area_;
+  for (std::size_t k = 0; k < std::size(station_element_); ++k) {
+    const auto nearest = std::min_element(r_over_span_.begin(), r_over_span_.end(), [&](double a, double b) {
+      return std::abs(a - kAngleStations[k]) < std::abs(b - kAngleStations[k]);
+    });
+    station_element_[k] = static_cast<std::size_t>(nearest - r_over_span_.begin());
+  }
   SectionParameters common;
   common.pitch_axis = design.geometry.pitch_axis;
   common.moment_axis = design.geometry.moment_axis;
@@ -224,6 +231,11 @@ WingStep Wing::evaluate(double t, double dt, bool first, bool finite_span) {
   // P = -sum(f . r de_s/dt + m omega . e_s) (model.md §4).
   out.out_of_range = sections_.compute_loads(alpha_i_.data());
   const SectionLoadArrays& loads = sections_.loads();
+  const auto [lowest, highest] = std::minmax_element(loads.alpha_eff.begin(), loads.alpha_eff.end());
+  out.alpha_eff_min_deg = *lowest / kDeg;
+  out.alpha_eff_max_deg = *highest / kDeg;
+  for (std::size_t k = 0; k < std::size(station_element_); ++k)
+    out.alpha_eff_station_deg[k] = loads.alpha_eff[station_element_[k]] / kDeg;
   double s_c = 0.0, s_n = 0.0, r_c = 0.0, r_n = 0.0, m_sum = 0.0, m_power = 0.0;
   for (std::size_t i = 0; i < n; ++i) {
     const double ct = cos_theta_[i], st = sin_theta_[i], dr = dr_[i];

@@ -25,10 +25,17 @@ void check_history_size(const Design& design, const std::map<std::string, int>& 
 std::string history_csv(const History& history);
 
 // YAML summary: averages, downstroke/upstroke averages (dimensional and coefficients),
-// extremes, power, efficiency, reference values, solver statistics and run time.
-std::string summary_yaml(const Summary& summary, const std::string& design_file);
+// extremes, power, efficiency, reference values, solver statistics, run time, and per wing
+// how its elements used the polar (`polar_use`, FlappingMAV::polar_use()).
+std::string summary_yaml(const Summary& summary, const std::vector<PolarUse>& polar_use,
+                         const std::string& design_file);
 
 // A short human-readable table of the summary for the terminal.
 std::string summary_table(const Summary& summary);
+
+// One warning line per wing whose elements left its polar's angle range in the averaged
+// cycles: the fraction of element-steps, the angles reached and the polar's range (empty when
+// none did).
+std::string polar_use_warnings(const std::vector<PolarUse>& polar_use);
 
 }  // namespace flapir::io

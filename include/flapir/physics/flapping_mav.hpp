@@ -52,6 +52,17 @@ struct Summary {
   double run_time_s = 0;             // wall time of simulate()
 };
 
+// How one wing pair's elements used their polar over the averaged cycles of the last
+// simulate(): the fraction of element-steps whose effective angle fell outside the polar's
+// angle range (where the table is held at its end rows), the effective angles reached and the
+// polar's range.
+struct PolarUse {
+  std::string wing, polar;  // the wing's and the polar's names
+  double out_of_range_fraction = 0.0;
+  double alpha_min_deg = 0.0, alpha_max_deg = 0.0;  // effective angles reached
+  double polar_min_deg = 0.0, polar_max_deg = 0.0;  // the polar's angle range
+};
+
 // One named averaged result, e.g. {"mean.lift_N", 2.25}. Names: "<set>.<quantity>" with set
 // mean | downstroke | upstroke and quantity lift_N, thrust_N, power_W, Fx_N, Fy_N, Fz_N, Mx_Nm,
 // My_Nm, Mz_Nm, CL, CT, CP, CFx, CFz, CMy; "extremes.<q>" with q lift_max_N, lift_min_N,
@@ -75,7 +86,9 @@ std::vector<double> summary_output_values(const Summary& summary);
 // pair "<name>.<column>": flap angle (deg) and rate (deg/s; downstroke < 0), sweep, root and
 // tip pitch angles (deg), the right wing's tip
 // position (m, body axes), and the pair's Fx, Fz (N), My (N m), lift, thrust (N), power (W) and
-// torsional moment about the moment axis (N m); then the vehicle's totals and coefficients.
+// torsional moment about the moment axis (N m), and the right wing's effective angle of attack
+// (deg): least and greatest over its elements and at the elements nearest 25, 50 and 75 % of
+// its span; then the vehicle's totals and coefficients.
 // (Thesis Table 4.1 argument 0: loads and geometry logging.)
 // Also the spanwise lift distribution of the first wing pair's right wing at every step.
 struct History {
@@ -113,12 +126,15 @@ class FlappingMAV {
   const std::vector<Wing>& wings() const { return wings_; }
   // Coefficients of `loads` with this design's reference values.
   Coefficients coefficients(const Loads& loads) const;
+  // Per wing, in design order: how the last simulate()'s averaged cycles used the polar.
+  const std::vector<PolarUse>& polar_use() const { return polar_use_; }
   double reference_speed() const { return reference_speed_; }
   double reference_area() const { return reference_area_; }
 
  private:
   Design design_;
   std::vector<Wing> wings_;
+  std::vector<PolarUse> polar_use_;  // sized and named by the constructor
   double reference_speed_ = 0, reference_area_ = 0, mean_chord_ = 0;
 };
 

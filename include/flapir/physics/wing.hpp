@@ -23,9 +23,16 @@ struct WingStep {
   double flap_rate = 0.0;      // d beta / dt, rad/s (downstroke: < 0)
   Eigen::Vector3d tip = Eigen::Vector3d::Zero();  // wing-tip position in body axes, m
   int out_of_range = 0;        // elements whose effective angle left the polar
+  // Effective angle of attack (the angle entering the polar, deg): its least and greatest over
+  // the elements, and at the elements nearest 25, 50 and 75 % of the span (kAngleStations).
+  double alpha_eff_min_deg = 0.0, alpha_eff_max_deg = 0.0;
+  double alpha_eff_station_deg[3] = {0.0, 0.0, 0.0};
   int lifting_line_iterations = 0;
   bool lifting_line_converged = true;
 };
+
+// Span fractions r / R of the stations at which WingStep reports the effective angle.
+inline constexpr double kAngleStations[3] = {0.25, 0.5, 0.75};
 
 class Wing {
  public:
@@ -77,6 +84,7 @@ class Wing {
   int max_iterations_;
   // Parameters per element.
   std::vector<double> r_, r_over_span_, dr_;
+  std::size_t station_element_[3] = {0, 0, 0};  // the elements nearest kAngleStations
   SectionArray sections_;
   LiftingLine lifting_line_;
   // Work arrays (sized once).
