@@ -8,6 +8,7 @@
 #include <cmath>
 #include <numbers>
 
+#include "flapir/physics/theory.hpp"
 #include "flapir/physics/unsteady_section.hpp"
 #include "test_support.hpp"
 
@@ -19,6 +20,21 @@ TEST(Wagner, JonesFunctionLimitsAndMonotonicity) {
   EXPECT_DOUBLE_EQ(wagner_function(0.0), 0.5);
   EXPECT_NEAR(wagner_function(1e4), 1.0, 1e-15);
   for (double s = 0.0; s < 100.0; s += 0.5) EXPECT_LT(wagner_function(s), wagner_function(s + 0.5));
+}
+
+// The exact Wagner function (theory::WagnerExact, the Fourier sine transform of Theodorsen's
+// F(k)) at model.md's checkpoints, given there to 4 decimals; its limits; and Jones's error
+// against it (1.1 % low at s = 1: the accuracy the two-term fit sets).
+TEST(Wagner, ExactFunctionMatchesTheCheckpoints) {
+  const theory::WagnerExact exact;
+  EXPECT_NEAR(exact(0.0), 0.5, 1e-12);
+  EXPECT_NEAR(exact(1.0), 0.6006, 5e-5);
+  EXPECT_NEAR(exact(5.0), 0.7882, 5e-5);
+  EXPECT_NEAR(exact(20.0), 0.9366, 5e-5);
+  // Far out it approaches 1 like 1/s (s (1 - phi) = 1.006 at s = 2000), and it rises.
+  EXPECT_NEAR(2000.0 * (1.0 - exact(2000.0)), 1.0, 0.01);
+  for (double s = 0.0; s < 40.0; s += 0.25) EXPECT_LT(exact(s), exact(s + 0.25)) << s;
+  EXPECT_NEAR(wagner_function(1.0) / exact(1.0) - 1.0, -0.0107, 1e-4);
 }
 
 // Step input at s = 0 with steps of any size (0.01 to 5, beyond Simpson's 0.5 limit): the

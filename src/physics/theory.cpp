@@ -18,6 +18,38 @@ std::complex<double> theodorsen_exact(double k) {
   return h1 / (h1 + kI * h0);
 }
 
+WagnerExact::WagnerExact() {
+  constexpr int kIntervals = 20000;
+  constexpr double kMax = 60.0;
+  for (int j = 0; j <= kIntervals; ++j) {
+    const double u = static_cast<double>(j) / kIntervals;
+    const double k = kMax * u * u * u;  // clustered at 0, where F(k) varies like k ln k
+    // h at k -> 0 is its limit, continued from the first node.
+    const double kk = j == 0 ? kMax * 1e-15 : k;
+    k_.push_back(k);
+    h_.push_back((theodorsen_exact(kk).real() - 0.5 - 0.5 * std::exp(-kk)) / kk);
+  }
+  h_[0] = h_[1];
+}
+
+double WagnerExact::operator()(double s) const {
+  double integral = 0.0;
+  for (std::size_t j = 0; j + 1 < k_.size(); ++j) {
+    const double k0 = k_[j], k1 = k_[j + 1], h0 = h_[j], h1 = h_[j + 1];
+    const double dk = k1 - k0;
+    if (s * dk < 1e-2) {  // no oscillation within the interval: trapezoid
+      integral += 0.5 * dk * (h0 * std::sin(k0 * s) + h1 * std::sin(k1 * s));
+      continue;
+    }
+    // int_k0^k1 (h0 + m (k - k0)) sin(k s) dk, m = (h1 - h0) / dk.
+    const double m = (h1 - h0) / dk;
+    const double c0 = std::cos(k0 * s), c1 = std::cos(k1 * s);
+    const double s0 = std::sin(k0 * s), s1 = std::sin(k1 * s);
+    integral += (h0 * c0 - h1 * c1) / s + m * (s1 - s0) / (s * s);
+  }
+  return 0.5 + (2.0 / std::numbers::pi) * (0.5 * std::atan(s) + integral);
+}
+
 std::complex<double> theodorsen_jones(double k) {
   const cd ik = kI * k;
   return 1.0 - kWagnerA1 * ik / (ik + kWagnerB1) - kWagnerA2 * ik / (ik + kWagnerB2);

@@ -8,12 +8,31 @@
 #pragma once
 
 #include <complex>
+#include <vector>
 
 namespace flapir::theory {
 
 // Theodorsen's function C(k) = H1(k) / (H1(k) + i H0(k)), H = Hankel functions of the second
 // kind, at reduced frequency k = omega b / U > 0 [1].
 std::complex<double> theodorsen_exact(double k);
+
+// Wagner's indicial lift function, exact: phi(s) = 1/2 + (2/pi) int_0^inf (F(k) - 1/2)/k
+// sin(k s) dk, F = Re C(k) of theodorsen_exact (BAH §5-6; model.md §2). Evaluated as
+// 1/2 + (2/pi) [arctan(s) / 2 + int_0^60 h(k) sin(k s) dk] with h(k) = (F(k) - 1/2 -
+// e^{-k}/2) / k, bounded at k = 0 (the e^{-k} term, integrated in closed form, takes out
+// F(0) - 1/2 = 1/2), h tabulated once on 20,000 intervals clustered at k = 0, linear on each and
+// integrated against sin(k s) exactly (Filon), so that any s >= 0 costs the same; beyond k = 60
+// |h| < 1e-7. Matches model.md's checkpoints (tests/wagner_test.cpp); about 1 ms per value.
+class WagnerExact {
+ public:
+  // Tabulates h (20,001 evaluations of theodorsen_exact).
+  WagnerExact();
+  // phi(s) at reduced time s >= 0.
+  double operator()(double s) const;
+
+ private:
+  std::vector<double> k_, h_;
+};
 
 // The transfer function of Jones's Wagner approximation: C(k) = 1 - A1 ik/(ik + b1) -
 // A2 ik/(ik + b2) [2]. This is what the indicial method reproduces exactly as dt -> 0.
