@@ -147,10 +147,11 @@ std::vector<double> separation_points(const PolarTable& t, int rows, double alph
     const double ratio = normal_force(t.alpha[i], t.cl[i], t.cd[i], cd0) / (c_na * d);
     f[i] = ratio <= 0.25 ? 0.0 : std::min(1.0, square(2.0 * std::sqrt(ratio) - 1.0));
   }
-  for (int i = below + 1; i < above; ++i) {
-    if (below < 0 || above == rows) break;  // a band at the table's end keeps f = 1
-    const double w = (t.alpha[i] - t.alpha[below]) / (t.alpha[above] - t.alpha[below]);
-    f[i] = f[below] + w * (f[above] - f[below]);
+  if (below >= 0 && above < rows) {  // (a band at the table's end keeps f = 1)
+    for (int i = below + 1; i < above; ++i) {
+      const double w = (t.alpha[i] - t.alpha[below]) / (t.alpha[above] - t.alpha[below]);
+      f[i] = f[below] + w * (f[above] - f[below]);
+    }
   }
   for (int i = first_row(t, rows, alpha0, +1), seen = 0; i < rows; ++i)
     seen = seen || f[i] == 0.0, f[i] *= !seen;
