@@ -182,9 +182,14 @@ def main():
         f.write("| comparison | reference | largest error | picture |\n|---|---|---|---|\n")
         for comparison, reference, error, picture in rows:
             f.write("| %s | %s | %s | [%s](%s) |\n" % (comparison, reference, error, picture, picture))
-        f.write("\nThe deviations from Theodorsen and Garrick with the exact C(k) are those of Jones's two-term\n"
-                "approximation of Wagner's function, which the indicial method uses; against Theodorsen with Jones's\n"
-                "C(k) the error is the time step's (second order).\n\n")
+        f.write("\nThe Wagner, Theodorsen, Garrick and steady lifting-line rows run with `wagner: jones` (Jones's\n"
+                "two-term approximation of Wagner's function, the thesis's): the deviations from Theodorsen and\n"
+                "Garrick with the exact C(k) are that approximation's own; against Theodorsen with Jones's C(k) the\n"
+                "error is the time step's (second order). FlapIR's default, `wagner: accurate` (four terms within\n"
+                "6.6e-4 of the exact function), is tested against the exact theory in `tests/wagner_test.cpp` and\n"
+                "`tests/theodorsen_test.cpp`: Theodorsen's lift and moment within 0.28 % and 0.18 deg (k 0.02-1,\n"
+                "pitch about four axes and plunge), Garrick's thrust within 0.5 %, the step response within\n"
+                "0.06 % at s = 1, 5, 20. The cases and sweeps below run with the default.\n\n")
         f.write("## Thesis validation cases (model.md §5)\n\n"
                 "The thesis's figures lost their data points in extraction, so these cases are shown, not scored:\n"
                 "one averaged cycle of each shipped case (`configs/cases/`), and the parameter sweeps. The\n"

@@ -212,6 +212,22 @@ TEST(ConfigLoader, WrittenDesignRoundTripsToTheSameSimulation) {
   EXPECT_EQ(a.mean.power, b.mean.power);
 }
 
+// simulation.wagner: accurate (default) or jones; written back as given; a misspelling is
+// refused with the key and the nearest choice. The two give different loads.
+TEST(ConfigLoader, WagnerFunctionChoiceLoadsWritesBackAndIsChecked) {
+  const io::LoadedDesign d = io::load_design(write_config(kGood));
+  EXPECT_EQ(d.design.simulation.wagner, WagnerModel::kAccurate);
+  const io::LoadedDesign j =
+      io::load_design(write_config(replace(kGood, "  cycles: 2", "  cycles: 2\n  wagner: jones")));
+  EXPECT_EQ(j.design.simulation.wagner, WagnerModel::kJones);
+  const std::string out = (test::scratch_directory() / "jones.yaml").string();
+  io::write_design(j.design, out);
+  EXPECT_EQ(io::load_design(out).design.simulation.wagner, WagnerModel::kJones);
+  EXPECT_NE(FlappingMAV(d.design).simulate().mean.lift, FlappingMAV(j.design).simulate().mean.lift);
+  expect_error(replace(kGood, "  cycles: 2", "  cycles: 2\n  wagner: jone"),
+               {8, "simulation.wagner", "did you mean 'jones'"});
+}
+
 // A wing on the viscous NACA 0012 polar, where dynamic stall (the default) has a stall to
 // derive its parameters from.
 std::string viscous(const std::string& dynamic_stall_lines) {

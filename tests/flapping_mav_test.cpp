@@ -43,8 +43,8 @@ std::size_t column(const History& h, const std::string& name) {
 }
 
 // Impulsive start of a wing at alpha = 5 deg (Katz & Plotkin's case, V dt / c = 1/16), 2-D
-// strips: the lift is 2 pi alpha phi(s) of Jones's Wagner function, rotated by the wake-induced
-// angle alpha (1 - phi): exact to 1e-12 at every step.
+// strips: the lift is 2 pi alpha phi(s) of the model's Wagner function (the default, accurate
+// fit), rotated by the wake-induced angle alpha (1 - phi): exact to 1e-12 at every step.
 TEST(FlappingMAV, ImpulsiveStartFollowsWagnerFunction_Exact) {
   Design d = rectangular_design(10.0, 1.0, 0.1);
   d.wings[0].kinematics.pitch.mean_deg = 5.0;
@@ -59,7 +59,7 @@ TEST(FlappingMAV, ImpulsiveStartFollowsWagnerFunction_Exact) {
   for (std::size_t r = 0; r < h.rows(); ++r) {
     const double t = h.values[r * h.columns.size() + t_col];
     const double s = 2.0 * 10.0 * t / 0.1;
-    const double phi = wagner_function(s);
+    const double phi = kAccurateWagner(s);
     const double expected = 2.0 * 1.0 * q * 0.1 * 2.0 * kPi * alpha * phi * std::cos(alpha * (1.0 - phi));
     EXPECT_NEAR(h.values[r * h.columns.size() + l_col] / expected, 1.0, 1e-12) << "s=" << s;
   }
@@ -73,6 +73,9 @@ TEST(FlappingMAV, ImpulsiveStartFollowsWagnerFunction_Exact) {
 TEST(FlappingMAV, SteadyRectangularWingMatchesGlauert_AR8_Within2e5) {
   Design d = rectangular_design(10.0, 0.4, 0.1);  // both sides: span 0.8, AR 8
   d.wings[0].kinematics.pitch.mean_deg = 1.0;
+  // Jones's Wagner function: its transient has gone by s = 800 (the accurate fit's slowest
+  // term, like the exact function, still holds 7e-4 of the start there).
+  d.simulation.wagner = WagnerModel::kJones;
   d.frequency_hz = 0.5;  // one cycle = 2 s = 400 semichords of travel
   d.simulation.steps_per_cycle = 200;
   d.simulation.cycles = 2;
@@ -255,10 +258,16 @@ void expect_contracting_changes(const char* what, const std::vector<int>& values
 
 // Averages of the flapping case converge with the time step: successive changes in mean lift,
 // thrust and power (40 -> 80 -> 160 -> 320 steps per cycle) shrink by a factor >= 3
-// (measured 3.1-4.0: second order).
+// (measured 3.3-4.0: second order). After 20 cycles: the impulsive start's effect decays like
+// the Wagner function's slow tail (1 - phi ~ 1/s), and within the default 3 cycles its
+// first-order start error still shows in the mean lift at the 1e-6 N level (contraction 2.2).
 TEST(FlappingMAV, AveragesConvergeWithTimeStep) {
   expect_contracting_changes("steps", {40, 80, 160, 320},
-                             [](SimulationSettings& s, int n) { s.steps_per_cycle = n; }, 3.0);
+                             [](SimulationSettings& s, int n) {
+                               s.steps_per_cycle = n;
+                               s.cycles = 20;
+                             },
+                             3.0);
 }
 
 // ... and with the element count (10 -> 20 -> 40 -> 80 cosine strips): factor >= 2.5

@@ -1,10 +1,10 @@
 // Harmonic pitching and plunging of one blade element against Theodorsen's theory (BAH eqs.
 // 5-311, 5-312), in magnitude and phase, for reduced frequencies 0.02 to 1.
 //
-// Two judges: (1) Theodorsen with the C(k) of Jones's Wagner approximation, which the indicial
-// method reproduces exactly as dt -> 0 — the error must fall at second order in the step;
-// (2) Theodorsen with the exact C(k) (Hankel functions) — the remaining error is the Jones
-// approximation's own, bounded below.
+// Two judges: (1) Theodorsen with the C(k) of the element's own exponential Wagner function
+// (Jones's here), which the indicial method reproduces exactly as dt -> 0 — the error must fall
+// at second order in the step; (2) Theodorsen with the exact C(k) (Hankel functions): with
+// the default, accurate Wagner function within 0.5 % and 0.5 deg; with Jones's, its own error.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -41,8 +41,9 @@ const AirfoilPolar& thin_polar() {
   return polar;
 }
 
-// Simulates the case with n steps per cycle and returns first harmonics of lift and moment.
-Result simulate(const Case& cs, int n, cd c_of_k) {
+// Simulates the case with n steps per cycle and Wagner function `wagner`, and returns first
+// harmonics of lift and moment.
+Result simulate(const Case& cs, int n, cd c_of_k, const WagnerFunction& wagner) {
   const double u = 10.0, b = 0.5, rho = 1.2;
   const double omega = cs.k * u / b;
   const double period = 2.0 * kPi / omega;
@@ -57,10 +58,13 @@ Result simulate(const Case& cs, int n, cd c_of_k) {
   p.moment_axis = p.pitch_axis;
   p.density = rho;
   p.polar = &thin_polar();
+  p.wagner = wagner;
   UnsteadySection section(p);
-  // Enough cycles for the start transient (slowest decay exp(-b1 s)) to fall below 1e-9.
+  // Enough cycles for the start transient (slowest decay A exp(-b s)) to fall below 1e-9.
+  double settle = 0.0;
+  for (int i = 0; i < wagner.terms; ++i) settle = std::max(settle, std::log(wagner.A[i] / 1e-9) / wagner.b[i]);
   const double s_per_cycle = 2.0 * kPi / cs.k;
-  const int cycles = static_cast<int>(std::ceil(460.0 / s_per_cycle)) + 2;
+  const int cycles = static_cast<int>(std::ceil(settle / s_per_cycle)) + 2;
   std::vector<double> lift(n), moment(n);
   for (int step = 0; step < cycles * n; ++step) {
     const double t = step * dt, sn = std::sin(omega * t), cs_ = std::cos(omega * t);
@@ -94,10 +98,10 @@ std::vector<Case> cases() {
 // step divides the error by at least 3.5 (observed order >= 1.8; printed per case).
 TEST(Theodorsen, ConvergesAtSecondOrderToJonesTheodorsen_Error256Below1e4) {
   for (const Case& cs : cases()) {
-    const cd c = theory::theodorsen_jones(cs.k);
+    const cd c = theory::theodorsen_of(kJonesWagner, cs.k);
     double prev_lift = 0.0, prev_moment = 0.0;
     for (int n : {32, 64, 128, 256}) {
-      const Result r = simulate(cs, n, c);
+      const Result r = simulate(cs, n, c, kJonesWagner);
       const double el = rel(r.lift, r.lift_th);
       // Moment amplitude can vanish for plunge about the quarter chord: scale by lift * b.
       const double em = std::abs(r.moment - r.moment_th) /
@@ -125,11 +129,40 @@ TEST(Theodorsen, ConvergesAtSecondOrderToJonesTheodorsen_Error256Below1e4) {
   }
 }
 
-// Against exact Theodorsen (Hankel functions): the Jones approximation of Wagner's function
-// keeps lift and moment within 2 % in magnitude and 1.5 deg in phase for k in [0.02, 1].
-TEST(Theodorsen, MatchesExactTheodorsenInMagnitudeAndPhase_Within2PercentAnd1p5Deg) {
+// Against exact Theodorsen (Hankel functions), 256 steps per cycle: the default, accurate
+// Wagner function keeps lift and moment within 0.5 % in magnitude and 0.5 deg in phase for k
+// in [0.02, 1], pitch about four axes and plunge (the moment, whose amplitude vanishes for
+// plunge about the quarter chord, relative to max(|M|, |L| b / 2)).
+TEST(Theodorsen, AccurateWagnerMatchesExactTheodorsen_Within0p5PercentAnd0p5Deg) {
+  double worst_mag = 0.0, worst_phase = 0.0, worst_moment = 0.0, worst_moment_phase = 0.0;
   for (const Case& cs : cases()) {
-    const Result r = simulate(cs, 256, theory::theodorsen_exact(cs.k));
+    const Result r = simulate(cs, 256, theory::theodorsen_exact(cs.k), kAccurateWagner);
+    const double mag = std::abs(std::abs(r.lift) / std::abs(r.lift_th) - 1.0);
+    const double phase = std::abs(std::arg(r.lift / r.lift_th)) * 180.0 / kPi;
+    const double scale = std::max(std::abs(r.moment_th), 0.5 * std::abs(r.lift_th));
+    const double moment_mag = std::abs(std::abs(r.moment) - std::abs(r.moment_th)) / scale;
+    // The moment's phase where its amplitude is not negligible against the scale.
+    const double moment_phase = std::abs(r.moment_th) > 0.1 * scale
+                                    ? std::abs(std::arg(r.moment / r.moment_th)) * 180.0 / kPi
+                                    : 0.0;
+    EXPECT_LT(mag, 0.005) << "lift k=" << cs.k << " a=" << cs.a << " plunge=" << cs.plunge;
+    EXPECT_LT(phase, 0.5) << "lift k=" << cs.k << " a=" << cs.a << " plunge=" << cs.plunge;
+    EXPECT_LT(moment_mag, 0.005) << "moment k=" << cs.k << " a=" << cs.a << " plunge=" << cs.plunge;
+    EXPECT_LT(moment_phase, 0.5) << "moment k=" << cs.k << " a=" << cs.a << " plunge=" << cs.plunge;
+    worst_mag = std::max(worst_mag, mag);
+    worst_phase = std::max(worst_phase, phase);
+    worst_moment = std::max(worst_moment, moment_mag);
+    worst_moment_phase = std::max(worst_moment_phase, moment_phase);
+  }
+  std::printf("accurate Wagner against exact Theodorsen: lift %.3f %% %.3f deg, moment %.3f %% %.3f deg\n",
+              100.0 * worst_mag, worst_phase, 100.0 * worst_moment, worst_moment_phase);
+}
+
+// Jones's Wagner function against exact Theodorsen: its own error, within 2 % in magnitude and
+// 1.5 deg in phase for k in [0.02, 1] (wagner: jones reproduces the thesis).
+TEST(Theodorsen, JonesWagnerMatchesExactTheodorsenInMagnitudeAndPhase_Within2PercentAnd1p5Deg) {
+  for (const Case& cs : cases()) {
+    const Result r = simulate(cs, 256, theory::theodorsen_exact(cs.k), kJonesWagner);
     const double mag = std::abs(std::abs(r.lift) / std::abs(r.lift_th) - 1.0);
     const double phase = std::abs(std::arg(r.lift / r.lift_th)) * 180.0 / kPi;
     EXPECT_LT(mag, 0.02) << "lift k=" << cs.k << " a=" << cs.a << " plunge=" << cs.plunge;
@@ -141,15 +174,18 @@ TEST(Theodorsen, MatchesExactTheodorsenInMagnitudeAndPhase_Within2PercentAnd1p5D
 }
 
 // Mean thrust coefficient T / (q c) of a plate plunging with k h0 / b = 1e-3 over one cycle.
-double plunge_thrust(double k, int n) {
+double plunge_thrust(double k, int n, const WagnerFunction& wagner) {
   const double u = 10.0, b = 0.5, rho = 1.2;
   const double omega = k * u / b, dt = 2.0 * kPi / omega / n, h0 = 1e-3 * b / k;
   SectionParameters p;
   p.chord = 2.0 * b;
   p.density = rho;
   p.polar = &thin_polar();
+  p.wagner = wagner;
   UnsteadySection section(p);
-  const int cycles = static_cast<int>(std::ceil(460.0 * k / (2.0 * kPi))) + 2;
+  double settle = 0.0;
+  for (int i = 0; i < wagner.terms; ++i) settle = std::max(settle, std::log(wagner.A[i] / 1e-9) / wagner.b[i]);
+  const int cycles = static_cast<int>(std::ceil(settle * k / (2.0 * kPi))) + 2;
   double sum = 0.0;
   for (int step = 0; step < cycles * n; ++step) {
     const double t = step * dt;
@@ -167,15 +203,26 @@ double plunge_thrust(double k, int n) {
 // 3.4 % at k = 0.2) plus at most 1e-4, k from 0.05 to 1.
 TEST(Garrick, PlungingPlateMeanThrust_JonesWithin1e4_ExactWithinJonesError) {
   for (double k : {0.05, 0.1, 0.2, 0.5, 1.0}) {
-    const double ct = plunge_thrust(k, 256);
+    const double ct = plunge_thrust(k, 256, kJonesWagner);
     const double h0b = 1e-3 / k;
-    const double jones = theory::garrick_plunge_thrust(k, h0b, theory::theodorsen_jones(k));
+    const double jones = theory::garrick_plunge_thrust(k, h0b, theory::theodorsen_of(kJonesWagner, k));
     const double exact = theory::garrick_plunge_thrust(k, h0b, theory::theodorsen_exact(k));
     std::printf("k=%.2f C_T %.6e Garrick(Jones) %.6e (%+.2e) Garrick(exact) %.6e (%+.2e)\n", k,
                 ct, jones, ct / jones - 1.0, exact, ct / exact - 1.0);
     EXPECT_NEAR(ct / jones, 1.0, 1e-4) << "k=" << k;
     EXPECT_LE(std::abs(ct / exact - 1.0), std::abs(jones / exact - 1.0) + 1e-4) << "k=" << k;
     EXPECT_LT(std::abs(jones / exact - 1.0), 0.045) << "Jones's approximation, k=" << k;
+  }
+}
+
+// Garrick's mean plunge thrust with the default, accurate Wagner function: within 2 % of the
+// exact C(k)'s, k from 0.05 to 1.
+TEST(Garrick, AccurateWagnerPlungeThrustWithin2PercentOfExact) {
+  for (double k : {0.05, 0.1, 0.2, 0.25, 0.5, 1.0}) {
+    const double ct = plunge_thrust(k, 256, kAccurateWagner);
+    const double exact = theory::garrick_plunge_thrust(k, 1e-3 / k, theory::theodorsen_exact(k));
+    std::printf("k=%.2f C_T %.6e Garrick(exact) %.6e (%+.2e)\n", k, ct, exact, ct / exact - 1.0);
+    EXPECT_NEAR(ct / exact, 1.0, 0.02) << "k=" << k;
   }
 }
 

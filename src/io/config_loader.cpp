@@ -282,7 +282,7 @@ LoadedDesign load_design(const std::string& path) {
   if (top.has("simulation")) {
     const Section s = top.child("simulation");
     s.only({"steps_per_cycle", "cycles", "cycles_averaged", "elements", "spacing",
-            "finite_span", "lifting_line_tolerance", "lifting_line_max_iterations"});
+            "finite_span", "lifting_line_tolerance", "lifting_line_max_iterations", "wagner"});
     SimulationSettings& sim = d.simulation;
     sim.steps_per_cycle = s.integer("steps_per_cycle", sim.steps_per_cycle);
     sim.cycles = s.integer("cycles", sim.cycles);
@@ -297,6 +297,8 @@ LoadedDesign load_design(const std::string& path) {
     sim.lifting_line_tolerance = s.number("lifting_line_tolerance", sim.lifting_line_tolerance);
     sim.lifting_line_max_iterations =
         s.integer("lifting_line_max_iterations", sim.lifting_line_max_iterations);
+    sim.wagner = s.choice<WagnerModel>("wagner", sim.wagner,
+                                       {{"accurate", WagnerModel::kAccurate}, {"jones", WagnerModel::kJones}});
   }
 
   top.require("wings", "a list of wings");
@@ -380,6 +382,7 @@ void write_design(const Design& d, const std::string& path) {
                                                      : "mirror")
     << YAML::Key << "lifting_line_tolerance" << YAML::Value << s.lifting_line_tolerance
     << YAML::Key << "lifting_line_max_iterations" << YAML::Value << s.lifting_line_max_iterations
+    << YAML::Key << "wagner" << YAML::Value << (s.wagner == WagnerModel::kJones ? "jones" : "accurate")
     << YAML::EndMap;
   e << YAML::Key << "wings" << YAML::Value << YAML::BeginSeq;
   for (const WingDesign& w : d.wings) {

@@ -50,9 +50,11 @@ double WagnerExact::operator()(double s) const {
   return 0.5 + (2.0 / std::numbers::pi) * (0.5 * std::atan(s) + integral);
 }
 
-std::complex<double> theodorsen_jones(double k) {
+std::complex<double> theodorsen_of(const WagnerFunction& wagner, double k) {
   const cd ik = kI * k;
-  return 1.0 - kWagnerA1 * ik / (ik + kWagnerB1) - kWagnerA2 * ik / (ik + kWagnerB2);
+  cd c = 1.0;
+  for (int i = 0; i < wagner.terms; ++i) c -= wagner.A[i] * ik / (ik + wagner.b[i]);
+  return c;
 }
 
 HarmonicLoads theodorsen_loads(double rho, double u, double b, double a, double omega, cd h0,

@@ -25,12 +25,13 @@ SectionArray::SectionArray(const std::vector<double>& chords, const SectionParam
   // clang-format off
   for (std::vector<double>* v :
        {&in_.w_c, &in_.w_n, &in_.w_n_rate, &in_.alpha_rate, &in_.alpha_acc, &u_, &inv_u_,
-        &alpha_n_, &q_eq_, &wagner_x_, &wagner_y_, &wagner_q_, &alpha_us_, &alpha_wake_,
+        &alpha_n_, &q_eq_, &wagner_q_, &alpha_us_, &alpha_wake_,
         &u_last_, &delta_, &sin_delta_, &cos_delta_, &ds_, &cm_quarter_, &loads_.f_c, &loads_.f_n,
         &loads_.m_pitch_axis, &loads_.m_moment_axis, &loads_.cl, &loads_.cd,
         &loads_.cm_pitch_axis, &loads_.alpha_eff})
     v->assign(n, 0.0);
   // clang-format on
+  for (std::vector<double>& x : wagner_x_) x.assign(n, 0.0);
   if (common.dynamic_stall) stall_ = LeishmanBeddoesArray(n, common.dynamic_stall);
 }
 
@@ -82,9 +83,8 @@ void SectionArray::start() {
   const std::size_t n = size();
   for (std::size_t i = 0; i < n; ++i) {
     WagnerState w;
-    w.start(q_eq_[i]);
-    wagner_x_[i] = w.x;
-    wagner_y_[i] = w.y;
+    w.start(common_.wagner, q_eq_[i]);
+    for (int j = 0; j < kMaxWagnerTerms; ++j) wagner_x_[j][i] = w.x[j];
     wagner_q_[i] = w.q_last;
     set_angles(w.effective(), q_eq_[i], u_[i], inv_u_[i], alpha_n_[i], alpha_us_[i],
                alpha_wake_[i]);
@@ -103,9 +103,13 @@ void SectionArray::advance(double dt) {
     const double* __restrict alpha_n = alpha_n_.data();
     const double* __restrict q_eq = q_eq_.data();
     const double* __restrict u_last = u_last_.data();
-    double* __restrict wx = wagner_x_.data();
-    double* __restrict wy = wagner_y_.data();
+    static_assert(kMaxWagnerTerms == 4);
+    double* __restrict x0 = wagner_x_[0].data();
+    double* __restrict x1 = wagner_x_[1].data();
+    double* __restrict x2 = wagner_x_[2].data();
+    double* __restrict x3 = wagner_x_[3].data();
     double* __restrict wq = wagner_q_.data();
+    const WagnerFunction wagner = common_.wagner;
     double* __restrict alpha_us = alpha_us_.data();
     double* __restrict alpha_wake = alpha_wake_.data();
     double* __restrict ds_out = ds_.data();
@@ -114,10 +118,12 @@ void SectionArray::advance(double dt) {
       // Reduced time s = (2/c) int U dt, trapezoidal (eq. 3.11).
       const double ds = 0.5 * (u_last[i] + u[i]) * dt * two_over_chord[i];
       ds_out[i] = ds;
-      WagnerState w{wx[i], wy[i], wq[i]};
-      const double q_eff = w.advance(q_eq[i], ds);
-      wx[i] = w.x;
-      wy[i] = w.y;
+      WagnerState w{{x0[i], x1[i], x2[i], x3[i]}, wq[i]};
+      const double q_eff = w.advance(wagner, q_eq[i], ds);
+      x0[i] = w.x[0];
+      x1[i] = w.x[1];
+      x2[i] = w.x[2];
+      x3[i] = w.x[3];
       wq[i] = w.q_last;
       set_angles(q_eff, q_eq[i], u[i], inv_u[i], alpha_n[i], alpha_us[i], alpha_wake[i]);
     }

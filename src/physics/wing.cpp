@@ -90,6 +90,7 @@ Wing::Wing(const WingDesign& design, const FlightCondition& flight, double frequ
   common.density = flight.density;
   common.polar = design_.airfoil.get();
   common.dynamic_stall = design_.dynamic_stall;
+  common.wagner = settings.wagner == WagnerModel::kJones ? kJonesWagner : kAccurateWagner;
   sections_ = SectionArray(chords, common);
   if (mode_ != FiniteSpanMode::kNone) {
     std::vector<double> eta(edges), points(r_);

@@ -47,6 +47,9 @@ void wagner(const fs::path& out) {
   d.simulation.steps_per_cycle = 3200;  // dt = c / (16 V)
   d.simulation.cycles = d.simulation.cycles_averaged = 1;
   d.simulation.elements = 40;
+  // Jones's Wagner function, as labelled (the default, accurate fit is tested against the
+  // exact function in tests/wagner_test.cpp and tests/theodorsen_test.cpp).
+  d.simulation.wagner = flapir::WagnerModel::kJones;
   Design d2 = d;
   d2.simulation.finite_span = FiniteSpanMode::kNone;
   History h2, h8;
@@ -56,7 +59,7 @@ void wagner(const fs::path& out) {
   const double glauert = flapir::theory::glauert_rectangular_slope(8.0, 2.0 * kPi) / (2.0 * kPi);
   for (std::size_t k = 1; k < t.size(); ++k) {
     const double s = 2.0 * 10.0 * t[k] / 0.1;
-    const double phi = flapir::wagner_function(s);
+    const double phi = flapir::kJonesWagner(s);
     f << s << ',' << cl2[k] / (2.0 * kPi * 5.0 * kDeg) << ',' << phi << ','
       << phi * std::cos(5.0 * kDeg * (1.0 - phi)) << ',' << cl8[k] / (2.0 * kPi * 5.0 * kDeg) << ','
       << glauert << '\n';
@@ -88,6 +91,7 @@ void theodorsen(const fs::path& out) {
         d.simulation.steps_per_cycle = n;
         d.simulation.cycles = static_cast<int>(std::ceil(460.0 * k / (2.0 * kPi))) + 2;
         d.simulation.cycles_averaged = 1;
+        d.simulation.wagner = flapir::WagnerModel::kJones;  // as labelled (see wagner())
         const double r = 0.5;  // the single strip's radius (uniform spacing: its midpoint)
         const double alpha0 = plunge ? 0.0 : 1e-3, h0 = plunge ? 1e-3 * b / k : 0.0;
         if (plunge)
@@ -108,7 +112,7 @@ void theodorsen(const fs::path& out) {
         const auto th = [&](cd ck) {
           return flapir::theory::theodorsen_loads(kRho, v, b, a, omega, cd(0.0, h0), cd(0.0, -alpha0), ck);
         };
-        const auto exact = th(flapir::theory::theodorsen_exact(k)), jones = th(flapir::theory::theodorsen_jones(k));
+        const auto exact = th(flapir::theory::theodorsen_exact(k)), jones = th(flapir::theory::theodorsen_of(flapir::kJonesWagner, k));
         const auto phase_error = [](cd x, cd ref) { return std::arg(x / ref) / kDeg; };
         double ct = 0.0;
         for (std::size_t i = thrust.size() - n; i < thrust.size(); ++i) ct += thrust[i] * per_span;
@@ -119,7 +123,7 @@ void theodorsen(const fs::path& out) {
           << phase_error(l, jones.lift) << ',' << std::arg(l) / kDeg << ',' << std::arg(exact.lift) / kDeg << ','
           << (plunge ? ct : NAN) << ','
           << (plunge ? flapir::theory::garrick_plunge_thrust(k, h0 / b, flapir::theory::theodorsen_exact(k)) : NAN) << ','
-          << (plunge ? flapir::theory::garrick_plunge_thrust(k, h0 / b, flapir::theory::theodorsen_jones(k)) : NAN)
+          << (plunge ? flapir::theory::garrick_plunge_thrust(k, h0 / b, flapir::theory::theodorsen_of(flapir::kJonesWagner, k)) : NAN)
           << '\n';
       }
     }
@@ -141,6 +145,9 @@ void lifting_line(const fs::path& out) {
       d.simulation.steps_per_cycle = 200;
       d.simulation.cycles = 2;
       d.simulation.elements = 80;
+      // Jones's Wagner function, whose start transient has gone after 400 semichords (the
+      // accurate fit's, like the exact function's, decays like 1/s: 1.2e-3 left there).
+      d.simulation.wagner = flapir::WagnerModel::kJones;
       const double mirror = flapir::FlappingMAV(d).simulate().mean_coefficients.cl / kDeg;
       d.simulation.finite_span = FiniteSpanMode::kHalfSpan;
       const double half = flapir::FlappingMAV(d).simulate().mean_coefficients.cl / kDeg;

@@ -80,6 +80,12 @@ enum class FiniteSpanMode {
   kHalfSpan,  // lifting line over the simulated half span only (the thesis's method)
 };
 
+// The Wagner function of every blade element (model.md §2; flapir/physics/wagner.hpp).
+enum class WagnerModel {
+  kAccurate,  // four exponentials within 6.6e-4 of the exact function (default)
+  kJones,     // R. T. Jones's two terms, as the thesis (up to 0.0107 off)
+};
+
 // Simulation settings (thesis Table 4.1, arguments 1, 4, 5, 6).
 struct SimulationSettings {
   int steps_per_cycle = 80;
@@ -90,6 +96,7 @@ struct SimulationSettings {
   FiniteSpanMode finite_span = FiniteSpanMode::kMirror;
   double lifting_line_tolerance = 1e-10;  // Newton stop: max |residual| / max |Gamma|
   int lifting_line_max_iterations = 50;
+  WagnerModel wagner = WagnerModel::kAccurate;
 };
 
 // A complete design: everything FlappingMAV needs.

@@ -10,6 +10,8 @@
 #include <complex>
 #include <vector>
 
+#include "flapir/physics/wagner.hpp"
+
 namespace flapir::theory {
 
 // Theodorsen's function C(k) = H1(k) / (H1(k) + i H0(k)), H = Hankel functions of the second
@@ -34,9 +36,10 @@ class WagnerExact {
   std::vector<double> k_, h_;
 };
 
-// The transfer function of Jones's Wagner approximation: C(k) = 1 - A1 ik/(ik + b1) -
-// A2 ik/(ik + b2) [2]. This is what the indicial method reproduces exactly as dt -> 0.
-std::complex<double> theodorsen_jones(double k);
+// The transfer function of an exponential Wagner function (Jones's [2], or FlapIR's fit):
+// C(k) = 1 - sum_i A_i ik / (ik + b_i). This is what the indicial method with that function
+// reproduces exactly as dt -> 0.
+std::complex<double> theodorsen_of(const WagnerFunction& wagner, double k);
 
 // Complex amplitudes of lift (N/m, positive up) and moment about the pitch axis (N m/m,
 // nose-up) for h = h0 e^{i omega t} (plunge, positive down, m) and alpha = alpha0 e^{i omega t}

@@ -18,6 +18,7 @@
 #include "flapir/physics/airfoil_polar.hpp"
 #include "flapir/physics/leishman_beddoes.hpp"
 #include "flapir/physics/lifting_line.hpp"
+#include "flapir/physics/wagner.hpp"
 
 namespace flapir {
 
@@ -35,6 +36,8 @@ struct SectionParameters {
   // Dynamic stall on `polar` (its polar() is the same table), or null: the circulatory
   // coefficients are then the static polar's at the effective angle.
   std::shared_ptr<const LeishmanBeddoesAirfoil> dynamic_stall;
+  // The Wagner function of the circulatory lag (model.md §2).
+  WagnerFunction wagner = kAccurateWagner;
 };
 
 // Kinematic input of one step: air velocity relative to the pitch-axis point, in the section
@@ -119,7 +122,8 @@ class SectionArray final : public SectionLiftCurves {
   SectionInputArrays in_;
   // State: speed and its inverse (0 below kSpeedFloor), geometric angle, input U alpha_eq,
   // Wagner deficiency functions and last input, unsteady and wake-induced angles.
-  std::vector<double> u_, inv_u_, alpha_n_, q_eq_, wagner_x_, wagner_y_, wagner_q_;
+  std::vector<double> u_, inv_u_, alpha_n_, q_eq_, wagner_q_;
+  std::vector<double> wagner_x_[kMaxWagnerTerms];  // deficiency per Wagner term
   std::vector<double> alpha_us_, alpha_wake_;
   // Work: the last step's speed; rotation of the relative wind by delta = wake- plus
   // span-induced angle.

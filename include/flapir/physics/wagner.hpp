@@ -12,47 +12,71 @@
 
 namespace flapir {
 
-// Jones's two-term approximation phi(s) = 1 - A1 exp(-b1 s) - A2 exp(-b2 s) [1].
-inline constexpr double kWagnerA1 = 0.165;
-inline constexpr double kWagnerB1 = 0.0455;
-inline constexpr double kWagnerA2 = 0.335;
-inline constexpr double kWagnerB2 = 0.3;
+// Wagner's function as a sum of exponentials, phi(s) = 1 - sum_i A_i exp(-b_i s), with
+// sum_i A_i = 1/2 (phi(0) = 1/2, the exact value); unused terms have A = b = 0.
+inline constexpr int kMaxWagnerTerms = 4;
+struct WagnerFunction {
+  int terms = 0;
+  double A[kMaxWagnerTerms] = {};
+  double b[kMaxWagnerTerms] = {};
+  // phi(s) at reduced time s = 2 U t / c >= 0.
+  double operator()(double s) const {
+    double phi = 1.0;
+    for (int i = 0; i < terms; ++i) phi -= A[i] * std::exp(-b[i] * s);
+    return phi;
+  }
+};
 
-// Wagner's function (Jones's form) at reduced time s = 2 U t / c (s >= 0).
-inline double wagner_function(double s) {
-  return 1.0 - kWagnerA1 * std::exp(-kWagnerB1 * s) - kWagnerA2 * std::exp(-kWagnerB2 * s);
-}
+// R. T. Jones's two terms [1], the thesis's choice (eq. 3.19): up to 0.0107 below the exact
+// function (1.07 % at s = 1).
+inline constexpr WagnerFunction kJonesWagner{2, {0.165, 0.335, 0.0, 0.0}, {0.0455, 0.3, 0.0, 0.0}};
 
-// Deficiency functions X, Y of the Duhamel integral over reduced time (thesis eqs. 3.20-3.26).
-// The input q(s) is taken piecewise linear between steps, for which the recurrence is the exact
-// integral of the exponential kernel: unconditionally stable, no stored wake.
-// Effective value: q_eff(s) = q(s) - X(s) - Y(s).
+// Four terms fitted to the exact function (theory::WagnerExact) for the least largest
+// deviation over s in [0, 10^4] (1,200 points spaced evenly in log s), sum A = 1/2 imposed:
+// within 6.6e-4 of it for all s (tests/wagner_test.cpp). The slowest term (b = 0.0034) follows
+// the exact function's slow approach to 1 (1 - phi ~ 1/s): an impulsive start's effect decays
+// over hundreds of semichords, as it does in the exact theory.
+inline constexpr WagnerFunction kAccurateWagner{
+    4,
+    {0.01134849, 0.0860518, 0.2747534, 0.5 - 0.01134849 - 0.0860518 - 0.2747534},
+    {0.00342289, 0.03639612, 0.16251351, 0.57607122}};
+
+// Deficiency functions of the Duhamel integral over reduced time (thesis eqs. 3.20-3.26), one
+// per term of a WagnerFunction. The input q(s) is taken piecewise linear between steps, for
+// which the recurrence is the exact integral of the exponential kernel: unconditionally
+// stable, no stored wake. Effective value: q_eff(s) = q(s) - sum_i X_i(s).
 struct WagnerState {
-  double x = 0.0;
-  double y = 0.0;
+  double x[kMaxWagnerTerms] = {};
   double q_last = 0.0;
 
   // Impulsive start with input q0 at s = 0: q_eff(0) = q0 * phi(0).
-  void start(double q0) {
-    x = kWagnerA1 * q0;
-    y = kWagnerA2 * q0;
+  void start(const WagnerFunction& w, double q0) {
+    for (int i = 0; i < kMaxWagnerTerms; ++i) x[i] = w.A[i] * q0;
     q_last = q0;
   }
 
-  // Advances by reduced-time increment ds >= 0 to input q; returns q_eff. Branch-free, so that
-  // SectionArray's element loop vectorises with it inlined.
-  double advance(double q, double ds) {
+  // Advances by reduced-time increment ds >= 0 to input q; returns q_eff. Branch-free over a
+  // fixed number of terms (unused terms have A = 0), so that SectionArray's element loop
+  // vectorises with it inlined.
+  double advance(const WagnerFunction& w, double q, double ds) {
     const double dq = q - q_last;
-    const double z1 = kWagnerB1 * ds, z2 = kWagnerB2 * ds;
-    const double e1 = detail::exp(-z1), e2 = detail::exp(-z2);
-    const double inv_ds = ds > 0.0 ? 1.0 / ds : 0.0;  // one division for both ramp factors
-    x = x * e1 + kWagnerA1 * dq * ramp_factor(z1, e1, inv_ds * (1.0 / kWagnerB1));
-    y = y * e2 + kWagnerA2 * dq * ramp_factor(z2, e2, inv_ds * (1.0 / kWagnerB2));
+    const double inv_ds = ds > 0.0 ? 1.0 / ds : 0.0;  // one division for every ramp factor
+    double q_eff = q;
+    for (int i = 0; i < kMaxWagnerTerms; ++i) {
+      const double z = w.b[i] * ds, e = detail::exp(-z);
+      const double inv_b = w.b[i] > 0.0 ? 1.0 / w.b[i] : 0.0;
+      x[i] = x[i] * e + w.A[i] * dq * ramp_factor(z, e, inv_ds * inv_b);
+      q_eff -= x[i];
+    }
     q_last = q;
-    return q - x - y;
+    return q_eff;
   }
 
-  double effective() const { return q_last - x - y; }
+  double effective() const {
+    double q_eff = q_last;
+    for (int i = 0; i < kMaxWagnerTerms; ++i) q_eff -= x[i];
+    return q_eff;
+  }
 
   // (1 - exp(-z)) / z given e = exp(-z) and inv_z = 1 / z, z = b ds >= 0: its series below
   // z = 1e-3 (where 1 - e would lose digits; the series' truncation error there is below 1e-13).
