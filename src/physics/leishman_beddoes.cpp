@@ -268,6 +268,9 @@ LeishmanBeddoesAirfoil::LeishmanBeddoesAirfoil(std::shared_ptr<const AirfoilPola
   std::vector<PolarRow> curve;
   for (int i = 0; i < rows; ++i) curve.push_back({t.alpha[i] / kDeg, f[i], 0.0, 0.0});
   separation_ = AirfoilPolar(table + " (separation curve)", curve);
+  // The element loop locates an angle once for both tables: they must share their rows.
+  if (separation_.size() != polar_->size())
+    throw std::logic_error("separation curve of " + table + ": rows differ from the polar's");
 
   const char* stall_hint =
       ": supply alpha1, alpha2, Cn1 and Cn2, or set dynamic_stall: none (the polar then applies "
@@ -422,7 +425,10 @@ FLAPIR_ALWAYS_INLINE ElementStep element_step(const LeishmanBeddoesParameters& p
   // The departure from steady flow at alpha: normal and chordwise force of f'' against those
   // of f_static(alpha) (LB eqs. 19-20 less their steady values), so that the static table is
   // reproduced exactly when f'' = f_static.
-  const PolarPoint sep = separation.lookup(alpha);  // f_static and its slope
+  // f_static and its slope, and below the static table at alpha: one location serves both
+  // (the separation curve has the polar's rows).
+  const PolarTable::Segment at_alpha = polar.locate(alpha);
+  const PolarPoint sep = separation.at(at_alpha);
   const double root_dyn = std::sqrt(n.f_pp), root_st = std::sqrt(sep.cl);
   const double k_dyn = square(0.5 * (1.0 + root_dyn)), k_st = square(0.5 * (1.0 + root_st));
   // (sincos_reduced: |alpha| < 1e5 rad for any physical angle, unwrapped or not.)
@@ -439,7 +445,7 @@ FLAPIR_ALWAYS_INLINE ElementStep element_step(const LeishmanBeddoesParameters& p
   n.cn_v = h.cn_v * (over_chord ? ev : ev * ev) + (fed ? (n.c_v - h.c_v) * eh_v : 0.0);
 
   const double d_cn = d_cn_f + n.cn_v;
-  const PolarPoint st = polar.lookup(alpha);
+  const PolarPoint st = polar.at(at_alpha);
   const double cl = st.cl + d_cn * cos_a + d_cc * sin_a;  // [3] eqs. 1.2
   // Beyond UACutout: blend to the static table.
   const double turns = detail::round_to_integer((alpha - p.alpha0) * (0.5 / std::numbers::pi));

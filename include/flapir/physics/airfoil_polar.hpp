@@ -38,8 +38,19 @@ struct PolarTable {
   double bucket_origin, bucket_inv_width;
   int last_bucket, last_segment, last_row;
 
-  // Linear interpolation at alpha (rad): AirfoilPolar::lookup's contract. Branch-free.
-  PolarPoint lookup(double alpha) const;
+  // Where an angle lies in the table: segment i (rows i, i + 1), weight w of row i + 1, and
+  // whether it is below the first row or above the last (then held there).
+  struct Segment {
+    int i;
+    double w;
+    bool below, above;
+  };
+  Segment locate(double angle) const;
+  // The coefficients at a located angle: of this table, or of another with the same rows
+  // (dynamic stall's separation curve). Branch-free.
+  PolarPoint at(const Segment& s) const;
+  // Linear interpolation at `angle` (rad): AirfoilPolar::lookup's contract, at(locate(angle)).
+  PolarPoint lookup(double angle) const { return at(locate(angle)); }
 };
 
 class AirfoilPolar {
@@ -93,7 +104,7 @@ inline PolarTable AirfoilPolar::table() const {
           static_cast<int>(alpha_.size()) - 1};
 }
 
-FLAPIR_ALWAYS_INLINE PolarPoint PolarTable::lookup(double a_in) const {
+FLAPIR_ALWAYS_INLINE PolarTable::Segment PolarTable::locate(double a_in) const {
   // Every table read is unconditional and in bounds, and the results are picked with
   // detail::select: a read the compiler made conditional would be a masked gather, which it
   // does not vectorise.
@@ -108,17 +119,22 @@ FLAPIR_ALWAYS_INLINE PolarPoint PolarTable::lookup(double a_in) const {
   // (Integer arithmetic, not a select: the compiler would turn alpha[i] below into a
   // conditional load reusing `next`.)
   const int i = start + (static_cast<int>(start < last_segment) & static_cast<int>(next < a));
-  const double w = (a - alpha[i]) / (alpha[i + 1] - alpha[i]);
+  return {i, (a - alpha[i]) / (alpha[i + 1] - alpha[i]), below, above};
+}
+
+FLAPIR_ALWAYS_INLINE PolarPoint PolarTable::at(const Segment& s) const {
+  const int i = s.i;
+  const double w = s.w;
   const double cl_in = cl[i] + w * (cl[i + 1] - cl[i]);
   const double cd_in = cd[i] + w * (cd[i + 1] - cd[i]);
   const double cm_in = cm[i] + w * (cm[i + 1] - cm[i]);
   const double slope_in = slope[i];
   // An outside angle holds the first or the last row.
-  const bool out = below || above;
+  const bool out = s.below || s.above;
   using detail::select;
-  return {select(out, select(below, cl[0], cl[last_row]), cl_in),
-          select(out, select(below, cd[0], cd[last_row]), cd_in),
-          select(out, select(below, cm[0], cm[last_row]), cm_in), select(out, 0.0, slope_in), out};
+  return {select(out, select(s.below, cl[0], cl[last_row]), cl_in),
+          select(out, select(s.below, cd[0], cd[last_row]), cd_in),
+          select(out, select(s.below, cm[0], cm[last_row]), cm_in), select(out, 0.0, slope_in), out};
 }
 
 }  // namespace flapir
