@@ -206,7 +206,7 @@ Summary FlappingMAV::simulate(History* history) {
   s.peak_lift = s.peak_thrust = s.peak_power = -std::numeric_limits<double>::infinity();
   s.min_lift = s.min_thrust = s.min_power = std::numeric_limits<double>::infinity();
   int down_count = 0, up_count = 0;
-  long long out_of_range = 0, ll_iterations = 0;
+  long long ll_iterations = 0;
   for (PolarUse& use : polar_use_) {
     use.out_of_range_fraction = 0.0;  // a count until the end
     use.alpha_min_deg = std::numeric_limits<double>::infinity();
@@ -224,7 +224,6 @@ Summary FlappingMAV::simulate(History* history) {
       const Loads pair = pair_loads(ws, path);
       total_loads += pair;
       if (w == 0) flap_rate = ws.flap_rate;
-      out_of_range += ws.out_of_range;
       PolarUse& use = polar_use_[w];
       use.out_of_range_fraction += ws.out_of_range;
       use.alpha_min_deg = std::min(use.alpha_min_deg, ws.alpha_eff_min_deg);
@@ -293,13 +292,15 @@ Summary FlappingMAV::simulate(History* history) {
   s.reference_speed = reference_speed_;
   s.reference_area = reference_area_;
   s.mean_chord = mean_chord_;
-  int elements = 0;
-  for (const Wing& w : wings_) elements += w.elements();
-  s.out_of_range_fraction =
-      static_cast<double>(out_of_range) / (static_cast<double>(elements) * s.averaged_steps);
-  for (std::size_t w = 0; w < n_wings; ++w)
-    polar_use_[w].out_of_range_fraction /=
-        static_cast<double>(wings_[w].elements()) * s.averaged_steps;
+  // The counts become fractions; the vehicle's is over all wings' element-steps.
+  double out_of_range = 0.0, element_steps = 0.0;
+  for (std::size_t w = 0; w < n_wings; ++w) {
+    const double steps = static_cast<double>(wings_[w].elements()) * s.averaged_steps;
+    out_of_range += polar_use_[w].out_of_range_fraction;
+    element_steps += steps;
+    polar_use_[w].out_of_range_fraction /= steps;
+  }
+  s.out_of_range_fraction = out_of_range / element_steps;
   s.mean_lifting_line_iterations =
       static_cast<double>(ll_iterations) / (static_cast<double>(n_wings) * s.averaged_steps);
   s.run_time_s =

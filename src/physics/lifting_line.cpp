@@ -126,7 +126,7 @@ int LiftingLine::solve(const double* speed, const double* alpha_unsteady,
     gamma_ = last_solution_;
     iterations += newton(speed, alpha_unsteady, lift, tolerance, max_iterations, alpha_induced);
   }
-  solution_before_ = last_solution_;
+  solution_before_.swap(last_solution_);  // (last_solution_ is set again by the next solve)
   ++solutions_;
   return iterations;
 }

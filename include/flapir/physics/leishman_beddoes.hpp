@@ -177,12 +177,6 @@ class LeishmanBeddoesArray {
   // how many angles left the static polar.
   int update(const double* alpha_e, double* cl, double* cd, double* cm);
 
-  // Outputs of the last update(), per element: lagged separation point f'', vortex normal
-  // force C_n^v, and whether the leading edge is separated (1) or not (0).
-  const double* separation_point() const { return next_.f_pp.data(); }
-  const double* vortex_normal_force() const { return next_.cn_v.data(); }
-  const double* leading_edge_separated() const { return next_.le_separated.data(); }
-
  private:
   // Per-element states, one array per field of detail::LeishmanBeddoesState.
   struct States {

@@ -16,9 +16,20 @@ namespace flapir {
 // sum_i A_i = 1/2 (phi(0) = 1/2, the exact value); unused terms have A = b = 0.
 inline constexpr int kMaxWagnerTerms = 4;
 struct WagnerFunction {
+  // The first `n` of `amplitudes` and `rates` (> 0); the rest must be 0.
+  constexpr WagnerFunction(int n, const double (&amplitudes)[kMaxWagnerTerms],
+                           const double (&rates)[kMaxWagnerTerms])
+      : terms(n) {
+    for (int i = 0; i < kMaxWagnerTerms; ++i) {
+      A[i] = amplitudes[i];
+      b[i] = rates[i];
+      inv_b[i] = rates[i] > 0.0 ? 1.0 / rates[i] : 0.0;
+    }
+  }
   int terms = 0;
   double A[kMaxWagnerTerms] = {};
   double b[kMaxWagnerTerms] = {};
+  double inv_b[kMaxWagnerTerms] = {};  // 1 / b (0 for unused terms), for the recurrence
   // phi(s) at reduced time s = 2 U t / c >= 0.
   double operator()(double s) const {
     double phi = 1.0;
@@ -64,8 +75,7 @@ struct WagnerState {
     double q_eff = q;
     for (int i = 0; i < kMaxWagnerTerms; ++i) {
       const double z = w.b[i] * ds, e = detail::exp(-z);
-      const double inv_b = w.b[i] > 0.0 ? 1.0 / w.b[i] : 0.0;
-      x[i] = x[i] * e + w.A[i] * dq * ramp_factor(z, e, inv_ds * inv_b);
+      x[i] = x[i] * e + w.A[i] * dq * ramp_factor(z, e, inv_ds * w.inv_b[i]);
       q_eff -= x[i];
     }
     q_last = q;
