@@ -56,7 +56,7 @@ def main():
     t = read(data, "theodorsen.csv")
     for motion, axis, name in [("pitch", 0.25, "pitch about the quarter chord"),
                                ("pitch", 0.37, "pitch about 37 % chord (Halfman)"),
-                               ("plunge", 0.25, "plunge (one flapping element, beta0 = h0 / r)")]:
+                               ("plunge", 0.25, "plunge (the body's heave)")]:
         s = select(select(t, "motion", motion), "pitch_axis", axis)
         fig, axes = plt.subplots(1, 2, figsize=(10, 3.8))
         axes[0].semilogx(s["k"], s["lift_mag_ratio_exact"], "o-", color=FLAPIR, label="lift vs exact C(k)")
@@ -189,12 +189,14 @@ def main():
                 "6.6e-4 of the exact function), is tested against the exact theory in `tests/wagner_test.cpp` and\n"
                 "`tests/theodorsen_test.cpp`: Theodorsen's lift and moment within 0.28 % and 0.18 deg (k 0.02-1,\n"
                 "pitch about four axes and plunge), Garrick's thrust within 0.5 %, the step response within\n"
-                "0.06 % at s = 1, 5, 20. The cases and sweeps below run with the default.\n\n")
+                "0.06 % at s = 1, 5, 20; the same through the body's heave and pitch about five axes in\n"
+                "`tests/body_motion_test.cpp` (0.28 % and 0.18 deg, Garrick within 0.5 %). The cases and\n"
+                "sweeps below run with the default.\n\n")
         f.write("## Thesis validation cases (model.md §5)\n\n"
                 "The thesis's figures lost their data points in extraction, so these cases are shown, not scored:\n"
                 "one averaged cycle of each shipped case (`configs/cases/`), and the parameter sweeps. The\n"
-                "Halfman cases are 2-D strips 50 m long (one element, as the thesis modelled the plunge): read\n"
-                "their coefficients, not their newtons.\n\n"
+                "Halfman cases are single 2-D strips (the plunge is the body's heave): read their coefficients,\n"
+                "not their newtons.\n\n"
                 "| case | mean lift (N) | mean thrust (N) | mean power (W) | mean C_L | mean C_T |\n"
                 "|---|---|---|---|---|---|\n")
         for title, lift, thrust, power, cl, ct in case_rows:

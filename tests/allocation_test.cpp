@@ -34,10 +34,10 @@ TEST(Allocation, WingTimeStepAllocatesNothing) {
   Design d = default_design();
   d.simulation.elements = 50;
   Wing wing(d.wings[0], d.flight, d.frequency_hz, d.simulation);
-  wing.start(true);
+  wing.start(true, BodyState{});
   const double dt = 1.0 / (d.frequency_hz * d.simulation.steps_per_cycle);
   const long before = g_allocations.load();
-  for (int k = 1; k <= 400; ++k) wing.advance(k * dt, dt, true);
+  for (int k = 1; k <= 400; ++k) wing.advance(k * dt, dt, true, BodyState{});
   EXPECT_EQ(g_allocations.load() - before, 0);
 }
 

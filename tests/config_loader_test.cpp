@@ -228,6 +228,47 @@ TEST(ConfigLoader, WagnerFunctionChoiceLoadsWritesBackAndIsChecked) {
                {8, "simulation.wagner", "did you mean 'jones'"});
 }
 
+// body_motion: heave as amplitude_m/phase_deg/multiple or a harmonics list, pitch as an angle
+// motion; written back and loaded to the same simulation, which the body motion changes; every
+// field checked like the wing kinematics, with its line and key.
+TEST(ConfigLoader, BodyMotionLoadsWritesBackAndIsChecked) {
+  const std::string body =
+      "frequency_hz: 5.0\nbody_motion:\n  heave: {amplitude_m: 0.01, phase_deg: 90}\n"
+      "  pitch:\n    harmonics:\n      - {amplitude_deg: 4, phase_deg: 10}\n"
+      "      - {amplitude_deg: 1, multiple: 2}\n";
+  const std::string text = replace(kGood, "frequency_hz: 5.0\n", body);
+  const io::LoadedDesign d = io::load_design(write_config(text));
+  ASSERT_EQ(d.design.body.heave.size(), 1u);
+  EXPECT_EQ(d.design.body.heave[0].amplitude_m, 0.01);
+  EXPECT_EQ(d.design.body.heave[0].phase_deg, 90.0);
+  ASSERT_EQ(d.design.body.pitch.harmonics.size(), 2u);
+  EXPECT_EQ(d.design.body.pitch.harmonics[1].multiple, 2.0);
+  const std::string out = (test::scratch_directory() / "body.yaml").string();
+  io::write_design(d.design, out);
+  const io::LoadedDesign back = io::load_design(out);
+  const Summary a = FlappingMAV(d.design).simulate(), b = FlappingMAV(back.design).simulate();
+  EXPECT_EQ(a.mean.lift, b.mean.lift);
+  EXPECT_EQ(a.mean.power, b.mean.power);
+  EXPECT_NE(a.mean.lift, FlappingMAV(io::load_design(write_config(kGood)).design).simulate().mean.lift);
+
+  expect_error(replace(text, "heave: {amplitude_m: 0.01,", "heave: {amplitude_mm: 0.01,"),
+               {6, "body_motion.heave.amplitude_mm", "did you mean 'amplitude_m'"});
+  expect_error(replace(text, "body_motion:\n", "body_motion:\n  roll: {amplitude_deg: 1}\n"),
+               {6, "body_motion.roll", "unknown key"});
+  expect_error(replace(text, "phase_deg: 90}", "phase_deg: 90, harmonics: []}"),
+               {6, "body_motion.heave.harmonics", "not both"});
+  expect_error(replace(text, "heave: {amplitude_m: 0.01, phase_deg: 90}", "heave: {phase_deg: 90}"),
+               {6, "body_motion.heave.amplitude_m", "required key missing"});
+  expect_error(replace(text, "amplitude_m: 0.01", "amplitude_m: 1e9"),
+               {6, "body_motion.heave.harmonics[0].amplitude_m", "within [-100, 100] m"});
+  expect_error(replace(text, "{amplitude_deg: 1, multiple: 2}", "{amplitude_deg: 1, multiple: 2.5}"),
+               {10, "body_motion.pitch.harmonics[1].multiple", "a whole number"});
+  expect_error(replace(text, "  pitch:\n", "  pitch:\n    mean_deg: 3\n"),
+               {8, "body_motion.pitch.mean_deg", "flight.axis_angle_deg"});
+  expect_error(replace(text, "phase_deg: 10}", "phase_deg: 1e5}"),
+               {9, "body_motion.pitch.harmonics[0].phase_deg", "within [-360, 360] deg"});
+}
+
 // A wing on the viscous NACA 0012 polar, where dynamic stall (the default) has a stall to
 // derive its parameters from.
 std::string viscous(const std::string& dynamic_stall_lines) {

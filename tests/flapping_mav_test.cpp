@@ -129,9 +129,9 @@ TEST(FlappingMAV, SweepingRightWingHasSideForceThatTheMirrorWingCancels) {
   d.wings[0].kinematics.pitch.mean_deg = 5.0;
   Wing right(d.wings[0], d.flight, d.frequency_hz, d.simulation);
   double max_side = 0.0;
-  right.start(true);
+  right.start(true, BodyState{});
   const double dt = 1.0 / (d.frequency_hz * 80);
-  for (int k = 1; k < 160; ++k) max_side = std::max(max_side, std::abs(right.advance(k * dt, dt, true).force.y()));
+  for (int k = 1; k < 160; ++k) max_side = std::max(max_side, std::abs(right.advance(k * dt, dt, true, BodyState{}).force.y()));
   EXPECT_GT(max_side, 1e-3);
   History h;
   const Summary s = FlappingMAV(d).simulate(&h);
@@ -158,13 +158,13 @@ TEST(FlappingMAV, PowerEqualsMinusAngularVelocityDotRootMoment) {
   w.kinematics.twist.mean_deg = -4.0;
   Wing wing(w, d.flight, d.frequency_hz, d.simulation);
   PeriodicAngle flap(w.kinematics.flap, d.frequency_hz), sweep(w.kinematics.sweep, d.frequency_hz);
-  wing.start(true);
+  wing.start(true, BodyState{});
   const double dt = 1.0 / (d.frequency_hz * 80);
   const Eigen::Vector3d root(0.02, 0.03, -0.01);
   for (int k = 1; k < 160; ++k) {
     const double t = k * dt;
-    const WingStep s = wing.advance(t, dt, true);
-    const AngleState b = flap.evaluate(t), l = sweep.evaluate(t);
+    const WingStep s = wing.advance(t, dt, true, BodyState{});
+    const MotionState b = flap.evaluate(t), l = sweep.evaluate(t);
     const Eigen::Vector3d e_c0(std::cos(l.value), -std::sin(l.value), 0.0);
     const Eigen::Vector3d omega = Eigen::Vector3d(0, 0, -l.rate) - b.rate * e_c0;
     const Eigen::Vector3d m_root = s.moment - root.cross(s.force);

@@ -60,6 +60,29 @@ TEST(DesignPaths, SetTheNamedField) {
   EXPECT_FALSE(is_integer_field("frequency_hz"));
 }
 
+// The body's heave (first harmonic by its fields, or harmonics[i]) and pitch are design fields.
+TEST(DesignPaths, BodyMotionFields) {
+  Design d = default_design();
+  std::string error;
+  ASSERT_TRUE(set_design_value(d, "body_motion.heave.amplitude_m", 0.01, &error)) << error;
+  ASSERT_TRUE(set_design_value(d, "body_motion.heave.harmonics[1].phase_deg", 30, &error)) << error;
+  ASSERT_TRUE(set_design_value(d, "body_motion.pitch.amplitude_deg", 4, &error)) << error;
+  ASSERT_EQ(d.body.heave.size(), 2u);
+  EXPECT_EQ(d.body.heave[0].amplitude_m, 0.01);
+  EXPECT_EQ(d.body.heave[1].phase_deg, 30);
+  EXPECT_EQ(d.body.heave[1].multiple, 2.0);
+  ASSERT_EQ(d.body.pitch.harmonics.size(), 1u);
+  EXPECT_EQ(d.body.pitch.harmonics[0].amplitude_deg, 4);
+  EXPECT_EQ(design_value(d, "body_motion.heave.harmonics[1].phase_deg"), 30);
+  EXPECT_TRUE(is_integer_field("body_motion.heave.harmonics[0].multiple"));
+  EXPECT_FALSE(set_design_value(d, "body_motion.roll.amplitude_deg", 1, &error));
+  EXPECT_NE(error.find("heave, pitch"), std::string::npos) << error;
+  EXPECT_FALSE(set_design_value(d, "body_motion.heave.amplitude_deg", 1, &error));
+  EXPECT_NE(error.find("amplitude_m"), std::string::npos) << error;
+  EXPECT_FALSE(set_design_value(d, "body_motion.heave.harmonics[5].amplitude_m", 1, &error));
+  EXPECT_NE(error.find("does not exist"), std::string::npos) << error;
+}
+
 TEST(DesignPaths, UnknownPathsNameTheValidChoices) {
   Design d = default_design();
   std::string error;

@@ -15,7 +15,7 @@ constexpr double kDeg = std::numbers::pi / 180.0;
 // Central differences of value and rate reproduce rate and acceleration (h = 1e-6 s: 1e-6).
 void expect_consistent_derivatives(const PeriodicAngle& a, double t) {
   const double h = 1e-6;
-  const AngleState s = a.evaluate(t), p = a.evaluate(t + h), m = a.evaluate(t - h);
+  const MotionState s = a.evaluate(t), p = a.evaluate(t + h), m = a.evaluate(t - h);
   EXPECT_NEAR(s.rate, (p.value - m.value) / (2 * h), 1e-6 * (1 + std::abs(s.rate))) << "t=" << t;
   EXPECT_NEAR(s.acceleration, (p.rate - m.rate) / (2 * h), 1e-5 * (1 + std::abs(s.acceleration)))
       << "t=" << t;
@@ -46,7 +46,7 @@ TEST(Motion, PeriodicTableReproducesSinusoidAcrossTheWrap) {
   const double f = 4.0, w = 2 * std::numbers::pi * f;
   const PeriodicAngle a(m, f);
   for (double t : {0.0, 0.01, 0.1249, 0.2499, 0.26, 1.0 / f - 1e-4}) {
-    const AngleState s = a.evaluate(t);
+    const MotionState s = a.evaluate(t);
     EXPECT_NEAR(s.value, 20.0 * kDeg * std::sin(w * t), 1e-5) << "t=" << t;
     EXPECT_NEAR(s.rate, 20.0 * kDeg * w * std::cos(w * t), 1e-3 * 20.0 * kDeg * w) << "t=" << t;
     expect_consistent_derivatives(a, t);

@@ -127,6 +127,46 @@ AngleMotion read_motion(const Section& s, const std::string& base_dir) {
   return m;
 }
 
+// The vehicle's body motion (model.md §1): `heave` (a Fourier series in metres, up positive:
+// amplitude_m/phase_deg/multiple or a harmonics list) and `pitch` (an angle motion without a mean:
+// the mean attitude is flight.axis_angle_deg).
+BodyMotion read_body_motion(const Section& s, const std::string& base_dir) {
+  s.only({"heave", "pitch"});
+  BodyMotion b;
+  if (s.has("heave")) {
+    const Section h = s.child("heave");
+    h.only({"amplitude_m", "phase_deg", "multiple", "harmonics"});
+    const bool shorthand = h.has("amplitude_m") || h.has("phase_deg") || h.has("multiple");
+    if (shorthand && h.has("harmonics"))
+      throw InputError(h.file(), h.line(), h.key("harmonics"),
+                       "give either amplitude_m/phase_deg/multiple or a harmonics list, not both");
+    if (shorthand) {
+      h.require("amplitude_m", "the heave amplitude in m");
+      b.heave.push_back(
+          {h.number("amplitude_m", 0.0), h.number("phase_deg", 0.0), h.number("multiple", 1.0)});
+      for (const char* k : {"amplitude_m", "phase_deg", "multiple"})
+        if (h.has(k)) h.lines()[h.key("harmonics[0].") + k] = line_of(h.raw(k));
+    } else if (h.has("harmonics")) {
+      const YAML::Node list = h.raw("harmonics");
+      if (!list.IsSequence())
+        throw InputError(h.file(), line_of(list), h.key("harmonics"),
+                         "expected a list of {amplitude_m, phase_deg, multiple}");
+      for (std::size_t i = 0; i < list.size(); ++i) {
+        Section t(list[i], h.key("harmonics[" + std::to_string(i) + "]"), h.file(), h.lines());
+        t.only({"amplitude_m", "phase_deg", "multiple"});
+        t.require("amplitude_m", "the harmonic's amplitude in m");
+        b.heave.push_back(
+            {t.number("amplitude_m", 0.0), t.number("phase_deg", 0.0), t.number("multiple", 1.0)});
+      }
+    } else {
+      throw InputError(h.file(), h.line(), "body_motion.heave",
+                       "expected amplitude_m (phase_deg, multiple) or a harmonics list");
+    }
+  }
+  if (s.has("pitch")) b.pitch = read_motion(s.child("pitch"), base_dir);
+  return b;
+}
+
 // The wing's dynamic-stall model (model.md §6): `dynamic_stall: none | leishman_beddoes`
 // (default leishman_beddoes), parameters derived from the airfoil's polar, each overridable
 // under `dynamic_stall_parameters` by its OpenFAST UnsteadyAero name.
@@ -264,7 +304,7 @@ LoadedDesign load_design(const std::string& path) {
   LoadedDesign out;
   Design& d = out.design;
   const Section top(root, "", path, lines);
-  top.only({"flight", "frequency_hz", "wings", "simulation"});
+  top.only({"flight", "frequency_hz", "body_motion", "wings", "simulation"});
 
   top.require("flight", "speed (m/s) and density (kg/m^3)");
   const Section f = top.child("flight");
@@ -278,6 +318,7 @@ LoadedDesign load_design(const std::string& path) {
 
   top.require("frequency_hz", "flapping frequency in Hz");
   d.frequency_hz = top.number("frequency_hz", 0.0);
+  if (top.has("body_motion")) d.body = read_body_motion(top.child("body_motion"), base_dir);
 
   if (top.has("simulation")) {
     const Section s = top.child("simulation");
@@ -368,6 +409,20 @@ void write_design(const Design& d, const std::string& path) {
     << YAML::Key << "hover_reference_speed" << YAML::Value << d.flight.hover_reference_speed
     << YAML::EndMap;
   e << YAML::Key << "frequency_hz" << YAML::Value << d.frequency_hz;
+  if (!d.body.empty()) {
+    e << YAML::Key << "body_motion" << YAML::Value << YAML::BeginMap;
+    if (!d.body.heave.empty()) {
+      e << YAML::Key << "heave" << YAML::Value << YAML::BeginMap << YAML::Key << "harmonics"
+        << YAML::Value << YAML::BeginSeq;
+      for (const HeaveHarmonic& h : d.body.heave)
+        e << YAML::Flow << YAML::BeginMap << YAML::Key << "amplitude_m" << YAML::Value
+          << h.amplitude_m << YAML::Key << "phase_deg" << YAML::Value << h.phase_deg
+          << YAML::Key << "multiple" << YAML::Value << h.multiple << YAML::EndMap;
+      e << YAML::EndSeq << YAML::EndMap;
+    }
+    emit_motion(e, "pitch", d.body.pitch);
+    e << YAML::EndMap;
+  }
   const SimulationSettings& s = d.simulation;
   e << YAML::Key << "simulation" << YAML::Value << YAML::BeginMap
     << YAML::Key << "steps_per_cycle" << YAML::Value << s.steps_per_cycle

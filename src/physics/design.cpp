@@ -61,6 +61,22 @@ void check_motion(Checker& c, const AngleMotion& m, const std::string& path) {
   if (!m.table.empty() && m.table.size() < 3) c.fail(path + ".table needs at least 3 samples");
 }
 
+void check_body(Checker& c, const BodyMotion& b) {
+  for (std::size_t i = 0; i < b.heave.size(); ++i) {
+    const HeaveHarmonic& h = b.heave[i];
+    const std::string p = "body_motion.heave.harmonics[" + std::to_string(i) + "]";
+    c.require(within(h.amplitude_m, -kMaxLength, kMaxLength), p + ".amplitude_m",
+              "within [-100, 100] m", h.amplitude_m);
+    c.require(within(h.phase_deg, -kMaxAngleDeg, kMaxAngleDeg), p + ".phase_deg",
+              "within [-360, 360] deg", h.phase_deg);
+    c.require(within(h.multiple, 1.0, kMaxHarmonicMultiple) && h.multiple == std::floor(h.multiple),
+              p + ".multiple", "a whole number from 1 to 20", h.multiple);
+  }
+  check_motion(c, b.pitch, "body_motion.pitch");
+  c.require(b.pitch.mean_deg == 0.0, "body_motion.pitch.mean_deg",
+            "0 (the body's mean attitude is flight.axis_angle_deg)", b.pitch.mean_deg);
+}
+
 }  // namespace
 
 std::string validate(const Design& d) {
@@ -75,6 +91,8 @@ std::string validate(const Design& d) {
             "flight.hover_reference_speed", "within [0, 150] m/s", d.flight.hover_reference_speed);
   c.require(within(d.frequency_hz, 1e-6, kMaxFrequencyHz) && d.frequency_hz > 0.0, "frequency_hz",
             "within (0, 1000] Hz", d.frequency_hz);
+
+  check_body(c, d.body);
 
   const SimulationSettings& s = d.simulation;
   c.require(s.steps_per_cycle >= 4 && s.steps_per_cycle <= 1000000, "simulation.steps_per_cycle",

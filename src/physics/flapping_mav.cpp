@@ -29,7 +29,8 @@ namespace {
 constexpr double kDeg = std::numbers::pi / 180.0;
 
 // Lift (perpendicular to the flight path, up) and thrust (along it) of a body-axes force
-// (x forward, z down) when the flapping axis is inclined by gamma nose-up (eqs. 3.43-3.44).
+// (x forward, z down) when the flapping axis is inclined by gamma nose-up (eqs. 3.43-3.44); with
+// body pitch, by gamma + theta_b(t).
 struct FlightPath {
   explicit FlightPath(double gamma) : sin_g(std::sin(gamma)), cos_g(std::cos(gamma)) {}
   double lift(double fx, double fz) const { return fx * sin_g - fz * cos_g; }
@@ -58,6 +59,7 @@ bool all_finite(const Loads& l) {
          std::isfinite(l.power);
 }
 
+constexpr const char* kLeadingColumns[] = {"time_s", "phase", "body_heave_m", "body_pitch_deg"};
 constexpr const char* kWingColumns[] = {
     "flap_deg", "flap_rate_deg_s", "sweep_deg", "pitch_root_deg", "pitch_tip_deg", "tip_x_m",
     "tip_y_m", "tip_z_m", "Fx_N", "Fz_N", "My_Nm", "lift_N", "thrust_N", "power_W",
@@ -72,7 +74,7 @@ HistorySize history_size(const Design& design) {
   const SimulationSettings& sim = design.simulation;
   HistorySize h;
   h.rows = static_cast<long long>(sim.steps_per_cycle) * sim.cycles_averaged;
-  h.columns = 2 + design.wings.size() * std::size(kWingColumns) + std::size(kTotalColumns);
+  h.columns = std::size(kLeadingColumns) + design.wings.size() * std::size(kWingColumns) + std::size(kTotalColumns);
   h.spanwise = static_cast<std::size_t>(sim.elements);
   // The history's values and spanwise lift, and each wing's lifting-line matrices (influence
   // and Jacobian, elements^2 each).
@@ -85,6 +87,7 @@ HistorySize history_size(const Design& design) {
 FlappingMAV::FlappingMAV(Design design) : design_(std::move(design)) {
   const std::string error = validate(design_);
   if (!error.empty()) throw std::invalid_argument(error);
+  body_ = BodyKinematics(design_.body, design_.frequency_hz);
   for (const WingDesign& w : design_.wings) {
     wings_.emplace_back(w, design_.flight, design_.frequency_hz, design_.simulation);
     reference_area_ += 2.0 * wings_.back().area();
@@ -185,11 +188,11 @@ Summary FlappingMAV::simulate(History* history) {
   const int total = sim.steps_per_cycle * sim.cycles;
   const int first_logged = sim.steps_per_cycle * (sim.cycles - sim.cycles_averaged);
   const double dt = 1.0 / (design_.frequency_hz * sim.steps_per_cycle);
-  const FlightPath path(design_.flight.axis_angle_deg * kDeg);
+  const double gamma = design_.flight.axis_angle_deg * kDeg;
   const std::size_t n_wings = wings_.size();
 
   if (history) {
-    history->columns = {"time_s", "phase"};
+    history->columns.assign(std::begin(kLeadingColumns), std::end(kLeadingColumns));
     for (const WingDesign& w : design_.wings)
       for (const char* c : kWingColumns) history->columns.push_back(w.name + "." + c);
     for (const char* c : kTotalColumns) history->columns.push_back(c);
@@ -216,10 +219,13 @@ Summary FlappingMAV::simulate(History* history) {
   for (int k = 0; k < total; ++k) {
     const double t = k * dt;
     const bool logged = k >= first_logged;
+    const BodyState body = body_.evaluate(t);
+    const FlightPath path(gamma + body.pitch.value);
     Loads total_loads;
     double flap_rate = 0.0;
     for (std::size_t w = 0; w < n_wings; ++w) {
-      const WingStep ws = k == 0 ? wings_[w].start(logged) : wings_[w].advance(t, dt, logged);
+      const WingStep ws =
+          k == 0 ? wings_[w].start(logged, body) : wings_[w].advance(t, dt, logged, body);
       if (!logged) continue;
       const Loads pair = pair_loads(ws, path);
       total_loads += pair;
@@ -242,6 +248,8 @@ Summary FlappingMAV::simulate(History* history) {
           history->values.push_back(t);
           // From the step index: t f rounds to just below a whole number at cycle starts.
           history->values.push_back(static_cast<double>(k % sim.steps_per_cycle) / sim.steps_per_cycle);
+          history->values.push_back(body.heave.value);
+          history->values.push_back(body.pitch.value / kDeg);
           for (std::size_t i = 0; i < history->radii_m.size(); ++i) {
             const Eigen::Vector3d f = wings_[0].force_per_span(i);
             history->lift_per_span.push_back(path.lift(f.x(), f.z()));

@@ -1,5 +1,6 @@
-// Periodic prescribed angles (model.md §1): Fourier series with analytic derivatives, and
-// tabulated profiles through a periodic cubic spline (continuous angle, rate and acceleration).
+// Periodic prescribed motions (model.md §1): Fourier series with analytic derivatives, and
+// tabulated profiles through a periodic cubic spline (continuous angle, rate and acceleration);
+// the body's heave and pitch from the same series.
 #include "flapir/physics/motion.hpp"
 
 #include <Eigen/Dense>
@@ -13,15 +14,32 @@ namespace {
 constexpr double kDeg = std::numbers::pi / 180.0;
 }
 
+void FourierSeries::add(double amplitude, double omega, double phase) {
+  terms_.push_back({amplitude, omega, phase});
+  rate_bound_ += std::abs(amplitude * omega);
+}
+
+MotionState FourierSeries::evaluate(double t) const {
+  MotionState s{mean_, 0.0, 0.0};
+  for (const Term& term : terms_) {
+    const double arg = term.omega * t + term.phase;
+    const double sn = std::sin(arg), cs = std::cos(arg);
+    s.value += term.amplitude * sn;
+    s.rate += term.amplitude * term.omega * cs;
+    s.acceleration -= term.amplitude * term.omega * term.omega * sn;
+  }
+  return s;
+}
+
 PeriodicAngle::PeriodicAngle(const AngleMotion& motion, double frequency_hz)
-    : mean_(motion.mean_deg * kDeg), frequency_(frequency_hz) {
+    : frequency_(frequency_hz), series_(motion.mean_deg * kDeg) {
   if (!(frequency_hz > 0.0)) throw std::invalid_argument("frequency must be > 0");
   const double omega = 2.0 * std::numbers::pi * frequency_hz;
   for (const Harmonic& h : motion.harmonics) {
     if (h.amplitude_deg == 0.0) continue;
-    terms_.push_back({h.amplitude_deg * kDeg, h.multiple * omega, h.phase_deg * kDeg});
-    rate_bound_ += std::abs(h.amplitude_deg * kDeg * h.multiple * omega);
+    series_.add(h.amplitude_deg * kDeg, h.multiple * omega, h.phase_deg * kDeg);
   }
+  rate_bound_ = series_.rate_bound();
   if (motion.table.empty()) return;
 
   const std::size_t n = motion.table.size();
@@ -62,15 +80,8 @@ PeriodicAngle::PeriodicAngle(const AngleMotion& motion, double frequency_hz)
   rate_bound_ += slope * frequency_hz;
 }
 
-AngleState PeriodicAngle::evaluate(double t) const {
-  AngleState s{mean_, 0.0, 0.0};
-  for (const Term& term : terms_) {
-    const double arg = term.omega * t + term.phase;
-    const double sn = std::sin(arg), cs = std::cos(arg);
-    s.value += term.amplitude * sn;
-    s.rate += term.amplitude * term.omega * cs;
-    s.acceleration -= term.amplitude * term.omega * term.omega * sn;
-  }
+MotionState PeriodicAngle::evaluate(double t) const {
+  MotionState s = series_.evaluate(t);
   if (knot_phase_.empty()) return s;
 
   // Spline in phase p = f t (mod 1); d/dt = f d/dp.
@@ -104,6 +115,19 @@ AngleState PeriodicAngle::evaluate(double t) const {
   s.rate += dvalue * frequency_;
   s.acceleration += d2value * frequency_ * frequency_;
   return s;
+}
+
+BodyKinematics::BodyKinematics(const BodyMotion& motion, double frequency_hz)
+    : pitch_(motion.pitch, frequency_hz) {
+  const double omega = 2.0 * std::numbers::pi * frequency_hz;
+  for (const HeaveHarmonic& h : motion.heave) {
+    if (h.amplitude_m == 0.0) continue;
+    heave_.add(h.amplitude_m, h.multiple * omega, h.phase_deg * kDeg);
+  }
+}
+
+BodyState BodyKinematics::evaluate(double t) const {
+  return {heave_.evaluate(t), pitch_.evaluate(t)};
 }
 
 }  // namespace flapir

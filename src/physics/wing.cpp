@@ -6,6 +6,16 @@
 // nose-up about e_s: e_c = cos(theta) e_c0 + sin(theta) e_n0, e_n = -sin(theta) e_c0 +
 // cos(theta) e_n0. Frame angular velocity omega = -Lambdadot z - betadot e_c0 + thetadot e_s.
 // Element velocity r de_s/dt and acceleration r d2e_s/dt2 are analytic in the angle rates.
+//
+// Body motion (model.md §1): the body origin heaves by h(t) perpendicular to the flight path (up
+// positive) and the body pitches nose-up by theta_b(t), so the body axes are inclined by
+// phi = gamma + theta_b to the flight path and turn at omega_b = (0, q, 0), q = theta_b dot.
+// Everything is written in body-axes components. The air velocity relative to the body origin
+// is V_b = (-V cos phi - hdot sin phi, 0, -V sin phi + hdot cos phi); relative to the element
+// at p = root + r e_s it is W = A - r S with A = V_b - omega_b x root and
+// S = de_s/dt + omega_b x e_s (the span axis's rate in the flight-path frame). Their rates in
+// body components: dA/dt = dV_b/dt - qdot_b x root, dS/dt = d2e_s/dt2 + qdot_b x e_s +
+// omega_b x de_s/dt. The section's rate of rotation about e_s gains omega_b . e_s.
 #include "flapir/physics/wing.hpp"
 
 #include <algorithm>
@@ -54,8 +64,8 @@ Wing::Wing(const WingDesign& design, const FlightCondition& flight, double frequ
       mode_(settings.finite_span),
       tolerance_(settings.lifting_line_tolerance),
       max_iterations_(settings.lifting_line_max_iterations) {
-  const double gamma = flight.axis_angle_deg * kDeg;
-  air_velocity_ = flight.speed * Eigen::Vector3d(-std::cos(gamma), 0.0, -std::sin(gamma));
+  flight_speed_ = flight.speed;
+  axis_angle_ = flight.axis_angle_deg * kDeg;
   root_ = {design.geometry.root_x, design.geometry.root_y, design.geometry.root_z};
 
   const int n = settings.elements;
@@ -108,7 +118,7 @@ double Wing::mean_tip_speed(double frequency_hz, int samples) const {
   double sum = 0.0;
   for (int k = 0; k < samples; ++k) {
     const double t = k / (frequency_hz * samples);
-    const AngleState b = flap_.evaluate(t), l = sweep_.evaluate(t);
+    const MotionState b = flap_.evaluate(t), l = sweep_.evaluate(t);
     // |de_s/dt| = sqrt(betadot^2 + (Lambdadot cos beta)^2).
     sum += span_ * std::hypot(b.rate, l.rate * std::cos(b.value));
   }
@@ -122,17 +132,17 @@ Eigen::Vector3d Wing::force_per_span(std::size_t i) const {
   return (l.f_c[i] * ct - l.f_n[i] * st) * e_c0_ + (l.f_c[i] * st + l.f_n[i] * ct) * e_n0_;
 }
 
-WingStep Wing::start(bool finite_span) {
+WingStep Wing::start(bool finite_span, const BodyState& body) {
   lifting_line_.reset();
-  return evaluate(0.0, 0.0, true, finite_span);
+  return evaluate(0.0, 0.0, true, finite_span, body);
 }
 
-WingStep Wing::advance(double t, double dt, bool finite_span) {
-  return evaluate(t, dt, false, finite_span);
+WingStep Wing::advance(double t, double dt, bool finite_span, const BodyState& body) {
+  return evaluate(t, dt, false, finite_span, body);
 }
 
-void Wing::set_section_inputs(const FrameProjections& f, const AngleState& pitch,
-                              const AngleState& twist) {
+void Wing::set_section_inputs(const FrameProjections& f, const MotionState& pitch,
+                              const MotionState& twist) {
   detail::run_vectorised([&]() FLAPIR_INLINE_BODY {
     const std::size_t n = sections_.size();
     const double* __restrict radius = r_.data();
@@ -164,16 +174,17 @@ void Wing::set_section_inputs(const FrameProjections& f, const AngleState& pitch
       // e_s x e_n = -e_c (thesis eq. 3.8 differentiated in the rotating section frame).
       const double w_dot_omega_x_en =
           ct * (f.air_xn - r * f.rate_xn) - st * (f.air_xc - r * f.rate_xc) - theta_rate * wc;
-      w_n_rate[i] = -r * (ct * f.acc_n - st * f.acc_c) + w_dot_omega_x_en;
+      w_n_rate[i] = (ct * f.air_acc_n - st * f.air_acc_c) - r * (ct * f.acc_n - st * f.acc_c) +
+                    w_dot_omega_x_en;
       alpha_rate[i] = theta_rate + f.frame_rate;
       alpha_acc[i] = pitch.acceleration + x[i] * twist.acceleration + f.frame_acc;
     }
   });
 }
 
-WingStep Wing::evaluate(double t, double dt, bool first, bool finite_span) {
-  const AngleState beta = flap_.evaluate(t), lam = sweep_.evaluate(t);
-  const AngleState pitch = pitch_.evaluate(t), twist = twist_.evaluate(t);
+WingStep Wing::evaluate(double t, double dt, bool first, bool finite_span, const BodyState& body) {
+  const MotionState beta = flap_.evaluate(t), lam = sweep_.evaluate(t);
+  const MotionState pitch = pitch_.evaluate(t), twist = twist_.evaluate(t);
   const double sb = std::sin(beta.value), cb = std::cos(beta.value);
   const double sl = std::sin(lam.value), cl = std::cos(lam.value);
 
@@ -189,24 +200,44 @@ WingStep Wing::evaluate(double t, double dt, bool first, bool finite_span) {
       e_beta * beta.acceleration + e_lam * lam.acceleration - e_s * (beta.rate * beta.rate) +
       e_bl * (2.0 * beta.rate * lam.rate) + e_ll * (lam.rate * lam.rate);
   const Eigen::Vector3d omega0 = Eigen::Vector3d(0.0, 0.0, -lam.rate) - e_c0 * beta.rate;
+
+  // The body's motion (see the top): air velocity at the root and the span axis's rate in the
+  // flight-path frame, and their rates.
+  const double phi = axis_angle_ + body.pitch.value, sp = std::sin(phi), cp = std::cos(phi);
+  const double v = flight_speed_, h_rate = body.heave.rate, q = body.pitch.rate;
+  const Eigen::Vector3d body_air(-v * cp - h_rate * sp, 0.0, -v * sp + h_rate * cp);
+  const Eigen::Vector3d body_air_rate =
+      q * Eigen::Vector3d(v * sp - h_rate * cp, 0.0, -v * cp - h_rate * sp) +
+      body.heave.acceleration * Eigen::Vector3d(-sp, 0.0, cp);
+  const Eigen::Vector3d omega_b(0.0, q, 0.0), omega_b_rate(0.0, body.pitch.acceleration, 0.0);
+  const Eigen::Vector3d air = body_air - omega_b.cross(root_);
+  const Eigen::Vector3d air_rate = body_air_rate - omega_b_rate.cross(root_);
+  const Eigen::Vector3d span_motion = span_rate + omega_b.cross(e_s);
+  const Eigen::Vector3d span_motion_rate =
+      span_acc + omega_b_rate.cross(e_s) + omega_b.cross(span_rate);
+
   // Per-step projections on the unpitched frame (e_c0, e_n0): an element at radius r sees the
-  // relative air velocity W = V_air - r de_s/dt, so every dot product it needs is
-  // (projection of V_air) - r (projection of de_s/dt), and pitch theta rotates the pair.
+  // relative air velocity W = A - r S, so every dot product it needs is (projection of A) -
+  // r (projection of S), and pitch theta rotates the pair.
   const Eigen::Vector3d x_c0 = omega0.cross(e_c0), x_n0 = omega0.cross(e_n0);
   FrameProjections f;
-  f.air_c = air_velocity_.dot(e_c0);
-  f.rate_c = span_rate.dot(e_c0);
-  f.air_n = air_velocity_.dot(e_n0);
-  f.rate_n = span_rate.dot(e_n0);
-  f.air_xc = air_velocity_.dot(x_c0);
-  f.rate_xc = span_rate.dot(x_c0);
-  f.air_xn = air_velocity_.dot(x_n0);
-  f.rate_xn = span_rate.dot(x_n0);
-  f.acc_c = span_acc.dot(e_c0);
-  f.acc_n = span_acc.dot(e_n0);
-  // Section rotation about e_s from flap and sweep: omega0 . e_s = Lambdadot sin(beta).
-  f.frame_rate = lam.rate * sb;
-  f.frame_acc = lam.acceleration * sb + lam.rate * beta.rate * cb;
+  f.air_c = air.dot(e_c0);
+  f.rate_c = span_motion.dot(e_c0);
+  f.air_n = air.dot(e_n0);
+  f.rate_n = span_motion.dot(e_n0);
+  f.air_xc = air.dot(x_c0);
+  f.rate_xc = span_motion.dot(x_c0);
+  f.air_xn = air.dot(x_n0);
+  f.rate_xn = span_motion.dot(x_n0);
+  f.air_acc_c = air_rate.dot(e_c0);
+  f.air_acc_n = air_rate.dot(e_n0);
+  f.acc_c = span_motion_rate.dot(e_c0);
+  f.acc_n = span_motion_rate.dot(e_n0);
+  // Section rotation about e_s from flap and sweep, omega0 . e_s = Lambdadot sin(beta), and from
+  // the body's pitch, q e_s.y.
+  f.frame_rate = lam.rate * sb + q * e_s.y();
+  f.frame_acc = lam.acceleration * sb + lam.rate * beta.rate * cb +
+                (body.pitch.acceleration * e_s.y() + q * span_rate.y());
   set_section_inputs(f, pitch, twist);
   const std::size_t n = sections_.size();
   const SectionInputArrays& in = sections_.inputs();
@@ -229,7 +260,8 @@ WingStep Wing::evaluate(double t, double dt, bool first, bool finite_span) {
   // Loads: sums over strips (midpoint rule on the lifting line's strips) of the force in the
   // unpitched frame, its first moment in r, and the pitching moments; then
   // F = S_c e_c0 + S_n e_n0, M = root x F + e_s x (R_c e_c0 + R_n e_n0) + (sum m) e_s,
-  // P = -sum(f . r de_s/dt + m omega . e_s) (model.md §4).
+  // P = -sum(f . v + m omega . e_s) (model.md §4), v = v_root + r S the element's velocity in the
+  // flight-path frame: with body motion P includes the work of the heave and the body's pitch.
   out.out_of_range = sections_.compute_loads(alpha_i_.data());
   const SectionLoadArrays& loads = sections_.loads();
   const auto [lowest, highest] = std::minmax_element(loads.alpha_eff.begin(), loads.alpha_eff.end());
@@ -255,7 +287,10 @@ WingStep Wing::evaluate(double t, double dt, bool first, bool finite_span) {
   e_n0_ = e_n0;
   out.force = s_c * e_c0 + s_n * e_n0;
   out.moment = root_.cross(out.force) + e_s.cross(r_c * e_c0 + r_n * e_n0) + m_sum * e_s;
-  out.power = -(r_c * f.rate_c + r_n * f.rate_n) - m_power;
+  // v_root = (heave velocity) + omega_b x root, in body components (up is -z of the path frame).
+  const Eigen::Vector3d root_velocity =
+      Eigen::Vector3d(h_rate * sp, 0.0, -h_rate * cp) + omega_b.cross(root_);
+  out.power = -(r_c * f.rate_c + r_n * f.rate_n) - m_power - out.force.dot(root_velocity);
   out.flap_deg = beta.value / kDeg;
   out.sweep_deg = lam.value / kDeg;
   out.pitch_root_deg = pitch.value / kDeg;

@@ -105,6 +105,33 @@ double* motion_field(AngleMotion& m, const std::vector<std::string>& parts, std:
   return pick(fields, parts[next], where, error);
 }
 
+// body_motion.heave.<amplitude_m|phase_deg|multiple> (the first harmonic) or
+// body_motion.heave.harmonics[i].<field>; a harmonic one past the last is added.
+double* heave_field(BodyMotion& b, const std::vector<std::string>& parts, std::string* error) {
+  const std::string where = "body_motion.heave";
+  std::size_t h = 0, at = 2;
+  if (at < parts.size() && parts[at] == "harmonics") {
+    if (at + 1 >= parts.size() || !parse_index(parts[at + 1], h)) {
+      if (error) *error = where + ".harmonics needs [index].field";
+      return nullptr;
+    }
+    at += 2;
+  }
+  if (at + 1 != parts.size()) {
+    if (error) *error = where + " needs one field (amplitude_m, phase_deg, multiple, harmonics[i].*)";
+    return nullptr;
+  }
+  if (h > b.heave.size()) {
+    if (error) *error = where + ".harmonics[" + std::to_string(h) + "] does not exist";
+    return nullptr;
+  }
+  if (h == b.heave.size()) b.heave.push_back({0.0, 0.0, static_cast<double>(h + 1)});
+  HeaveHarmonic& hm = b.heave[h];
+  const std::pair<const char*, double*> fields[] = {
+      {"amplitude_m", &hm.amplitude_m}, {"phase_deg", &hm.phase_deg}, {"multiple", &hm.multiple}};
+  return pick(fields, parts[at], where, error);
+}
+
 }  // namespace
 
 bool is_integer_field(const std::string& path) {
@@ -136,6 +163,12 @@ double* design_field(Design& d, const std::string& path, std::string* error) {
     if (error) *error = "'" + parts[1] + "' is not a numeric field of simulation (steps_per_cycle, cycles, cycles_averaged, elements)";
     return nullptr;
   }
+  if (head == "body_motion" && parts.size() >= 2) {
+    if (parts[1] == "pitch") return motion_field(d.body.pitch, parts, 2, "body_motion.pitch", error);
+    if (parts[1] == "heave") return heave_field(d.body, parts, error);
+    if (error) *error = "'" + parts[1] + "' is not a motion of body_motion (heave, pitch)";
+    return nullptr;
+  }
   std::size_t w = 0;
   if (head == "wings" && parts.size() >= 4 && parse_index(parts[1], w)) {
     if (w >= d.wings.size()) {
@@ -164,7 +197,8 @@ double* design_field(Design& d, const std::string& path, std::string* error) {
   }
   if (error) {
     *error = "'" + path + "' is not a design field (frequency_hz, flight.*, simulation.*, "
-             "wings[i].geometry.*, wings[i].kinematics.<flap|sweep|pitch|twist>.*)";
+             "body_motion.heave.*, body_motion.pitch.*, wings[i].geometry.*, "
+             "wings[i].kinematics.<flap|sweep|pitch|twist>.*)";
   }
   return nullptr;
 }

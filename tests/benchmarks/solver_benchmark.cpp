@@ -22,12 +22,12 @@ void step(benchmark::State& state, bool finite_span, bool dynamic_stall) {
   flapir::Design d = default_design(dynamic_stall);
   d.simulation.elements = 50;
   flapir::Wing wing(d.wings[0], d.flight, d.frequency_hz, d.simulation);
-  wing.start(finite_span);
+  wing.start(finite_span, flapir::BodyState{});
   const double dt = 1.0 / (d.frequency_hz * d.simulation.steps_per_cycle);
   long k = 0;
   for (auto _ : state) {
     ++k;
-    benchmark::DoNotOptimize(wing.advance(static_cast<double>(k) * dt, dt, finite_span));
+    benchmark::DoNotOptimize(wing.advance(static_cast<double>(k) * dt, dt, finite_span, flapir::BodyState{}));
   }
   state.SetItemsProcessed(state.iterations());
 }

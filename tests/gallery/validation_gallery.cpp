@@ -67,8 +67,7 @@ void wagner(const fs::path& out) {
 }
 
 // Harmonic pitch (about the quarter chord and Halfman's 37 % chord) and plunge of a 2-D strip
-// through the vehicle pipeline; plunge is a single element of a flapping wing, beta0 = h0 / r
-// (the thesis's model). Lift and moment per span against Theodorsen with the exact C(k) and
+// through the vehicle pipeline; plunge is the body's heave. Lift and moment per span against Theodorsen with the exact C(k) and
 // with Jones's; Garrick's mean thrust of the plunge.
 void theodorsen(const fs::path& out) {
   auto f = open(out, "theodorsen.csv");
@@ -92,10 +91,9 @@ void theodorsen(const fs::path& out) {
         d.simulation.cycles = static_cast<int>(std::ceil(460.0 * k / (2.0 * kPi))) + 2;
         d.simulation.cycles_averaged = 1;
         d.simulation.wagner = flapir::WagnerModel::kJones;  // as labelled (see wagner())
-        const double r = 0.5;  // the single strip's radius (uniform spacing: its midpoint)
         const double alpha0 = plunge ? 0.0 : 1e-3, h0 = plunge ? 1e-3 * b / k : 0.0;
         if (plunge)
-          d.wings[0].kinematics.flap.harmonics = {{h0 / r / kDeg, 0.0, 1.0}};
+          d.body.heave = {{h0, 0.0, 1.0}};
         else
           d.wings[0].kinematics.pitch.harmonics = {{alpha0 / kDeg, 0.0, 1.0}};
         History h;
@@ -107,7 +105,7 @@ void theodorsen(const fs::path& out) {
         for (double& x : moment) x *= per_span;
         const cd l = flapir::test::first_harmonic({lift.end() - static_cast<long>(n), lift.end()});
         const cd m = flapir::test::first_harmonic({moment.end() - static_cast<long>(n), moment.end()});
-        // alpha = alpha0 sin(wt) = Re(-i alpha0 e^{iwt}); h (down) = -r beta = Re(i h0 e^{iwt}).
+        // alpha = alpha0 sin(wt) = Re(-i alpha0 e^{iwt}); BAH's h (down) = -heave = Re(i h0 e^{iwt}).
         const double a = 2.0 * axis - 1.0;
         const auto th = [&](cd ck) {
           return flapir::theory::theodorsen_loads(kRho, v, b, a, omega, cd(0.0, h0), cd(0.0, -alpha0), ck);

@@ -103,6 +103,7 @@ struct SimulationSettings {
 struct Design {
   FlightCondition flight;
   double frequency_hz = 5.0;  // flapping frequency f: one cycle lasts 1/f s
+  BodyMotion body;            // the whole vehicle's heave and pitch (none by default)
   std::vector<WingDesign> wings;
   SimulationSettings simulation;
 };

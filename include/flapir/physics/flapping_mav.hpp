@@ -1,8 +1,11 @@
 // FlappingMAV: one complete flapping-wing design and its simulation (thesis ch. 4).
 //
 // Totals (model.md §4): each wing's loads plus its mirror image's (y -> -y: force (Fx, -Fy, Fz),
-// moment (-Mx, My, -Mz)); lift L = Fx sin(gamma) - Fz cos(gamma), thrust T = Fx cos(gamma) +
-// Fz sin(gamma) (thesis eqs. 3.43-3.44). Coefficients C = F / (q_ref S) with S the area of all
+// moment (-Mx, My, -Mz)); lift L = Fx sin(phi) - Fz cos(phi), thrust T = Fx cos(phi) +
+// Fz sin(phi) (thesis eqs. 3.43-3.44) with phi = gamma + theta_b(t) the body axes' inclination to
+// the flight path (gamma = flight.axis_angle_deg; theta_b the body pitch of design.body). Forces
+// and moments are in the body axes of the instant; power includes the work of the body's heave
+// and pitch (Wing). Coefficients C = F / (q_ref S) with S the area of all
 // wings (both sides), q_ref = 1/2 rho V_ref^2, V_ref = V_inf, or in hover the configured
 // reference speed or the first wing's mean tip speed; moments also divided by the mean
 // aerodynamic chord; power coefficient P / (q_ref S V_ref).
@@ -82,7 +85,8 @@ const std::vector<std::string>& summary_output_names();
 // Their values alone, in the same order (for callers that resolved names to places once).
 std::vector<double> summary_output_values(const Summary& summary);
 
-// Time history of the averaged cycles: one row per step, columns named with units. Per wing
+// Time history of the averaged cycles: one row per step, columns named with units: time (s),
+// phase in the cycle, the body's heave (m, up) and pitch (deg, nose-up); then per wing
 // pair "<name>.<column>": flap angle (deg) and rate (deg/s; downstroke < 0), sweep, root and
 // tip pitch angles (deg), the right wing's tip
 // position (m, body axes), and the pair's Fx, Fz (N), My (N m), lift, thrust (N), power (W) and
@@ -133,6 +137,7 @@ class FlappingMAV {
 
  private:
   Design design_;
+  BodyKinematics body_;
   std::vector<Wing> wings_;
   std::vector<PolarUse> polar_use_;  // sized and named by the constructor
   double reference_speed_ = 0, reference_area_ = 0, mean_chord_ = 0;

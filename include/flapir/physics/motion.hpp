@@ -1,4 +1,5 @@
-// Periodic prescribed angles: Fourier series or tabulated profiles (model.md §1).
+// Periodic prescribed motions (model.md §1): angles as Fourier series or tabulated profiles, and
+// the whole vehicle's heave and pitch.
 #pragma once
 
 #include <string>
@@ -31,11 +32,34 @@ struct AngleMotion {
   std::string table_source;  // where the table came from (for messages and reports)
 };
 
-// Angle and its first two time derivatives, in radians, rad/s, rad/s^2.
-struct AngleState {
+// A prescribed coordinate and its first two time derivatives: an angle in rad, rad/s, rad/s^2,
+// or a displacement in m, m/s, m/s^2.
+struct MotionState {
   double value = 0.0;
   double rate = 0.0;
   double acceleration = 0.0;
+};
+
+// A mean plus terms amplitude * sin(omega t + phase) (SI units, omega in rad/s, phase in rad),
+// evaluated with analytic derivatives. evaluate() allocates nothing.
+class FourierSeries {
+ public:
+  explicit FourierSeries(double mean = 0.0) : mean_(mean) {}
+  // Appends one term.
+  void add(double amplitude, double omega, double phase);
+  // The sum, its rate and its acceleration at time t (s).
+  MotionState evaluate(double t) const;
+  // Sum over the terms of |amplitude * omega|: a bound on |rate|.
+  double rate_bound() const { return rate_bound_; }
+  bool empty() const { return terms_.empty(); }
+
+ private:
+  struct Term {
+    double amplitude = 0.0, omega = 0.0, phase = 0.0;
+  };
+  double mean_ = 0.0;
+  std::vector<Term> terms_;
+  double rate_bound_ = 0.0;
 };
 
 // Evaluates an AngleMotion with analytic derivatives. Built once; evaluate() allocates nothing.
@@ -48,24 +72,58 @@ class PeriodicAngle {
   PeriodicAngle() = default;
 
   // Angle, rate and acceleration at time t (s).
-  AngleState evaluate(double t) const;
+  MotionState evaluate(double t) const;
 
   // Largest |rate| bound used by validation: sum over harmonics of |amplitude * omega|, or the
   // largest spline slope of a table (rad/s).
   double rate_bound() const { return rate_bound_; }
 
  private:
-  struct Term {
-    double amplitude = 0.0;  // rad
-    double omega = 0.0;      // rad/s
-    double phase = 0.0;      // rad
-  };
-  double mean_ = 0.0;
   double frequency_ = 1.0;
-  std::vector<Term> terms_;
+  FourierSeries series_;  // the mean and the harmonics
   // Periodic cubic spline of the table: knots in phase, values and second derivatives (rad).
   std::vector<double> knot_phase_, knot_value_, knot_second_;
   double rate_bound_ = 0.0;
+};
+
+// One term of the body's heave: amplitude_m * sin(multiple * omega * t + phase).
+struct HeaveHarmonic {
+  double amplitude_m = 0.0;
+  double phase_deg = 0.0;
+  double multiple = 1.0;
+};
+
+// Prescribed motion of the whole vehicle (model.md §1), entering every element's velocity:
+// heave h(t), the body origin's displacement perpendicular to the flight path (up positive, m),
+// and body pitch theta_b(t) about the body origin (nose-up positive), which adds to the
+// flapping axis's inclination flight.axis_angle_deg. Both are periodic in the flapping cycle.
+// Empty (the default): the body flies steadily.
+struct BodyMotion {
+  std::vector<HeaveHarmonic> heave;
+  AngleMotion pitch;  // harmonics or a table; its mean is flight.axis_angle_deg's, so mean_deg = 0
+  bool empty() const {
+    return heave.empty() && pitch.harmonics.empty() && pitch.table.empty();
+  }
+};
+
+// The body's state at one instant.
+struct BodyState {
+  MotionState heave;  // m, m/s, m/s^2, up positive
+  MotionState pitch;  // rad, rad/s, rad/s^2, nose-up positive, about the body origin
+};
+
+// Evaluates a BodyMotion with analytic derivatives. evaluate() allocates nothing.
+class BodyKinematics {
+ public:
+  // Builds the evaluator at flapping frequency `frequency_hz` (> 0); throws as PeriodicAngle.
+  BodyKinematics(const BodyMotion& motion, double frequency_hz);
+  BodyKinematics() = default;
+
+  BodyState evaluate(double t) const;
+
+ private:
+  FourierSeries heave_;
+  PeriodicAngle pitch_;
 };
 
 }  // namespace flapir

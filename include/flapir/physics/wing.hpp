@@ -40,13 +40,14 @@ class Wing {
   Wing(const WingDesign& design, const FlightCondition& flight, double frequency_hz,
        const SimulationSettings& settings);
 
-  // Resets the state and starts impulsively at t = 0 (returns the step-0 loads).
-  WingStep start(bool finite_span);
-  // Advances the state from the last step by dt to time t and returns the loads; the
-  // lifting line runs only when `finite_span` is true (the shed-wake state does not depend on
-  // it, so skipping it in unlogged cycles changes nothing else; thesis §4.2 step 10; dynamic
-  // stall's states follow the 2-D angles in those cycles).
-  WingStep advance(double t, double dt, bool finite_span);
+  // Resets the state and starts impulsively at t = 0 with the body in state `body` (returns the
+  // step-0 loads).
+  WingStep start(bool finite_span, const BodyState& body);
+  // Advances the state from the last step by dt to time t, where the body is in state `body`,
+  // and returns the loads; the lifting line runs only when `finite_span` is true (the shed-wake
+  // state does not depend on it, so skipping it in unlogged cycles changes nothing else; thesis
+  // §4.2 step 10; dynamic stall's states follow the 2-D angles in those cycles).
+  WingStep advance(double t, double dt, bool finite_span, const BodyState& body);
 
   double area() const { return area_; }                  // one wing, m^2
   double mean_chord() const { return mean_chord_; }      // mean aerodynamic chord, m
@@ -62,21 +63,23 @@ class Wing {
   const LiftingLine& lifting_line() const { return lifting_line_; }
 
  private:
-  // Projections of the air velocity and the span axis's motion on the unpitched section frame
-  // at one step (see wing.cpp), and the frame's rotation rate about e_s and its derivative.
+  // Projections of the air velocity at the root and the span axis's motion on the unpitched
+  // section frame at one step (see wing.cpp), and the frame's rotation rate about e_s and its
+  // derivative.
   struct FrameProjections {
     double air_c = 0.0, rate_c = 0.0, air_n = 0.0, rate_n = 0.0;
     double air_xc = 0.0, rate_xc = 0.0, air_xn = 0.0, rate_xn = 0.0;
-    double acc_c = 0.0, acc_n = 0.0;
+    double air_acc_c = 0.0, air_acc_n = 0.0, acc_c = 0.0, acc_n = 0.0;
     double frame_rate = 0.0, frame_acc = 0.0;
   };
-  WingStep evaluate(double t, double dt, bool first, bool finite_span);
+  WingStep evaluate(double t, double dt, bool first, bool finite_span, const BodyState& body);
   // Each element's pitch (sin_theta_, cos_theta_) and kinematic inputs for this step.
-  void set_section_inputs(const FrameProjections& f, const AngleState& pitch,
-                          const AngleState& twist);
+  void set_section_inputs(const FrameProjections& f, const MotionState& pitch,
+                          const MotionState& twist);
 
   WingDesign design_;
-  Eigen::Vector3d air_velocity_, root_;
+  double flight_speed_ = 0.0, axis_angle_ = 0.0;  // V_inf (m/s), gamma (rad)
+  Eigen::Vector3d root_;
   PeriodicAngle flap_, sweep_, pitch_, twist_;
   double span_ = 0.0, area_ = 0.0, mean_chord_ = 0.0;
   FiniteSpanMode mode_;
