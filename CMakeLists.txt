@@ -47,6 +47,7 @@ endif()
 add_library(flapir_physics STATIC
   src/physics/motion.cpp
   src/physics/airfoil_polar.cpp
+  src/physics/polar_set.cpp
   src/physics/unsteady_section.cpp
   src/physics/leishman_beddoes.cpp
   src/physics/lifting_line.cpp

@@ -1,6 +1,7 @@
 // Airfoil polars: XFOIL files as XFOIL writes them, plain columns, unsorted and repeated rows,
 // gaps, out-of-range behaviour and the O(1) lookup against a brute-force interpolation.
 #include "flapir/physics/airfoil_polar.hpp"
+#include "flapir/physics/polar_set.hpp"
 
 #include <gtest/gtest.h>
 
@@ -120,6 +121,104 @@ TEST(AirfoilPolar, BadFilesNameFileAndLine) {
     EXPECT_EQ(e.line(), 2) << e.what();
   }
 }
+
+
+// Reynolds-number sets (flapir/physics/polar_set.hpp).
+namespace set_tests {
+
+std::shared_ptr<const AirfoilPolar> scaled_polar(const std::string& name, double scale,
+                                                 const std::vector<double>& angles_deg) {
+  std::vector<PolarRow> rows;
+  for (const double a : angles_deg)
+    rows.push_back({a, scale * std::sin(2.0 * a * kDeg), scale * (0.01 + 0.001 * a * a), -0.01 * scale * a});
+  return std::make_shared<const AirfoilPolar>(name, rows);
+}
+
+// Members on different angle grids: the resampled tables reproduce each member at its own
+// angles and between them (its own piecewise-linear table) and hold its end rows beyond its
+// range; the set's range is where both have data.
+TEST(ReynoldsPolarSet, ResampledMembersReproduceTheirOwnTables) {
+  const auto a = scaled_polar("a", 1.0, {-10, -5, 0, 2, 5, 10, 15});
+  const auto b = scaled_polar("b", 2.0, {-12, -6, -1, 3, 4.5, 8, 12});
+  const ReynoldsPolarSet set({{3e4, a}, {1e5, b}});
+  EXPECT_DOUBLE_EQ(set.alpha_min_rad(), -12 * kDeg);
+  EXPECT_DOUBLE_EQ(set.alpha_max_rad(), 15 * kDeg);
+  const ReynoldsBracket between = set.bracket(5e4), below = set.bracket(1e4);
+  EXPECT_DOUBLE_EQ(between.alpha_min, -10 * kDeg);
+  EXPECT_DOUBLE_EQ(between.alpha_max, 12 * kDeg);
+  EXPECT_DOUBLE_EQ(below.alpha_min, -10 * kDeg);
+  EXPECT_DOUBLE_EQ(below.alpha_max, 15 * kDeg);
+  const PolarTable t = set.table();
+  for (double deg = -14.0; deg <= 17.0; deg += 0.37) {
+    const double x = deg * kDeg;
+    for (const auto& [j, polar] : {std::pair{0, a}, std::pair{1, b}}) {
+      const PolarPoint p = t.at(t.locate(x), j * set.rows()), q = polar->lookup(x);
+      EXPECT_NEAR(p.cl, q.cl, 1e-14) << deg << " member " << j;
+      EXPECT_NEAR(p.cd, q.cd, 1e-14) << deg << " member " << j;
+      EXPECT_NEAR(p.cm, q.cm, 1e-14) << deg << " member " << j;
+      if (!q.out_of_range) {
+        EXPECT_NEAR(p.cl_slope, q.cl_slope, 1e-12) << deg << " member " << j;
+      }
+    }
+  }
+}
+
+// Between members the coefficients are linear in log Re (at the geometric mean, the average),
+// clamped outside the Reynolds range, which is flagged; the flag for angles is the set's range.
+TEST(ReynoldsPolarSet, InterpolatesLinearlyInLogReAndClampsOutside) {
+  const std::vector<double> angles = {-10, -5, 0, 5, 10};
+  const auto a = scaled_polar("a", 1.0, angles), b = scaled_polar("b", 3.0, angles);
+  const auto c = scaled_polar("c", 4.0, angles);
+  const ReynoldsPolarSet set({{1e4, a}, {1e5, b}, {1e6, c}});
+  const PolarTable t = set.table();
+  const auto at = [&](double re, double alpha) {
+    const ReynoldsBracket br = set.bracket(re);
+    return std::pair{BracketTable{t, br.lo, br.hi, br.w, br.alpha_min, br.alpha_max}.lookup(alpha), br};
+  };
+  const double x = 3.0 * kDeg;
+  const double cl_a = a->lookup(x).cl;
+  EXPECT_NEAR(at(std::sqrt(1e4 * 1e5), x).first.cl, 2.0 * cl_a, 1e-15);   // halfway in log Re
+  EXPECT_NEAR(at(1e4 * std::pow(10.0, 0.25), x).first.cl, 1.5 * cl_a, 1e-15);
+  EXPECT_NEAR(at(std::sqrt(1e5 * 1e6), x).first.cl, 3.5 * cl_a, 1e-15);
+  EXPECT_NEAR(at(std::sqrt(1e5 * 1e6), x).first.cl_slope,
+              0.5 * (b->lookup(x).cl_slope + c->lookup(x).cl_slope), 1e-13);
+  EXPECT_EQ(at(1e5, x).first.cl, b->lookup(x).cl);  // at a member: that member
+  EXPECT_FALSE(at(1e5, x).second.outside);
+  EXPECT_FALSE(at(1e4, x).second.outside);
+  EXPECT_FALSE(at(1e6, x).second.outside);
+  for (const double re : {0.0, 5e3, std::nan("")}) {
+    EXPECT_EQ(at(re, x).first.cl, cl_a) << re;
+    EXPECT_TRUE(at(re, x).second.outside) << re;
+  }
+  EXPECT_EQ(at(3e6, x).first.cl, c->lookup(x).cl);
+  EXPECT_TRUE(at(3e6, x).second.outside);
+  EXPECT_FALSE(at(3e5, x).first.out_of_range);
+  EXPECT_TRUE(at(3e5, 11.0 * kDeg).first.out_of_range);
+  EXPECT_TRUE(at(3e5, -11.0 * kDeg).first.out_of_range);
+}
+
+TEST(ReynoldsPolarSet, RefusesUnsortedDuplicatedAndMissingReynoldsNumbers) {
+  const auto a = scaled_polar("a", 1.0, {-5, 0, 5});
+  EXPECT_THROW(ReynoldsPolarSet({{1e5, a}}), std::invalid_argument);
+  EXPECT_THROW(ReynoldsPolarSet({{1e5, a}, {1e5, a}}), std::invalid_argument);
+  EXPECT_THROW(ReynoldsPolarSet({{1e5, a}, {5e4, a}}), std::invalid_argument);
+  EXPECT_THROW(ReynoldsPolarSet({{0.0, a}, {5e4, a}}), std::invalid_argument);
+  EXPECT_THROW(ReynoldsPolarSet({{1e4, a}, {5e4, nullptr}}), std::invalid_argument);
+  const auto far = scaled_polar("far", 1.0, {10, 15, 20});
+  EXPECT_THROW(ReynoldsPolarSet({{1e4, a}, {5e4, far}}), std::invalid_argument);
+}
+
+// The Reynolds number and the airfoil from an XFOIL header.
+TEST(ReynoldsPolarSet, XfoilHeaderGivesReynoldsNumberAndAirfoil) {
+  const io::PolarHeader h = io::read_polar_header(kData + "naca0012_xfoil.pol");
+  EXPECT_EQ(h.airfoil, "NACA 0012");
+  EXPECT_EQ(h.reynolds, 886000.0);
+  const io::PolarHeader plain = io::read_polar_header(write_temp("plain_polar.dat", "0 0\n5 0.5\n"));
+  EXPECT_TRUE(plain.airfoil.empty());
+  EXPECT_TRUE(std::isnan(plain.reynolds));
+}
+
+}  // namespace set_tests
 
 }  // namespace
 }  // namespace flapir

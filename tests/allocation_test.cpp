@@ -9,6 +9,7 @@
 
 #include "flapir/physics/flapping_mav.hpp"
 #include "flapir/io/config_loader.hpp"
+#include "fixtures.hpp"
 
 namespace {
 std::atomic<long> g_allocations{0};
@@ -30,15 +31,18 @@ Design default_design() {
   return io::load_design(std::string(FLAPIR_SOURCE_DIR) + "/configs/default_design.yaml").design;
 }
 
+// Also on XFOIL's NACA 8306 Reynolds-number set, with dynamic stall.
 TEST(Allocation, WingTimeStepAllocatesNothing) {
-  Design d = default_design();
-  d.simulation.elements = 50;
-  Wing wing(d.wings[0], d.flight, d.frequency_hz, d.simulation);
-  wing.start(true, BodyState{});
-  const double dt = 1.0 / (d.frequency_hz * d.simulation.steps_per_cycle);
-  const long before = g_allocations.load();
-  for (int k = 1; k <= 400; ++k) wing.advance(k * dt, dt, true, BodyState{});
-  EXPECT_EQ(g_allocations.load() - before, 0);
+  for (const Design& base : {default_design(), test::on_naca8306_reynolds_set(default_design())}) {
+    Design d = base;
+    d.simulation.elements = 50;
+    Wing wing(d.wings[0], d.flight, d.frequency_hz, d.simulation);
+    wing.start(true, BodyState{});
+    const double dt = 1.0 / (d.frequency_hz * d.simulation.steps_per_cycle);
+    const long before = g_allocations.load();
+    for (int k = 1; k <= 400; ++k) wing.advance(k * dt, dt, true, BodyState{});
+    EXPECT_EQ(g_allocations.load() - before, 0) << (d.wings[0].reynolds_set ? "set" : "one polar");
+  }
 }
 
 TEST(Allocation, SimulateAllocatesOnlyBeforeTheLoop) {

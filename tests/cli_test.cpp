@@ -56,6 +56,31 @@ TEST(Cli, SimulateWritesHistorySummaryAndDesign) {
 // pitched 22 deg nose-up the wing reaches beyond): simulate still succeeds, and says so on
 // stderr per wing, with the angles reached and the range; summary.yaml has the fraction and
 // the angles, history.csv the wing's least and greatest effective angle at every step.
+// A Reynolds-number set whose range the elements leave (NACA 8318 at 30k and 60k; the small
+// design's elements fly at Re 55k-75k): one stderr warning with the Reynolds numbers reached and
+// the set's range, the fraction and the range in summary.yaml.
+TEST(Cli, LeavingTheReynoldsRangeIsWarnedWithTheReynoldsNumbersReached) {
+  const fs::path dir = flapir::test::scratch_directory();
+  std::string design = flapir::test::kSmallDesign;
+  const std::string source = flapir::test::kSource;
+  const std::string one = source + "/configs/airfoils/naca8306_inviscid.pol";
+  design.replace(design.find(one), one.size(),
+                 "[" + source + "/configs/airfoils/naca8318_re30k.pol, " + source +
+                     "/configs/airfoils/naca8318_re60k.pol]");
+  { std::ofstream(dir / "set.yaml") << design; }
+  const CommandResult r = flapir("simulate " + (dir / "set.yaml").string() + " -o " + (dir / "run").string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.err.find("outside the Reynolds range of"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("the set covers 3e+04 .. 6e+04"), std::string::npos) << r.err;
+  const YAML::Node use = YAML::LoadFile((dir / "run" / "summary.yaml").string())["polar_use"][0];
+  const double fraction = use["outside_reynolds_fraction"].as<double>();
+  EXPECT_GT(fraction, 0.0);
+  EXPECT_LT(fraction, 1.0);
+  EXPECT_GT(use["reynolds_max"].as<double>(), 6e4);
+  EXPECT_EQ(use["set_reynolds_min"].as<double>(), 3e4);
+  EXPECT_EQ(use["set_reynolds_max"].as<double>(), 6e4);
+}
+
 TEST(Cli, LeavingThePolarIsWarnedPerWingWithTheAnglesReached) {
   const fs::path dir = flapir::test::scratch_directory();
   std::string design = flapir::test::kSmallDesign;

@@ -269,6 +269,72 @@ TEST(ConfigLoader, BodyMotionLoadsWritesBackAndIsChecked) {
                {9, "body_motion.pitch.harmonics[0].phase_deg", "within [-360, 360] deg"});
 }
 
+// A copy of tests/data/naca0012_xfoil.pol whose header says Re = `re_text` (XFOIL's "0.100 e 6"
+// form) and airfoil `airfoil`.
+std::string xfoil_polar_at(const std::string& name, const std::string& re_text,
+                           const std::string& airfoil = "NACA 0012") {
+  std::ifstream in(std::string(FLAPIR_SOURCE_DIR) + "/tests/data/naca0012_xfoil.pol");
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  text = std::regex_replace(text, std::regex("Re = +0\\.886 e 6"), "Re =     " + re_text);
+  text = std::regex_replace(text, std::regex("polar for: NACA 0012"), "polar for: " + airfoil);
+  return write_config(text, name);
+}
+
+// airfoil: a list of polars makes a Reynolds-number set: Re from each XFOIL header or given as
+// {polar, reynolds}; written back as {polar, reynolds} entries and loaded to the same simulation.
+TEST(ConfigLoader, ReynoldsSetLoadsFromHeadersAndWritesBack) {
+  const std::string low = xfoil_polar_at("low.pol", "0.100 e 6");
+  const std::string high = xfoil_polar_at("high.pol", "0.886 e 6");
+  const std::string plain = write_config("-10 -1.0 0.02\n0 0 0.01\n10 1.0 0.02\n", "plain.dat");
+  const std::string text = replace(kGood, "airfoil: thin_airfoil",
+                                   "airfoil:\n      - " + low + "\n      - {polar: " + plain +
+                                       ", reynolds: 3.0e5}\n      - " + high);
+  const io::LoadedDesign d = io::load_design(write_config(text));
+  const auto& set = d.design.wings[0].reynolds_set;
+  ASSERT_TRUE(set);
+  ASSERT_EQ(set->members().size(), 3u);
+  EXPECT_EQ(set->members()[0].reynolds, 1e5);
+  EXPECT_EQ(set->members()[1].reynolds, 3e5);
+  EXPECT_EQ(set->members()[2].reynolds, 886000.0);
+  EXPECT_EQ(d.design.wings[0].airfoil, set->members()[0].polar);
+  const std::string out = (test::scratch_directory() / "set.yaml").string();
+  io::write_design(d.design, out);
+  const io::LoadedDesign back = io::load_design(out);
+  ASSERT_TRUE(back.design.wings[0].reynolds_set);
+  const Summary a = FlappingMAV(d.design).simulate(), b = FlappingMAV(back.design).simulate();
+  EXPECT_EQ(a.mean.lift, b.mean.lift);
+  EXPECT_EQ(a.mean.power, b.mean.power);
+}
+
+// Duplicated or unsorted Reynolds numbers, polars of different airfoils, a polar without a
+// Reynolds number, a one-polar list and dynamic stall on a set are refused with line and key.
+TEST(ConfigLoader, BadReynoldsSetsAreRefusedWithLineAndKey) {
+  const std::string low = xfoil_polar_at("low.pol", "0.100 e 6");
+  const std::string high = xfoil_polar_at("high.pol", "0.886 e 6");
+  const std::string other = xfoil_polar_at("other.pol", "0.500 e 6", "NACA 8318");
+  const std::string plain = write_config("-10 -1.0 0.02\n0 0 0.01\n10 1.0 0.02\n", "plain.dat");
+  const auto with = [&](const std::vector<std::string>& entries) {
+    std::string list = "airfoil:";
+    for (const std::string& e : entries) list += "\n      - " + e;
+    return replace(kGood, "airfoil: thin_airfoil", list);
+  };
+  expect_error(with({high, low}), {13, "wings[0].airfoil[1]", "must increase down the list"});
+  expect_error(with({low, low}), {13, "wings[0].airfoil[1]", "given twice"});
+  expect_error(with({low, other}), {13, "wings[0].airfoil[1]", "NACA 8318"});
+  expect_error(with({low, plain}), {13, "wings[0].airfoil[1]", "give {polar: FILE, reynolds: RE}"});
+  expect_error(with({low, "{polar: " + plain + ", reynold: 2e5}"}),
+               {13, "wings[0].airfoil[1].reynold", "did you mean 'reynolds'"});
+  expect_error(with({low}), {12, "wings[0].airfoil", "at least 2 polars"});
+  expect_error(with({low, high + "_missing"}), {13, "wings[0].airfoil[1]", "polar file not found"});
+  // Dynamic stall (the default) on a set: every polar's parameters, checked per polar.
+  const io::LoadedDesign stall = io::load_design(write_config(replace(with({low, high}), "    dynamic_stall: none\n", "")));
+  ASSERT_TRUE(stall.design.wings[0].dynamic_stall_set);
+  EXPECT_EQ(stall.design.wings[0].dynamic_stall, stall.design.wings[0].dynamic_stall_set->member_pointer(0));
+  expect_error(replace(with({low, high}), "    dynamic_stall: none\n",
+                       "    dynamic_stall_parameters: {T_p: -1}\n"),
+               {20, "wings[0].dynamic_stall_parameters.T_p", "must be > 0"});
+}
+
 // A wing on the viscous NACA 0012 polar, where dynamic stall (the default) has a stall to
 // derive its parameters from.
 std::string viscous(const std::string& dynamic_stall_lines) {

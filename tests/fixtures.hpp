@@ -7,6 +7,7 @@
 #include <numbers>
 #include <vector>
 
+#include "flapir/io/polar_reader.hpp"
 #include "flapir/physics/design.hpp"
 
 namespace flapir::test {
@@ -24,6 +25,24 @@ inline Design rectangular_design(double v, double span, double chord) {
   w.geometry.root_chord = chord;
   w.airfoil = std::make_shared<const AirfoilPolar>(AirfoilPolar::thin_airfoil(30.0));
   d.wings.push_back(w);
+  return d;
+}
+
+// `d` with its first wing on XFOIL's NACA 8306 Reynolds-number set (Re 30k, 60k, 100k, 200k;
+// configs/airfoils/), with dynamic stall on every polar when the wing has dynamic stall.
+inline Design on_naca8306_reynolds_set(Design d) {
+  const std::string airfoils = std::string(FLAPIR_SOURCE_DIR) + "/configs/airfoils/naca8306_re";
+  std::vector<ReynoldsPolar> members;
+  for (const int re : {30, 60, 100, 200})
+    members.push_back({re * 1e3, io::read_polar(airfoils + std::to_string(re) + "k.pol")});
+  WingDesign& w = d.wings[0];
+  w.reynolds_set = std::make_shared<const ReynoldsPolarSet>(members);
+  w.airfoil = members.front().polar;
+  if (w.dynamic_stall) {
+    w.dynamic_stall_set =
+        std::make_shared<const LeishmanBeddoesSet>(w.reynolds_set, std::vector<ParameterOverride>{});
+    w.dynamic_stall = w.dynamic_stall_set->member_pointer(0);
+  }
   return d;
 }
 

@@ -291,6 +291,54 @@ TEST(FlappingMAV, DefaultDesignConvergesOnEveryStepWithAndWithoutDynamicStall) {
   }
 }
 
+// A Reynolds-number set whose polars are all the default design's polar gives that polar's
+// results bit for bit, with dynamic stall (the set's model, parameters interpolated) and
+// without: the set's lookups, brackets and parameter interpolation add nothing of their own.
+TEST(FlappingMAV, ReynoldsSetOfOnePolarGivesThatPolarsResultsBitForBit) {
+  for (const bool dynamic_stall : {true, false}) {
+    Design single = io::load_design(std::string(FLAPIR_SOURCE_DIR) + "/configs/default_design.yaml").design;
+    if (!dynamic_stall) single.wings[0].dynamic_stall = nullptr;
+    Design set = single;
+    WingDesign& w = set.wings[0];
+    w.reynolds_set = std::make_shared<const ReynoldsPolarSet>(
+        std::vector<ReynoldsPolar>{{3e4, w.airfoil}, {6e4, w.airfoil}, {1e5, w.airfoil}});
+    if (dynamic_stall) {
+      w.dynamic_stall_set = std::make_shared<const LeishmanBeddoesSet>(w.reynolds_set, std::vector<ParameterOverride>{});
+      w.dynamic_stall = w.dynamic_stall_set->member_pointer(0);
+    }
+    History ha, hb;
+    const Summary a = FlappingMAV(single).simulate(&ha), b = FlappingMAV(set).simulate(&hb);
+    ASSERT_EQ(ha.values.size(), hb.values.size());
+    for (std::size_t i = 0; i < ha.values.size(); ++i)
+      ASSERT_EQ(ha.values[i], hb.values[i]) << ha.columns[i % ha.columns.size()] << " stall " << dynamic_stall;
+    EXPECT_EQ(a.mean.thrust, b.mean.thrust);
+  }
+}
+
+// The default design on XFOIL's NACA 8306 set (Re 30k-200k): its elements' Reynolds numbers lie
+// inside the set, the lifting line converges on every step with and without dynamic stall, and
+// the mean loads stay within 2 % of the single 60k polar's (the elements fly at Re 57k-75k).
+TEST(FlappingMAV, DefaultDesignOnTheNaca8306ReynoldsSetConvergesNearItsSinglePolar) {
+  for (const bool dynamic_stall : {true, false}) {
+    Design d = io::load_design(std::string(FLAPIR_SOURCE_DIR) + "/configs/default_design.yaml").design;
+    if (!dynamic_stall) d.wings[0].dynamic_stall = nullptr;
+    const Summary single = FlappingMAV(d).simulate();
+    FlappingMAV mav(test::on_naca8306_reynolds_set(d));
+    const Summary s = mav.simulate();
+    EXPECT_EQ(s.lifting_line_failures, 0) << "dynamic stall " << dynamic_stall;
+    const PolarUse& use = mav.polar_use()[0];
+    EXPECT_EQ(use.reynolds_outside_fraction, 0.0);
+    EXPECT_GT(use.reynolds_min, 3e4);
+    EXPECT_LT(use.reynolds_max, 1e5);
+    EXPECT_NEAR(s.mean.lift / single.mean.lift, 1.0, 0.02) << "dynamic stall " << dynamic_stall;
+    EXPECT_NEAR(s.mean.thrust / single.mean.thrust, 1.0, 0.02) << "dynamic stall " << dynamic_stall;
+    EXPECT_NE(s.mean.lift, single.mean.lift);
+    std::printf("dynamic stall %d: set lift %.5f N thrust %.5f N, single 60k polar %.5f / %.5f; Re %.0f - %.0f\n",
+                dynamic_stall, s.mean.lift, s.mean.thrust, single.mean.lift, single.mean.thrust,
+                use.reynolds_min, use.reynolds_max);
+  }
+}
+
 // An invalid design is refused with the offending field named.
 TEST(FlappingMAV, RefusesInvalidDesignNamingTheField) {
   Design d = rectangular_design(10.0, 0.3, -0.05);

@@ -5,11 +5,13 @@
 // 1 mm to 0.3 m. 37 elements: full vectors and a remainder.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <vector>
 
 #include "flapir/io/polar_reader.hpp"
+#include "flapir/physics/polar_set.hpp"
 #include "flapir/physics/unsteady_section.hpp"
 
 namespace flapir {
@@ -99,6 +101,106 @@ TEST(SectionArray, EveryElementEqualsTheSameElementAdvancedAloneBitForBit) {
   EXPECT_GT(outside, 0);
   EXPECT_GT(reversed, 0);
   EXPECT_EQ(together.speed()[5], 0.0);
+}
+
+// Runs `a` and `b` (same elements) through 300 steps of the mixed kinematics and calls
+// check(step) after each step's loads.
+template <class Check>
+void run_pair(SectionArray& a, SectionArray& b, Check&& check) {
+  const std::size_t n = a.size();
+  std::vector<double> induced(n);
+  for (int j = 0; j < 300; ++j) {
+    for (SectionArray* s : {&a, &b}) {
+      for (std::size_t k = 0; k < n; ++k) {
+        const SectionInput e = kinematics(static_cast<int>(k), j, 2e-4);
+        s->inputs().w_c[k] = e.w_c;
+        s->inputs().w_n[k] = e.w_n;
+        s->inputs().w_n_rate[k] = e.w_n_rate;
+        s->inputs().alpha_rate[k] = e.alpha_rate;
+        s->inputs().alpha_acc[k] = e.alpha_acc;
+        induced[k] = 0.01 * std::sin(0.1 * j + static_cast<double>(k));
+      }
+      if (j == 0) {
+        s->start();
+      } else {
+        s->advance(2e-4);
+      }
+      s->compute_loads(induced.data());
+    }
+    check(j);
+  }
+}
+
+std::vector<double> chords_of(int n) {
+  std::vector<double> chords;
+  for (int k = 0; k < n; ++k) chords.push_back(0.001 + 0.3 * k / (n - 1));
+  return chords;
+}
+
+// A Reynolds-number set of two copies of one polar gives that polar's loads bit for bit, in
+// loads and in the lifting line's lift curves.
+TEST(SectionArray, ReynoldsSetOfOnePolarTwiceEqualsThePolarBitForBit) {
+  const std::shared_ptr<const AirfoilPolar> polar =
+      io::read_polar(std::string(FLAPIR_SOURCE_DIR) + "/configs/airfoils/naca8306_inviscid.pol");
+  const ReynoldsPolarSet set({{1e3, polar}, {1e7, polar}});
+  SectionParameters common;
+  common.polar = polar.get();
+  SectionArray single(chords_of(37), common);
+  common.reynolds_set = &set;
+  SectionArray with_set(chords_of(37), common);
+  std::vector<double> trial(37), cl_a(37), cl_b(37), slope_a(37), slope_b(37);
+  run_pair(single, with_set, [&](int j) {
+    const SectionLoadArrays &a = single.loads(), &b = with_set.loads();
+    for (std::size_t k = 0; k < 37; ++k) {
+      ASSERT_EQ(a.f_n[k], b.f_n[k]) << k << " " << j;
+      ASSERT_EQ(a.f_c[k], b.f_c[k]) << k << " " << j;
+      ASSERT_EQ(a.m_pitch_axis[k], b.m_pitch_axis[k]) << k << " " << j;
+      trial[k] = a.alpha_eff[k] + 0.02 * static_cast<double>(k % 5);
+    }
+    single.lift_all(37, trial.data(), cl_a.data(), slope_a.data());
+    with_set.lift_all(37, trial.data(), cl_b.data(), slope_b.data());
+    for (std::size_t k = 0; k < 37; ++k) {
+      ASSERT_EQ(cl_a[k], cl_b[k]) << k << " " << j;
+      ASSERT_EQ(slope_a[k], slope_b[k]) << k << " " << j;
+    }
+  });
+}
+
+// Each element takes the coefficients of its own Reynolds number rho U c / mu this step:
+// linear in log Re between the two polars, held at either outside (and counted).
+TEST(SectionArray, ReynoldsSetInterpolatesAtEachElementsReynoldsNumber) {
+  const std::shared_ptr<const AirfoilPolar> low =
+      io::read_polar(std::string(FLAPIR_SOURCE_DIR) + "/configs/airfoils/naca8306_inviscid.pol");
+  const auto high = std::make_shared<const AirfoilPolar>(AirfoilPolar::thin_airfoil(30.0));
+  const double re_low = 2e3, re_high = 2e4;
+  const ReynoldsPolarSet set({{re_low, low}, {re_high, high}});
+  SectionParameters common;
+  common.polar = low.get();
+  common.reynolds_set = &set;
+  common.density = 1.1;
+  common.viscosity = 1.5e-5;
+  SectionArray a(chords_of(37), common), b(chords_of(37), common);
+  int inside = 0, outside = 0;
+  run_pair(a, b, [&](int j) {
+    int counted = 0;
+    for (std::size_t k = 0; k < 37; ++k) {
+      const double re = 1.1 * a.speed()[k] * chords_of(37)[k] / 1.5e-5;
+      EXPECT_NEAR(a.reynolds()[k], re, 1e-9 * re) << k << " " << j;
+      const double w = std::clamp(std::log(re / re_low) / std::log(re_high / re_low), 0.0, 1.0);
+      const double alpha = a.loads().alpha_eff[k];
+      const double cl = (1.0 - w) * low->lookup(alpha).cl + w * high->lookup(alpha).cl;
+      const bool in_set = std::abs(alpha) <= 20.0 * std::numbers::pi / 180.0;
+      if (in_set) {
+        EXPECT_NEAR(a.loads().cl[k], cl, 1e-12) << k << " " << j;
+      }
+      const bool out = !(re >= re_low && re <= re_high);
+      counted += out ? 1 : 0;
+      (out ? outside : inside) += 1;
+    }
+    EXPECT_EQ(a.reynolds_outside(), counted) << j;
+  });
+  EXPECT_GT(inside, 1000);
+  EXPECT_GT(outside, 1000);
 }
 
 // start() forgets the previous run entirely, even one that went non-finite: a restarted array

@@ -6,6 +6,7 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <cctype>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -14,6 +15,7 @@
 #include <sstream>
 
 #include "flapir/io/atomic_file.hpp"
+#include "flapir/io/number_text.hpp"
 #include "flapir/io/input_error.hpp"
 #include "flapir/io/polar_reader.hpp"
 #include "yaml_section.hpp"
@@ -193,7 +195,12 @@ void read_dynamic_stall(const Section& s, WingDesign& w) {
     }
   }
   try {
-    w.dynamic_stall = std::make_shared<const LeishmanBeddoesAirfoil>(w.airfoil, overrides);
+    if (w.reynolds_set) {
+      w.dynamic_stall_set = std::make_shared<const LeishmanBeddoesSet>(w.reynolds_set, overrides);
+      w.dynamic_stall = w.dynamic_stall_set->member_pointer(0);
+    } else {
+      w.dynamic_stall = std::make_shared<const LeishmanBeddoesAirfoil>(w.airfoil, overrides);
+    }
   } catch (const DynamicStallError& e) {
     const std::string key = s.key("dynamic_stall_parameters." + e.key());
     const auto given = override_lines.find(e.key());
@@ -206,6 +213,104 @@ void read_dynamic_stall(const Section& s, WingDesign& w) {
   }
 }
 
+// Whether two airfoil names are the same, ignoring case and runs of spaces ("NACA 8306" and
+// "naca  8306").
+bool same_name(const std::string& a, const std::string& b) {
+  auto canonical = [](const std::string& x) {
+    std::string out;
+    for (const char c : x) {
+      if (c == ' ' && (out.empty() || out.back() == ' ')) continue;
+      out += static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+    }
+    while (!out.empty() && out.back() == ' ') out.pop_back();
+    return out;
+  };
+  return canonical(a) == canonical(b);
+}
+
+// One polar file of a wing (`airfoil: FILE`, or an entry of a Reynolds-number set), resolved
+// against the design file's directory; its notes are passed on.
+std::shared_ptr<const AirfoilPolar> read_wing_polar(const Section& s, const YAML::Node& node,
+                                                    const std::string& key,
+                                                    const std::string& base_dir,
+                                                    std::vector<std::string>& notes,
+                                                    PolarHeader* header) {
+  if (!node.IsScalar())
+    throw InputError(s.file(), line_of(node), key, "expected a polar file name");
+  const std::string path = resolve(base_dir, node.as<std::string>());
+  if (!fs::is_regular_file(path))
+    throw InputError(s.file(), line_of(node), key,
+                     (fs::exists(path) ? "not a polar file: " : "polar file not found: ") + path);
+  std::shared_ptr<const AirfoilPolar> polar = read_polar(path);
+  for (const std::string& n : polar->notes()) notes.push_back(path + ": " + n);
+  if (header) *header = read_polar_header(path);
+  return polar;
+}
+
+// A Reynolds-number set (`airfoil:` as a list): entries `FILE` (an XFOIL or XFLR5 polar whose
+// header gives Re) or `{polar: FILE, reynolds: RE}`, in increasing Re, all of one airfoil.
+std::shared_ptr<const ReynoldsPolarSet> read_polar_set(const Section& s, const std::string& base_dir,
+                                                       std::vector<std::string>& notes) {
+  const YAML::Node list = s.raw("airfoil");
+  const std::string key = s.key("airfoil");
+  if (list.size() < 2)
+    throw InputError(s.file(), line_of(list), key,
+                     "a Reynolds-number set lists at least 2 polars (one polar: airfoil: FILE)");
+  std::vector<ReynoldsPolar> members;
+  std::string first_airfoil;
+  for (std::size_t i = 0; i < list.size(); ++i) {
+    const std::string k = key + "[" + std::to_string(i) + "]";
+    const YAML::Node entry = list[i];
+    PolarHeader header;
+    ReynoldsPolar m;
+    // (No YAML::Node is reassigned here: yaml-cpp's assignment writes into the node referred to.)
+    if (entry.IsMap()) {
+      const Section e(entry, k, s.file(), s.lines());
+      e.only({"polar", "reynolds"});
+      e.require("polar", "the polar file");
+      m.polar = read_wing_polar(s, e.raw("polar"), e.key("polar"), base_dir, notes, &header);
+      if (e.has("reynolds")) header.reynolds = e.number("reynolds", 0.0);
+    } else {
+      m.polar = read_wing_polar(s, entry, k, base_dir, notes, &header);
+    }
+    if (!(std::isfinite(header.reynolds) && header.reynolds > 0.0))
+      throw InputError(s.file(), line_of(entry), k,
+                       "no Reynolds number > 0 for " + m.polar->name() +
+                           (std::isfinite(header.reynolds) ? " (its header says Re = " +
+                                                                 io::detail::number_text(header.reynolds) + ")"
+                                                           : " (its header gives none)") +
+                           ": give {polar: FILE, reynolds: RE}");
+    m.reynolds = header.reynolds;
+    if (!members.empty()) {
+      const double previous = members.back().reynolds;
+      if (m.reynolds == previous)
+        throw InputError(s.file(), line_of(entry), k,
+                         "Reynolds number " + io::detail::number_text(m.reynolds) + " given twice (also " +
+                             key + "[" + std::to_string(i - 1) + "])");
+      if (m.reynolds < previous)
+        throw InputError(s.file(), line_of(entry), k,
+                         "Reynolds numbers must increase down the list: " +
+                             io::detail::number_text(m.reynolds) + " after " +
+                             io::detail::number_text(previous));
+    }
+    if (!header.airfoil.empty()) {
+      if (first_airfoil.empty()) {
+        first_airfoil = header.airfoil;
+      } else if (!same_name(header.airfoil, first_airfoil)) {
+        throw InputError(s.file(), line_of(entry), k,
+                         "polar of " + header.airfoil + ", but the set's first polar with a name is of " +
+                             first_airfoil + " (a set is one airfoil at several Reynolds numbers)");
+      }
+    }
+    members.push_back(m);
+  }
+  try {
+    return std::make_shared<const ReynoldsPolarSet>(std::move(members));
+  } catch (const std::invalid_argument& e) {
+    throw InputError(s.file(), line_of(list), key, e.what());
+  }
+}
+
 WingDesign read_wing(const Section& s, const std::string& base_dir, std::size_t index,
                      std::vector<std::string>& notes) {
   s.only({"name", "airfoil", "dynamic_stall", "dynamic_stall_parameters", "geometry",
@@ -215,17 +320,16 @@ WingDesign read_wing(const Section& s, const std::string& base_dir, std::size_t 
   if (w.name.empty() || w.name.find_first_of(",\"") != std::string::npos)
     throw InputError(s.file(), line_of(s.raw("name")), s.key("name"),
                      "a wing name must be non-empty, without commas or quotes (it prefixes CSV columns)");
-  s.require("airfoil", "a polar file (XFOIL, XFLR5 or columns) or 'thin_airfoil'");
-  const std::string airfoil = s.text("airfoil", "");
-  if (airfoil == "thin_airfoil") {
+  s.require("airfoil",
+            "a polar file (XFOIL, XFLR5 or columns), 'thin_airfoil', or a list of polars at "
+            "several Reynolds numbers");
+  if (s.raw("airfoil").IsSequence()) {
+    w.reynolds_set = read_polar_set(s, base_dir, notes);
+    w.airfoil = w.reynolds_set->members().front().polar;
+  } else if (s.text("airfoil", "") == "thin_airfoil") {
     w.airfoil = std::make_shared<const AirfoilPolar>(AirfoilPolar::thin_airfoil());
   } else {
-    const std::string path = resolve(base_dir, airfoil);
-    if (!fs::is_regular_file(path))
-      throw InputError(s.file(), line_of(s.raw("airfoil")), s.key("airfoil"),
-                       (fs::exists(path) ? "not a polar file: " : "polar file not found: ") + path);
-    w.airfoil = read_polar(path);
-    for (const std::string& n : w.airfoil->notes()) notes.push_back(path + ": " + n);
+    w.airfoil = read_wing_polar(s, s.raw("airfoil"), s.key("airfoil"), base_dir, notes, nullptr);
   }
   read_dynamic_stall(s, w);
 
@@ -308,11 +412,12 @@ LoadedDesign load_design(const std::string& path) {
 
   top.require("flight", "speed (m/s) and density (kg/m^3)");
   const Section f = top.child("flight");
-  f.only({"speed", "density", "axis_angle_deg", "hover_reference_speed"});
+  f.only({"speed", "density", "viscosity", "axis_angle_deg", "hover_reference_speed"});
   f.require("speed", "flight speed V_inf in m/s (0 for hover)");
   f.require("density", "air density in kg/m^3 (1.225 at sea level)");
   d.flight.speed = f.number("speed", 0.0);
   d.flight.density = f.number("density", 0.0);
+  d.flight.viscosity = f.number("viscosity", d.flight.viscosity);
   d.flight.axis_angle_deg = f.number("axis_angle_deg", 0.0);
   d.flight.hover_reference_speed = f.number("hover_reference_speed", 0.0);
 
@@ -405,6 +510,7 @@ void write_design(const Design& d, const std::string& path) {
   e << YAML::Key << "flight" << YAML::Value << YAML::BeginMap
     << YAML::Key << "speed" << YAML::Value << d.flight.speed
     << YAML::Key << "density" << YAML::Value << d.flight.density
+    << YAML::Key << "viscosity" << YAML::Value << d.flight.viscosity
     << YAML::Key << "axis_angle_deg" << YAML::Value << d.flight.axis_angle_deg
     << YAML::Key << "hover_reference_speed" << YAML::Value << d.flight.hover_reference_speed
     << YAML::EndMap;
@@ -443,10 +549,19 @@ void write_design(const Design& d, const std::string& path) {
   for (const WingDesign& w : d.wings) {
     const WingGeometry& g = w.geometry;
     e << YAML::BeginMap << YAML::Key << "name" << YAML::Value << w.name;
-    const std::string airfoil = w.airfoil->name() == AirfoilPolar::thin_airfoil().name()
-                                    ? "thin_airfoil"
-                                    : fs::absolute(w.airfoil->name()).string();
-    e << YAML::Key << "airfoil" << YAML::Value << airfoil;
+    if (w.reynolds_set) {
+      e << YAML::Key << "airfoil" << YAML::Value << YAML::BeginSeq;
+      for (const ReynoldsPolar& m : w.reynolds_set->members())
+        e << YAML::Flow << YAML::BeginMap << YAML::Key << "polar" << YAML::Value
+          << fs::absolute(m.polar->name()).string() << YAML::Key << "reynolds" << YAML::Value
+          << m.reynolds << YAML::EndMap;
+      e << YAML::EndSeq;
+    } else {
+      const std::string airfoil = w.airfoil->name() == AirfoilPolar::thin_airfoil().name()
+                                      ? "thin_airfoil"
+                                      : fs::absolute(w.airfoil->name()).string();
+      e << YAML::Key << "airfoil" << YAML::Value << airfoil;
+    }
     e << YAML::Key << "dynamic_stall" << YAML::Value
       << (w.dynamic_stall ? "leishman_beddoes" : "none");
     if (w.dynamic_stall && !w.dynamic_stall->overrides().empty()) {

@@ -135,4 +135,31 @@ std::shared_ptr<const AirfoilPolar> read_polar(const std::string& path) {
   }
 }
 
+PolarHeader read_polar_header(const std::string& path) {
+  std::istringstream in(read_input_file(path, "polar file", kMaxTableFileBytes));
+  PolarHeader h;
+  Columns cols;
+  for (std::string line; std::getline(in, line);) {
+    if (header_columns(split(line), cols)) break;  // the data begin
+    const std::string tag = "Calculated polar for:";
+    if (const auto at = line.find(tag); at != std::string::npos) {
+      std::string name = line.substr(at + tag.size());
+      const auto b = name.find_first_not_of(" \t\r"), e = name.find_last_not_of(" \t\r");
+      h.airfoil = b == std::string::npos ? "" : name.substr(b, e - b + 1);
+    }
+    // "Re =     0.060 e 6": a mantissa, then optionally "e <exponent>".
+    if (const auto at = line.find("Re ="); at != std::string::npos) {
+      std::istringstream is(line.substr(at + 4));
+      double mantissa = 0.0;
+      std::string e_tag;
+      int exponent = 0;
+      if (is >> mantissa) {
+        h.reynolds = mantissa;
+        if (is >> e_tag && lower(e_tag) == "e" && is >> exponent) h.reynolds *= std::pow(10.0, exponent);
+      }
+    }
+  }
+  return h;
+}
+
 }  // namespace flapir::io

@@ -121,7 +121,15 @@ std::string summary_yaml(const Summary& s, const std::vector<PolarUse>& polar_us
       << YAML::Key << "alpha_eff_min_deg" << YAML::Value << u.alpha_min_deg
       << YAML::Key << "alpha_eff_max_deg" << YAML::Value << u.alpha_max_deg
       << YAML::Key << "polar_alpha_min_deg" << YAML::Value << u.polar_min_deg
-      << YAML::Key << "polar_alpha_max_deg" << YAML::Value << u.polar_max_deg << YAML::EndMap;
+      << YAML::Key << "polar_alpha_max_deg" << YAML::Value << u.polar_max_deg;
+    if (u.reynolds_set) {
+      e << YAML::Key << "outside_reynolds_fraction" << YAML::Value << u.reynolds_outside_fraction
+        << YAML::Key << "reynolds_min" << YAML::Value << u.reynolds_min
+        << YAML::Key << "reynolds_max" << YAML::Value << u.reynolds_max
+        << YAML::Key << "set_reynolds_min" << YAML::Value << u.set_reynolds_min
+        << YAML::Key << "set_reynolds_max" << YAML::Value << u.set_reynolds_max;
+    }
+    e << YAML::EndMap;
   }
   e << YAML::EndSeq;
   e << YAML::EndMap;
@@ -177,6 +185,17 @@ std::string polar_use_warnings(const std::vector<PolarUse>& polar_use) {
                   "the end rows hold)\n",
                   u.wing.c_str(), 100.0 * u.out_of_range_fraction, u.polar.c_str(),
                   u.alpha_min_deg, u.alpha_max_deg, u.polar_min_deg, u.polar_max_deg);
+    out += line;
+  }
+  for (const PolarUse& u : polar_use) {
+    if (!(u.reynolds_outside_fraction > 0.0)) continue;
+    char line[512];
+    std::snprintf(line, sizeof line,
+                  "warning: wing '%s': %.3g%% of element-steps outside the Reynolds range of %s "
+                  "(element Reynolds numbers %.4g .. %.4g reached, the set covers %.4g .. %.4g; "
+                  "outside it the first or last polar holds)\n",
+                  u.wing.c_str(), 100.0 * u.reynolds_outside_fraction, u.polar.c_str(),
+                  u.reynolds_min, u.reynolds_max, u.set_reynolds_min, u.set_reynolds_max);
     out += line;
   }
   return out;

@@ -87,6 +87,8 @@ std::string validate(const Design& d) {
             "within [1e-6, 2000] kg/m^3", d.flight.density);
   c.require(within(d.flight.axis_angle_deg, -90.0, 90.0), "flight.axis_angle_deg",
             "within [-90, 90] deg", d.flight.axis_angle_deg);
+  c.require(within(d.flight.viscosity, 1e-7, 1.0), "flight.viscosity",
+            "within [1e-7, 1] Pa s (air 1.8e-5, water 1e-3)", d.flight.viscosity);
   c.require(within(d.flight.hover_reference_speed, 0.0, kMaxSpeed),
             "flight.hover_reference_speed", "within [0, 150] m/s", d.flight.hover_reference_speed);
   c.require(within(d.frequency_hz, 1e-6, kMaxFrequencyHz) && d.frequency_hz > 0.0, "frequency_hz",
@@ -156,6 +158,12 @@ std::string validate(const Design& d) {
     c.require(within(g.root_z, -kMaxLength, kMaxLength), p + ".geometry.root_z",
               "within [-100, 100] m", g.root_z);
     if (!w.airfoil) c.fail(p + ".airfoil is required");
+    if (w.reynolds_set && w.dynamic_stall &&
+        !(w.dynamic_stall_set && &w.dynamic_stall_set->polars() == w.reynolds_set.get()))
+      c.fail(p + ".dynamic_stall on a Reynolds-number set needs the model of every polar of the "
+                 "set (dynamic_stall_set on the same set)");
+    if (w.dynamic_stall_set && !(w.reynolds_set && w.dynamic_stall))
+      c.fail(p + ".dynamic_stall_set is given without a Reynolds-number set and dynamic_stall");
     check_motion(c, w.kinematics.flap, p + ".kinematics.flap");
     check_motion(c, w.kinematics.sweep, p + ".kinematics.sweep");
     check_motion(c, w.kinematics.pitch, p + ".kinematics.pitch");

@@ -93,9 +93,18 @@ FlappingMAV::FlappingMAV(Design design) : design_(std::move(design)) {
     reference_area_ += 2.0 * wings_.back().area();
     PolarUse use;
     use.wing = w.name;
-    use.polar = w.airfoil->name();
-    use.polar_min_deg = w.airfoil->alpha_min_rad() / kDeg;
-    use.polar_max_deg = w.airfoil->alpha_max_rad() / kDeg;
+    if (const ReynoldsPolarSet* set = w.reynolds_set.get()) {
+      use.polar = set->name();
+      use.polar_min_deg = set->alpha_min_rad() / kDeg;
+      use.polar_max_deg = set->alpha_max_rad() / kDeg;
+      use.reynolds_set = true;
+      use.set_reynolds_min = set->reynolds_min();
+      use.set_reynolds_max = set->reynolds_max();
+    } else {
+      use.polar = w.airfoil->name();
+      use.polar_min_deg = w.airfoil->alpha_min_rad() / kDeg;
+      use.polar_max_deg = w.airfoil->alpha_max_rad() / kDeg;
+    }
     polar_use_.push_back(use);
   }
   double chord_area = 0.0;
@@ -214,6 +223,9 @@ Summary FlappingMAV::simulate(History* history) {
     use.out_of_range_fraction = 0.0;  // a count until the end
     use.alpha_min_deg = std::numeric_limits<double>::infinity();
     use.alpha_max_deg = -std::numeric_limits<double>::infinity();
+    use.reynolds_outside_fraction = 0.0;  // a count until the end
+    use.reynolds_min = use.reynolds_set ? std::numeric_limits<double>::infinity() : 0.0;
+    use.reynolds_max = 0.0;
   }
 
   for (int k = 0; k < total; ++k) {
@@ -234,6 +246,11 @@ Summary FlappingMAV::simulate(History* history) {
       use.out_of_range_fraction += ws.out_of_range;
       use.alpha_min_deg = std::min(use.alpha_min_deg, ws.alpha_eff_min_deg);
       use.alpha_max_deg = std::max(use.alpha_max_deg, ws.alpha_eff_max_deg);
+      if (use.reynolds_set) {
+        use.reynolds_outside_fraction += ws.reynolds_outside;
+        use.reynolds_min = std::min(use.reynolds_min, ws.reynolds_min);
+        use.reynolds_max = std::max(use.reynolds_max, ws.reynolds_max);
+      }
       ll_iterations += ws.lifting_line_iterations;
       if (!ws.lifting_line_converged) ++s.lifting_line_failures;
       if (history) {
@@ -307,6 +324,7 @@ Summary FlappingMAV::simulate(History* history) {
     out_of_range += polar_use_[w].out_of_range_fraction;
     element_steps += steps;
     polar_use_[w].out_of_range_fraction /= steps;
+    polar_use_[w].reynolds_outside_fraction /= steps;
   }
   s.out_of_range_fraction = out_of_range / element_steps;
   s.mean_lifting_line_iterations =

@@ -329,6 +329,34 @@ bool LeishmanBeddoesAirfoil::derived(const std::string& name) const {
                       [&](const ParameterOverride& o) { return o.name == name; });
 }
 
+LeishmanBeddoesSet::LeishmanBeddoesSet(std::shared_ptr<const ReynoldsPolarSet> polars,
+                                       std::vector<ParameterOverride> overrides)
+    : polars_(std::move(polars)) {
+  std::vector<std::shared_ptr<const AirfoilPolar>> curves;
+  for (const ReynoldsPolar& m : polars_->members()) {
+    try {
+      members_.push_back(std::make_shared<const LeishmanBeddoesAirfoil>(m.polar, overrides));
+    } catch (const DynamicStallError& e) {
+      std::ostringstream os;
+      os << "the set's polar at Re " << m.reynolds << ": " << e.what();
+      throw DynamicStallError(e.key(), os.str());
+    }
+    std::vector<PolarRow> rows;
+    for (const double a : polars_->grid_deg())
+      rows.push_back({a, members_.back()->separation().lookup(a * kDeg).cl, 0.0, 0.0});
+    curves.push_back(std::make_shared<const AirfoilPolar>(m.polar->name() + " (separation curve)", rows));
+  }
+  separation_ = StackedPolars(std::move(curves));
+}
+
+void LeishmanBeddoesArray::ElementParameters::assign(std::size_t n) {
+  for (std::vector<double>* v : {&alpha0, &C_nalpha, &Cn1, &Cn2, &T_f0, &T_V0, &T_p, &T_VL, &St_sh,
+                                 &x_cp_bar, &eta_e, &UACutout, &w, &alpha_min, &alpha_max})
+    v->assign(n, 0.0);
+  lo.assign(n, 0);
+  hi.assign(n, 0);
+}
+
 void LeishmanBeddoesArray::States::assign(std::size_t n) {
 #define FLAPIR_LB_ADDRESS(f) &f,
   for (std::vector<double>* v : {FLAPIR_LB_FIELDS(FLAPIR_LB_ADDRESS)}) v->assign(n, 0.0);
@@ -342,6 +370,81 @@ LeishmanBeddoesArray::LeishmanBeddoesArray(std::size_t n,
   held_.assign(n);
   next_.assign(n);
   for (std::vector<double>* v : {&ds_, &e_p_, &e_f_, &e_v_}) v->assign(n, 0.0);
+}
+
+LeishmanBeddoesArray::LeishmanBeddoesArray(std::size_t n, std::shared_ptr<const LeishmanBeddoesSet> set)
+    : n_(n), set_(std::move(set)), polar_table_(set_->polars().table()),
+      separation_table_(set_->separation_table()) {
+  held_.assign(n);
+  next_.assign(n);
+  for (std::vector<double>* v : {&ds_, &e_p_, &e_f_, &e_v_}) v->assign(n, 0.0);
+  element_.assign(n);
+  // Until the first set_reynolds(): every element on the first polar.
+  const AirfoilPolar& first = *set_->polars().members().front().polar;
+  const std::vector<int> offsets(n, 0);
+  const std::vector<double> weights(n, 0.0), lows(n, first.alpha_min_rad()),
+      highs(n, first.alpha_max_rad());
+  set_reynolds(offsets.data(), offsets.data(), weights.data(), lows.data(), highs.data());
+}
+
+void LeishmanBeddoesArray::set_reynolds(const int* lo, const int* hi, const double* w,
+                                        const double* alpha_min, const double* alpha_max) {
+  const int rows = set_->polars().rows();
+  ElementParameters& e = element_;
+  for (std::size_t i = 0; i < n_; ++i) {
+    const LeishmanBeddoesParameters& a =
+        set_->member(static_cast<std::size_t>(lo[i] / rows)).parameters();
+    const LeishmanBeddoesParameters& b =
+        set_->member(static_cast<std::size_t>(hi[i] / rows)).parameters();
+    const double wi = w[i];
+    const auto blend = [&](double LeishmanBeddoesParameters::*f) { return a.*f + wi * (b.*f - a.*f); };
+    e.alpha0[i] = blend(&LeishmanBeddoesParameters::alpha0);
+    e.C_nalpha[i] = blend(&LeishmanBeddoesParameters::C_nalpha);
+    e.Cn1[i] = blend(&LeishmanBeddoesParameters::Cn1);
+    e.Cn2[i] = blend(&LeishmanBeddoesParameters::Cn2);
+    e.T_f0[i] = blend(&LeishmanBeddoesParameters::T_f0);
+    e.T_V0[i] = blend(&LeishmanBeddoesParameters::T_V0);
+    e.T_p[i] = blend(&LeishmanBeddoesParameters::T_p);
+    e.T_VL[i] = blend(&LeishmanBeddoesParameters::T_VL);
+    e.St_sh[i] = blend(&LeishmanBeddoesParameters::St_sh);
+    e.x_cp_bar[i] = blend(&LeishmanBeddoesParameters::x_cp_bar);
+    e.eta_e[i] = blend(&LeishmanBeddoesParameters::eta_e);
+    e.UACutout[i] = blend(&LeishmanBeddoesParameters::UACutout);
+    e.lo[i] = lo[i];
+    e.hi[i] = hi[i];
+    e.w[i] = wi;
+    e.alpha_min[i] = alpha_min[i];
+    e.alpha_max[i] = alpha_max[i];
+  }
+}
+
+LeishmanBeddoesParameters LeishmanBeddoesArray::parameters(std::size_t i) const {
+  if (!set_) return airfoil_->parameters();
+  LeishmanBeddoesParameters p;
+  const ElementParameters& e = element_;
+  p.alpha0 = e.alpha0[i];
+  p.C_nalpha = e.C_nalpha[i];
+  p.Cn1 = e.Cn1[i];
+  p.Cn2 = e.Cn2[i];
+  p.T_f0 = e.T_f0[i];
+  p.T_V0 = e.T_V0[i];
+  p.T_p = e.T_p[i];
+  p.T_VL = e.T_VL[i];
+  p.St_sh = e.St_sh[i];
+  p.x_cp_bar = e.x_cp_bar[i];
+  p.eta_e = e.eta_e[i];
+  p.UACutout = e.UACutout[i];
+  return p;
+}
+
+BracketTable LeishmanBeddoesArray::static_table(std::size_t i) const {
+  const ElementParameters& e = element_;
+  return {polar_table_, e.lo[i], e.hi[i], e.w[i], e.alpha_min[i], e.alpha_max[i]};
+}
+
+BracketTable LeishmanBeddoesArray::separation_table(std::size_t i) const {
+  const ElementParameters& e = element_;
+  return {separation_table_, e.lo[i], e.hi[i], e.w[i], e.alpha_min[i], e.alpha_max[i]};
 }
 
 void LeishmanBeddoesArray::start() {
@@ -359,6 +462,15 @@ void LeishmanBeddoesArray::begin_step(const double* ds) {
     first_ = false;
   }
   updated_ = false;
+  if (set_) {
+    for (std::size_t i = 0; i < n_; ++i) {
+      ds_[i] = ds[i];
+      e_p_[i] = detail::exp(-0.5 / element_.T_p[i] * ds[i]);
+      e_f_[i] = detail::exp(-0.5 / element_.T_f0[i] * ds[i]);
+      e_v_[i] = detail::exp(-0.5 / element_.T_V0[i] * ds[i]);
+    }
+    return;
+  }
   const LeishmanBeddoesParameters& p = airfoil_->parameters();
   detail::run_vectorised([&]() FLAPIR_INLINE_BODY {
     const double kp = -0.5 / p.T_p, kf = -0.5 / p.T_f0, kv = -0.5 / p.T_V0;
@@ -392,10 +504,11 @@ struct ElementStep {
 // step's reduced-time increment ds and half-step decay factors sqrt(exp(-ds/T)) eh_* (see
 // the header for the equations). kTrial: only c_l and its slope dc_l/dalpha (the lifting
 // line's trial evaluations; the states are not needed), else c_l, c_d, c_m and the states.
-template <bool kTrial>
+// (Table: PolarTable for one polar, BracketTable on a Reynolds-number set.)
+template <bool kTrial, class Table>
 FLAPIR_ALWAYS_INLINE ElementStep element_step(const LeishmanBeddoesParameters& p,
-                                              const PolarTable& polar,
-                                              const PolarTable& separation,
+                                              const Table& polar,
+                                              const Table& separation,
                                               const ElementState& h, double alpha, double ds,
                                               double eh_p, double eh_f, double eh_v) {
   ElementStep s;
@@ -427,7 +540,7 @@ FLAPIR_ALWAYS_INLINE ElementStep element_step(const LeishmanBeddoesParameters& p
   // reproduced exactly when f'' = f_static.
   // f_static and its slope, and below the static table at alpha: one location serves both
   // (the separation curve has the polar's rows).
-  const PolarTable::Segment at_alpha = polar.locate(alpha);
+  const auto at_alpha = polar.locate(alpha);
   const PolarPoint sep = separation.at(at_alpha);
   const double root_dyn = std::sqrt(n.f_pp), root_st = std::sqrt(sep.cl);
   const double k_dyn = square(0.5 * (1.0 + root_dyn)), k_st = square(0.5 * (1.0 + root_st));
@@ -503,7 +616,8 @@ FLAPIR_ALWAYS_INLINE ElementStep element_step(const LeishmanBeddoesParameters& p
 }
 
 // The steady state of an element at angle alpha: no lag, no vortex.
-ElementState steady_state(const LeishmanBeddoesParameters& p, const PolarTable& separation,
+template <class Table>
+ElementState steady_state(const LeishmanBeddoesParameters& p, const Table& separation,
                           double alpha) {
   ElementState s{};
   s.cn_pot = p.C_nalpha * (alpha - p.alpha0);
@@ -516,7 +630,10 @@ ElementState steady_state(const LeishmanBeddoesParameters& p, const PolarTable& 
 }  // namespace
 
 detail::LeishmanBeddoesState LeishmanBeddoesArray::held(std::size_t i, double alpha_e) const {
-  if (first_) return steady_state(airfoil_->parameters(), separation_table_, alpha_e);
+  if (first_) {
+    return set_ ? steady_state(parameters(i), separation_table(i), alpha_e)
+                : steady_state(airfoil_->parameters(), separation_table_, alpha_e);
+  }
 #define FLAPIR_LB_LOAD(f) held_.f[i],
   return {FLAPIR_LB_FIELDS(FLAPIR_LB_LOAD)};
 #undef FLAPIR_LB_LOAD
@@ -524,7 +641,8 @@ detail::LeishmanBeddoesState LeishmanBeddoesArray::held(std::size_t i, double al
 
 void LeishmanBeddoesArray::hold_steady(const double* alpha_e) {
   for (std::size_t i = 0; i < n_; ++i) {
-    const ElementState s = steady_state(airfoil_->parameters(), separation_table_, alpha_e[i]);
+    const ElementState s = set_ ? steady_state(parameters(i), separation_table(i), alpha_e[i])
+                                : steady_state(airfoil_->parameters(), separation_table_, alpha_e[i]);
 #define FLAPIR_LB_STORE(f) held_.f[i] = s.f;
     FLAPIR_LB_FIELDS(FLAPIR_LB_STORE)
 #undef FLAPIR_LB_STORE
@@ -532,56 +650,122 @@ void LeishmanBeddoesArray::hold_steady(const double* alpha_e) {
 }
 
 PolarPoint LeishmanBeddoesArray::coefficients_at(std::size_t i, double alpha_e) const {
+  if (set_)
+    return element_step<true>(parameters(i), static_table(i), separation_table(i), held(i, alpha_e),
+                              alpha_e, ds_[i], e_p_[i], e_f_[i], e_v_[i])
+        .out;
   return element_step<true>(airfoil_->parameters(), polar_table_, separation_table_,
                             held(i, alpha_e), alpha_e, ds_[i], e_p_[i], e_f_[i], e_v_[i])
       .out;
 }
 
+namespace {
+// Element i's step in the element loop, on one polar's parameters and tables for every element,
+// or on a Reynolds-number set with each element's interpolated parameters and its bracket of
+// the stacked tables. (Each builds its tables inside the call: GCC does not vectorise a loop
+// that copies the table structures.)
+struct OnePolar {
+  LeishmanBeddoesParameters p;
+  PolarTable polar, separation;
+  template <bool kTrial>
+  FLAPIR_ALWAYS_INLINE ElementStep step(std::size_t, const ElementState& h, double alpha,
+                                        double ds, double eh_p, double eh_f, double eh_v) const {
+    return element_step<kTrial>(p, polar, separation, h, alpha, ds, eh_p, eh_f, eh_v);
+  }
+};
+
+struct OnReynoldsSet {
+  PolarTable polar, separation;
+  const double *__restrict alpha0, *__restrict C_nalpha, *__restrict Cn1, *__restrict Cn2,
+      *__restrict T_VL, *__restrict St_sh, *__restrict x_cp_bar, *__restrict eta_e,
+      *__restrict UACutout, *__restrict w, *__restrict alpha_min, *__restrict alpha_max;
+  const int *__restrict lo, *__restrict hi;
+  template <bool kTrial>
+  FLAPIR_ALWAYS_INLINE ElementStep step(std::size_t i, const ElementState& h, double alpha,
+                                        double ds, double eh_p, double eh_f, double eh_v) const {
+    // (The parameters element_step reads; T_p, T_f0, T_V0 entered the decay factors.)
+    LeishmanBeddoesParameters p;
+    p.alpha0 = alpha0[i];
+    p.C_nalpha = C_nalpha[i];
+    p.Cn1 = Cn1[i];
+    p.Cn2 = Cn2[i];
+    p.T_VL = T_VL[i];
+    p.St_sh = St_sh[i];
+    p.x_cp_bar = x_cp_bar[i];
+    p.eta_e = eta_e[i];
+    p.UACutout = UACutout[i];
+    const BracketTable at_polar{polar, lo[i], hi[i], w[i], alpha_min[i], alpha_max[i]};
+    const BracketTable at_separation{separation, lo[i], hi[i], w[i], alpha_min[i], alpha_max[i]};
+    return element_step<kTrial>(p, at_polar, at_separation, h, alpha, ds, eh_p, eh_f, eh_v);
+  }
+};
+}  // namespace
+
 // The element loop of lift_all (kTrial: c_l and slope) and of update (c_l, c_d, c_m, and the
-// next states into `next`). Every array goes through a restrict pointer, so that GCC
-// vectorises the loop without run-time alias checks. Returns how many angles left the polar.
-template <bool kTrial>
-int LeishmanBeddoesArray::step_elements(const double* alpha_e, double* cl, double* slope,
-                                        double* cd, double* cm, States* next) const {
-  return detail::run_vectorised([&]() FLAPIR_INLINE_BODY {
-    const LeishmanBeddoesParameters p = airfoil_->parameters();
-    const PolarTable polar = polar_table_, separation = separation_table_;
-    const std::size_t n = n_;
+// next states into `next`), element i stepped by airfoil.step (OnePolar, OnReynoldsSet). Every array goes through a
+// restrict pointer, so that GCC vectorises the loop without run-time alias checks. Returns how
+// many angles left the polar.
+template <bool kTrial, class Airfoil>
+FLAPIR_ALWAYS_INLINE int LeishmanBeddoesArray::element_loop(const Airfoil& airfoil,
+                                                           const double* alpha_e, double* cl,
+                                                           double* slope, double* cd, double* cm,
+                                                           States* next) const {
+  const std::size_t n = n_;
 #define FLAPIR_LB_POINTERS(f)                      \
   const double* __restrict h_##f = held_.f.data(); \
   [[maybe_unused]] double* __restrict x_##f = kTrial ? nullptr : next->f.data();
-    FLAPIR_LB_FIELDS(FLAPIR_LB_POINTERS)
+  FLAPIR_LB_FIELDS(FLAPIR_LB_POINTERS)
 #undef FLAPIR_LB_POINTERS
-    const double* __restrict alpha = alpha_e;
-    const double* __restrict step = ds_.data();
-    const double* __restrict e_p = e_p_.data();
-    const double* __restrict e_f = e_f_.data();
-    const double* __restrict e_v = e_v_.data();
-    double* __restrict cl_out = cl;
-    [[maybe_unused]] double* __restrict slope_out = slope;
-    [[maybe_unused]] double* __restrict cd_out = cd;
-    [[maybe_unused]] double* __restrict cm_out = cm;
-    int outside = 0;
+  const double* __restrict alpha = alpha_e;
+  const double* __restrict step = ds_.data();
+  const double* __restrict e_p = e_p_.data();
+  const double* __restrict e_f = e_f_.data();
+  const double* __restrict e_v = e_v_.data();
+  double* __restrict cl_out = cl;
+  [[maybe_unused]] double* __restrict slope_out = slope;
+  [[maybe_unused]] double* __restrict cd_out = cd;
+  [[maybe_unused]] double* __restrict cm_out = cm;
+  int outside = 0;
 #pragma omp simd reduction(+ : outside)
-    for (std::size_t i = 0; i < n; ++i) {
+  for (std::size_t i = 0; i < n; ++i) {
 #define FLAPIR_LB_LOAD(f) h_##f[i],
-      const ElementState held{FLAPIR_LB_FIELDS(FLAPIR_LB_LOAD)};
+    const ElementState held{FLAPIR_LB_FIELDS(FLAPIR_LB_LOAD)};
 #undef FLAPIR_LB_LOAD
-      const ElementStep s = element_step<kTrial>(p, polar, separation, held, alpha[i], step[i],
-                                                 e_p[i], e_f[i], e_v[i]);
-      cl_out[i] = s.out.cl;
-      outside += s.out.out_of_range ? 1 : 0;
-      if constexpr (kTrial) {
-        slope_out[i] = s.out.cl_slope;
-      } else {
-        cd_out[i] = s.out.cd;
-        cm_out[i] = s.out.cm;
+    const ElementStep s =
+        airfoil.template step<kTrial>(i, held, alpha[i], step[i], e_p[i], e_f[i], e_v[i]);
+    cl_out[i] = s.out.cl;
+    outside += s.out.out_of_range ? 1 : 0;
+    if constexpr (kTrial) {
+      slope_out[i] = s.out.cl_slope;
+    } else {
+      cd_out[i] = s.out.cd;
+      cm_out[i] = s.out.cm;
 #define FLAPIR_LB_STORE(f) x_##f[i] = s.next.f;
-        FLAPIR_LB_FIELDS(FLAPIR_LB_STORE)
+      FLAPIR_LB_FIELDS(FLAPIR_LB_STORE)
 #undef FLAPIR_LB_STORE
-      }
     }
-    return outside;
+  }
+  return outside;
+}
+
+template <bool kTrial>
+int LeishmanBeddoesArray::step_elements(const double* alpha_e, double* cl, double* slope,
+                                        double* cd, double* cm, States* next) const {
+  // (One vectorised body per case: with both loops in one body GCC vectorised the one-polar
+  // loop poorly, 23 us against 14 us per 50-element step.)
+  if (!set_) {
+    return detail::run_vectorised([&]() FLAPIR_INLINE_BODY {
+      const OnePolar airfoil{airfoil_->parameters(), polar_table_, separation_table_};
+      return element_loop<kTrial>(airfoil, alpha_e, cl, slope, cd, cm, next);
+    });
+  }
+  return detail::run_vectorised([&]() FLAPIR_INLINE_BODY {
+    const ElementParameters& e = element_;
+    const OnReynoldsSet airfoil{polar_table_, separation_table_, e.alpha0.data(), e.C_nalpha.data(),
+                                e.Cn1.data(), e.Cn2.data(), e.T_VL.data(), e.St_sh.data(),
+                                e.x_cp_bar.data(), e.eta_e.data(), e.UACutout.data(), e.w.data(),
+                                e.alpha_min.data(), e.alpha_max.data(), e.lo.data(), e.hi.data()};
+    return element_loop<kTrial>(airfoil, alpha_e, cl, slope, cd, cm, next);
   });
 }
 

@@ -7,6 +7,7 @@
 
 #include <cmath>
 #include <numbers>
+#include <stdexcept>
 #include <utility>
 
 #include "flapir/physics/detail/fast_math.hpp"
@@ -32,7 +33,21 @@ SectionArray::SectionArray(const std::vector<double>& chords, const SectionParam
     v->assign(n, 0.0);
   // clang-format on
   for (std::vector<double>& x : wagner_x_) x.assign(n, 0.0);
-  if (common.dynamic_stall) stall_ = LeishmanBeddoesArray(n, common.dynamic_stall);
+  if (common.reynolds_set) {
+    if (common.dynamic_stall && !common.dynamic_stall_set)
+      throw std::logic_error("dynamic stall on a Reynolds-number set needs dynamic_stall_set");
+    reynolds_.assign(n, 0.0);
+    reynolds_w_.assign(n, 0.0);
+    reynolds_alpha_min_.assign(n, 0.0);
+    reynolds_alpha_max_.assign(n, 0.0);
+    reynolds_lo_.assign(n, 0);
+    reynolds_hi_.assign(n, 0);
+  }
+  if (common.reynolds_set && common.dynamic_stall_set) {
+    stall_ = LeishmanBeddoesArray(n, common.dynamic_stall_set);
+  } else if (common.dynamic_stall) {
+    stall_ = LeishmanBeddoesArray(n, common.dynamic_stall);
+  }
 }
 
 void SectionArray::update_kinematics(bool first) {
@@ -65,6 +80,25 @@ void SectionArray::update_kinematics(bool first) {
       q_eq[i] = speed * alpha + b[i] * (0.5 - a) * alpha_rate[i];
     }
   });
+  if (const ReynoldsPolarSet* set = common_.reynolds_set) {
+    // (A scalar loop: the bracket's logarithm; paid only by sets.)
+    const double re_per_speed_chord = common_.density / common_.viscosity;
+    reynolds_outside_ = 0;
+    for (std::size_t i = 0; i < size(); ++i) {
+      const double re = re_per_speed_chord * u_[i] * chord_[i];
+      const ReynoldsBracket br = set->bracket(re);
+      reynolds_[i] = re;
+      reynolds_lo_[i] = br.lo;
+      reynolds_hi_[i] = br.hi;
+      reynolds_w_[i] = br.w;
+      reynolds_alpha_min_[i] = br.alpha_min;
+      reynolds_alpha_max_[i] = br.alpha_max;
+      reynolds_outside_ += br.outside ? 1 : 0;
+    }
+    if (stall_.enabled())
+      stall_.set_reynolds(reynolds_lo_.data(), reynolds_hi_.data(), reynolds_w_.data(),
+                          reynolds_alpha_min_.data(), reynolds_alpha_max_.data());
+  }
 }
 
 // alpha_unsteady and the wake-induced angle from q_eff; below kSpeedFloor the angle is the
@@ -135,6 +169,21 @@ void SectionArray::lift_all(std::size_t n, const double* alpha_eff, double* cl,
                             double* slope) const {
   if (stall_.enabled()) {
     stall_.lift_all(alpha_eff, cl, slope);
+  } else if (common_.reynolds_set) {
+    detail::run_vectorised([&]() FLAPIR_INLINE_BODY {
+      const PolarTable set = common_.reynolds_set->table();
+      const double* __restrict a_min = reynolds_alpha_min_.data();
+      const double* __restrict a_max = reynolds_alpha_max_.data();
+      const int* __restrict lo = reynolds_lo_.data();
+      const int* __restrict hi = reynolds_hi_.data();
+      const double* __restrict w = reynolds_w_.data();
+#pragma omp simd
+      for (std::size_t i = 0; i < n; ++i) {
+        const PolarPoint pp = BracketTable{set, lo[i], hi[i], w[i], a_min[i], a_max[i]}.lookup(alpha_eff[i]);
+        cl[i] = pp.cl;
+        slope[i] = pp.cl_slope;
+      }
+    });
   } else {
     PolarLiftCurves(*common_.polar).lift_all(n, alpha_eff, cl, slope);
   }
@@ -149,6 +198,30 @@ int SectionArray::compute_loads(const double* alpha_induced) {
       stall_.enabled()
           ? stall_.update(loads_.alpha_eff.data(), loads_.cl.data(), loads_.cd.data(),
                           cm_quarter_.data())
+      : common_.reynolds_set
+          ? detail::run_vectorised([&]() FLAPIR_INLINE_BODY {
+              const PolarTable set = common_.reynolds_set->table();
+              const double* __restrict a_min = reynolds_alpha_min_.data();
+              const double* __restrict a_max = reynolds_alpha_max_.data();
+              const int* __restrict lo = reynolds_lo_.data();
+              const int* __restrict hi = reynolds_hi_.data();
+              const double* __restrict w = reynolds_w_.data();
+              const double* __restrict alpha_eff = loads_.alpha_eff.data();
+              double* __restrict cl = loads_.cl.data();
+              double* __restrict cd = loads_.cd.data();
+              double* __restrict cm = cm_quarter_.data();
+              int outside = 0;
+#pragma omp simd reduction(+ : outside)
+              for (std::size_t i = 0; i < n; ++i) {
+                const PolarPoint pp =
+                    BracketTable{set, lo[i], hi[i], w[i], a_min[i], a_max[i]}.lookup(alpha_eff[i]);
+                cl[i] = pp.cl;
+                cd[i] = pp.cd;
+                cm[i] = pp.cm;
+                outside += pp.out_of_range ? 1 : 0;
+              }
+              return outside;
+            })
           : detail::run_vectorised([&]() FLAPIR_INLINE_BODY {
               const PolarTable polar = common_.polar->table();
               const double* __restrict alpha_eff = loads_.alpha_eff.data();

@@ -99,7 +99,10 @@ Wing::Wing(const WingDesign& design, const FlightCondition& flight, double frequ
   common.moment_axis = design.geometry.moment_axis;
   common.density = flight.density;
   common.polar = design_.airfoil.get();
+  common.reynolds_set = design_.reynolds_set.get();
+  common.viscosity = flight.viscosity;
   common.dynamic_stall = design_.dynamic_stall;
+  common.dynamic_stall_set = design_.dynamic_stall_set;
   common.wagner = settings.wagner == WagnerModel::kJones ? kJonesWagner : kAccurateWagner;
   sections_ = SectionArray(chords, common);
   if (mode_ != FiniteSpanMode::kNone) {
@@ -263,6 +266,12 @@ WingStep Wing::evaluate(double t, double dt, bool first, bool finite_span, const
   // P = -sum(f . v + m omega . e_s) (model.md §4), v = v_root + r S the element's velocity in the
   // flight-path frame: with body motion P includes the work of the heave and the body's pitch.
   out.out_of_range = sections_.compute_loads(alpha_i_.data());
+  if (design_.reynolds_set) {
+    out.reynolds_outside = sections_.reynolds_outside();
+    const auto [re_lo, re_hi] = std::minmax_element(sections_.reynolds(), sections_.reynolds() + n);
+    out.reynolds_min = *re_lo;
+    out.reynolds_max = *re_hi;
+  }
   const SectionLoadArrays& loads = sections_.loads();
   const auto [lowest, highest] = std::minmax_element(loads.alpha_eff.begin(), loads.alpha_eff.end());
   out.alpha_eff_min_deg = *lowest / kDeg;

@@ -1,11 +1,14 @@
 // Solver speed (README "Speed"): time per step of one wing with 50 elements, with and without
 // the finite-span correction, and one evaluation of the shipped default design; each with
-// dynamic stall (the default design's setting) and on the same polar without it ("Static").
+// dynamic stall (the default design's setting) and on the same polar without it ("Static");
+// and the evaluation on XFOIL's NACA 8306 Reynolds-number set (Re 30k-200k) instead of the
+// one 60k polar ("ReynoldsSet").
 // Run: build/tests/benchmarks/solver_benchmark
 #include <benchmark/benchmark.h>
 
 #include "flapir/physics/flapping_mav.hpp"
 #include "flapir/io/config_loader.hpp"
+#include "../fixtures.hpp"
 
 namespace {
 
@@ -39,16 +42,22 @@ void BM_StepNoFiniteSpan50Static(benchmark::State& state) { step(state, false, f
 
 // Building and simulating the default design (averages only, no history, no files): what
 // one optimiser evaluation costs.
-void evaluate(benchmark::State& state, bool dynamic_stall) {
-  const flapir::Design d = default_design(dynamic_stall);
+void evaluate(benchmark::State& state, const flapir::Design& d) {
   for (auto _ : state) {
     flapir::FlappingMAV mav(d);
     benchmark::DoNotOptimize(mav.simulate().mean.thrust);
   }
 }
 
-void BM_EvaluateDefaultDesign(benchmark::State& state) { evaluate(state, true); }
-void BM_EvaluateDefaultDesignStatic(benchmark::State& state) { evaluate(state, false); }
+void BM_EvaluateDefaultDesign(benchmark::State& state) { evaluate(state, default_design(true)); }
+void BM_EvaluateDefaultDesignStatic(benchmark::State& state) { evaluate(state, default_design(false)); }
+
+void BM_EvaluateDefaultDesignReynoldsSet(benchmark::State& state) {
+  evaluate(state, flapir::test::on_naca8306_reynolds_set(default_design(true)));
+}
+void BM_EvaluateDefaultDesignReynoldsSetStatic(benchmark::State& state) {
+  evaluate(state, flapir::test::on_naca8306_reynolds_set(default_design(false)));
+}
 
 }  // namespace
 
@@ -58,4 +67,6 @@ BENCHMARK(BM_StepNoFiniteSpan50)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_StepNoFiniteSpan50Static)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_EvaluateDefaultDesign)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_EvaluateDefaultDesignStatic)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_EvaluateDefaultDesignReynoldsSet)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_EvaluateDefaultDesignReynoldsSetStatic)->Unit(benchmark::kMillisecond);
 BENCHMARK_MAIN();

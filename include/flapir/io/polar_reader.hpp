@@ -1,6 +1,7 @@
 // Reading airfoil polars: XFOIL / XFLR5 polar files and plain column files.
 #pragma once
 
+#include <limits>
 #include <memory>
 #include <string>
 
@@ -18,5 +19,14 @@ namespace flapir::io {
 // (see AirfoilPolar). Throws InputError naming the file and line for a missing file, a
 // non-numeric value, a short row, or fewer than 2 distinct angles.
 std::shared_ptr<const AirfoilPolar> read_polar(const std::string& path);
+
+// What an XFOIL or XFLR5 polar's header says: the airfoil's name (the "Calculated polar for:"
+// line, trimmed) and the Reynolds number (the "Re = 0.060 e 6" field); empty and NaN when the
+// file does not say (plain columns). Throws InputError as read_polar for an unreadable file.
+struct PolarHeader {
+  std::string airfoil;
+  double reynolds = std::numeric_limits<double>::quiet_NaN();
+};
+PolarHeader read_polar_header(const std::string& path);
 
 }  // namespace flapir::io

@@ -34,8 +34,8 @@ std::string summary_yaml(const Summary& summary, const std::vector<PolarUse>& po
 std::string summary_table(const Summary& summary);
 
 // One warning line per wing whose elements left its polar's angle range in the averaged
-// cycles: the fraction of element-steps, the angles reached and the polar's range (empty when
-// none did).
+// cycles: the fraction of element-steps, the angles reached and the polar's range; and one per
+// wing whose elements left its Reynolds-number set's range, likewise (empty when none did).
 std::string polar_use_warnings(const std::vector<PolarUse>& polar_use);
 
 }  // namespace flapir::io

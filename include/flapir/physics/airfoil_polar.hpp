@@ -47,8 +47,9 @@ struct PolarTable {
   };
   Segment locate(double angle) const;
   // The coefficients at a located angle: of this table, or of another with the same rows
-  // (dynamic stall's separation curve). Branch-free.
-  PolarPoint at(const Segment& s) const;
+  // (dynamic stall's separation curve), or of the member whose rows start at `offset` in a
+  // stacked table (ReynoldsPolarSet). Branch-free.
+  PolarPoint at(const Segment& s, int offset = 0) const;
   // Linear interpolation at `angle` (rad): AirfoilPolar::lookup's contract, at(locate(angle)).
   PolarPoint lookup(double angle) const { return at(locate(angle)); }
 };
@@ -122,8 +123,8 @@ FLAPIR_ALWAYS_INLINE PolarTable::Segment PolarTable::locate(double a_in) const {
   return {i, (a - alpha[i]) / (alpha[i + 1] - alpha[i]), below, above};
 }
 
-FLAPIR_ALWAYS_INLINE PolarPoint PolarTable::at(const Segment& s) const {
-  const int i = s.i;
+FLAPIR_ALWAYS_INLINE PolarPoint PolarTable::at(const Segment& s, int offset) const {
+  const int i = offset + s.i, first = offset, last = offset + last_row;
   const double w = s.w;
   const double cl_in = cl[i] + w * (cl[i + 1] - cl[i]);
   const double cd_in = cd[i] + w * (cd[i + 1] - cd[i]);
@@ -132,9 +133,9 @@ FLAPIR_ALWAYS_INLINE PolarPoint PolarTable::at(const Segment& s) const {
   // An outside angle holds the first or the last row.
   const bool out = s.below || s.above;
   using detail::select;
-  return {select(out, select(s.below, cl[0], cl[last_row]), cl_in),
-          select(out, select(s.below, cd[0], cd[last_row]), cd_in),
-          select(out, select(s.below, cm[0], cm[last_row]), cm_in), select(out, 0.0, slope_in), out};
+  return {select(out, select(s.below, cl[first], cl[last]), cl_in),
+          select(out, select(s.below, cd[first], cd[last]), cd_in),
+          select(out, select(s.below, cm[first], cm[last]), cm_in), select(out, 0.0, slope_in), out};
 }
 
 }  // namespace flapir

@@ -13,6 +13,7 @@
 #include "flapir/physics/airfoil_polar.hpp"
 #include "flapir/physics/leishman_beddoes.hpp"
 #include "flapir/physics/motion.hpp"
+#include "flapir/physics/polar_set.hpp"
 
 namespace flapir {
 
@@ -21,6 +22,7 @@ struct FlightCondition {
   double speed = 0.0;           // V_inf, m/s (0 = hover)
   double density = 1.225;       // rho, kg/m^3
   double axis_angle_deg = 0.0;  // gamma: flapping-axis angle to the flight path, nose up (deg)
+  double viscosity = 1.789e-5;  // mu, dynamic viscosity, Pa s (ISA sea level): Re = rho U c / mu
   // Reference speed for coefficients when speed == 0 (m/s); 0 = use the mean wing-tip speed.
   double hover_reference_speed = 0.0;
 };
@@ -67,9 +69,16 @@ struct WingDesign {
   std::string name = "wing";
   WingGeometry geometry;
   std::shared_ptr<const AirfoilPolar> airfoil;  // required
+  // The airfoil's polars at several Reynolds numbers, interpolated by each element's Reynolds
+  // number (flapir/physics/polar_set.hpp), or null: `airfoil` at every Reynolds number. With a
+  // set, `airfoil` is its first member.
+  std::shared_ptr<const ReynoldsPolarSet> reynolds_set;
   // Dynamic stall on `airfoil` (model.md §6; its polar() must be `airfoil`), or null: attached
   // flow on the static polar. Design files default to Leishman–Beddoes.
   std::shared_ptr<const LeishmanBeddoesAirfoil> dynamic_stall;
+  // With a Reynolds-number set and dynamic stall: the model on every polar of the set (then
+  // `dynamic_stall` is its first polar's).
+  std::shared_ptr<const LeishmanBeddoesSet> dynamic_stall_set;
   WingKinematics kinematics;
 };
 

@@ -58,12 +58,18 @@ struct Summary {
 // How one wing pair's elements used their polar over the averaged cycles of the last
 // simulate(): the fraction of element-steps whose effective angle fell outside the polar's
 // angle range (where the table is held at its end rows), the effective angles reached and the
-// polar's range.
+// polar's range; with a Reynolds-number set, the range any of its polars covers (each element
+// is out of the polar outside the range of the two polars it interpolates), and the fraction of element-steps outside its Reynolds range (held at its first or
+// last polar), the element Reynolds numbers reached and the set's range (0 without a set).
 struct PolarUse {
-  std::string wing, polar;  // the wing's and the polar's names
+  std::string wing, polar;  // the wing's and the polar's (or set's) names
   double out_of_range_fraction = 0.0;
   double alpha_min_deg = 0.0, alpha_max_deg = 0.0;  // effective angles reached
   double polar_min_deg = 0.0, polar_max_deg = 0.0;  // the polar's angle range
+  bool reynolds_set = false;
+  double reynolds_outside_fraction = 0.0;
+  double reynolds_min = 0.0, reynolds_max = 0.0;            // reached
+  double set_reynolds_min = 0.0, set_reynolds_max = 0.0;    // the set's range
 };
 
 // One named averaged result, e.g. {"mean.lift_N", 2.25}. Names: "<set>.<quantity>" with set

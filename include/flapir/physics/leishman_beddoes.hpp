@@ -49,6 +49,10 @@
 // Sheng et al.'s angle-based onset criterion [4] is not used: the Cn1 criterion keeps OpenFAST's
 // parameters meaningful, so that tuned AeroDyn tables carry over.
 //
+// On a Reynolds-number set (LeishmanBeddoesSet) every polar has its own parameters; an element
+// takes them interpolated linearly in log Re with its coefficients' weight (polar_set.hpp), and
+// its static and separation tables at its bracket, for the step.
+//
 // Recurrences are the mid-point ones of [1] (eq. 16 form): D_n = D_{n-1} E + (x_n - x_{n-1})
 // sqrt(E), E = exp(-ds / T), with ds = 2 U dt / c the reduced-time step of the section (varying
 // incident speed included); ds = 0 (zero speed) holds every state.
@@ -61,6 +65,7 @@
 #include <vector>
 
 #include "flapir/physics/airfoil_polar.hpp"
+#include "flapir/physics/polar_set.hpp"
 
 namespace flapir {
 
@@ -136,6 +141,33 @@ class LeishmanBeddoesAirfoil {
   AirfoilPolar separation_;
 };
 
+// Dynamic stall on a Reynolds-number set (flapir/physics/polar_set.hpp): each polar's
+// parameters derived from it as for one polar, with the same overrides on every one, and its
+// separation curve on the set's common angle grid (held at its ends beyond the polar's range).
+// An element interpolates the parameters linearly in log Re between the two polars of its
+// bracket, with the weight of the coefficients, so that the model and the static tables it
+// departs from are those of one Reynolds number.
+class LeishmanBeddoesSet {
+ public:
+  // Throws DynamicStallError as LeishmanBeddoesAirfoil does for any polar, the message naming
+  // the polar.
+  LeishmanBeddoesSet(std::shared_ptr<const ReynoldsPolarSet> polars,
+                     std::vector<ParameterOverride> overrides);
+  const ReynoldsPolarSet& polars() const { return *polars_; }
+  // Polar j's model (its parameters, derived or given).
+  const LeishmanBeddoesAirfoil& member(std::size_t j) const { return *members_[j]; }
+  const std::shared_ptr<const LeishmanBeddoesAirfoil>& member_pointer(std::size_t j) const {
+    return members_[j];
+  }
+  // The separation curves on the common grid, stacked like polars().table().
+  PolarTable separation_table() const { return separation_.table(); }
+
+ private:
+  std::shared_ptr<const ReynoldsPolarSet> polars_;
+  std::vector<std::shared_ptr<const LeishmanBeddoesAirfoil>> members_;
+  StackedPolars separation_;
+};
+
 namespace detail {
 // One element's states after a step (LeishmanBeddoesArray holds them as arrays): the attached
 // normal force and its pressure-lag deficiency, f' and its deficiency, alpha_f and its
@@ -159,8 +191,15 @@ class LeishmanBeddoesArray {
  public:
   LeishmanBeddoesArray() = default;
   LeishmanBeddoesArray(std::size_t n, std::shared_ptr<const LeishmanBeddoesAirfoil> airfoil);
+  // On a Reynolds-number set: set_reynolds() gives each element's bracket before every step.
+  LeishmanBeddoesArray(std::size_t n, std::shared_ptr<const LeishmanBeddoesSet> set);
 
-  bool enabled() const { return airfoil_ != nullptr; }
+  bool enabled() const { return airfoil_ != nullptr || set_ != nullptr; }
+  // On a set: each element's Reynolds bracket for the coming step (arrays of size(): member
+  // row offsets lo, hi in the set's table, weight w of hi, angle range [alpha_min, alpha_max]
+  // of both); call before start() or begin_step(). Interpolates the parameters.
+  void set_reynolds(const int* lo, const int* hi, const double* w, const double* alpha_min,
+                    const double* alpha_max);
   std::size_t size() const { return n_; }
   void start();
   // Commits the last update() and takes the reduced-time increments ds (size(), >= 0).
@@ -184,6 +223,19 @@ class LeishmanBeddoesArray {
     std::vector<double> le_separated, separating, loading;
     void assign(std::size_t n);
   };
+  // On a set, per element: the interpolated parameters the model uses, and the bracket.
+  struct ElementParameters {
+    std::vector<double> alpha0, C_nalpha, Cn1, Cn2, T_f0, T_V0, T_p, T_VL, St_sh, x_cp_bar, eta_e,
+        UACutout;
+    std::vector<double> w, alpha_min, alpha_max;
+    std::vector<int> lo, hi;
+    void assign(std::size_t n);
+  };
+  // Element i's parameters (the airfoil's, or on a set its interpolated ones).
+  LeishmanBeddoesParameters parameters(std::size_t i) const;
+  // Element i's static and separation tables (on a set: at its bracket).
+  BracketTable static_table(std::size_t i) const;
+  BracketTable separation_table(std::size_t i) const;
   // Element i's held state (the steady state at alpha_e on the first step).
   detail::LeishmanBeddoesState held(std::size_t i, double alpha_e) const;
   // The first step: holds the steady state at each element's angle alpha_e.
@@ -192,9 +244,15 @@ class LeishmanBeddoesArray {
   template <bool kTrial>
   int step_elements(const double* alpha_e, double* cl, double* slope, double* cd, double* cm,
                     States* next) const;
+  template <bool kTrial, class Airfoil>
+  int element_loop(const Airfoil& airfoil, const double* alpha_e, double* cl, double* slope,
+                   double* cd, double* cm, States* next) const;
   std::size_t n_ = 0;
-  std::shared_ptr<const LeishmanBeddoesAirfoil> airfoil_;
-  PolarTable polar_table_{}, separation_table_{};  // the airfoil's tables (valid while it lives)
+  std::shared_ptr<const LeishmanBeddoesAirfoil> airfoil_;  // one polar, or
+  std::shared_ptr<const LeishmanBeddoesSet> set_;          // a Reynolds-number set
+  // The airfoil's tables, or the set's stacked ones (valid while it lives).
+  PolarTable polar_table_{}, separation_table_{};
+  ElementParameters element_;  // on a set
   States held_, next_;
   // Per step: ds and sqrt(exp(-ds / T)) for T_p, T_f0, T_V0.
   std::vector<double> ds_, e_p_, e_f_, e_v_;

@@ -18,6 +18,7 @@
 #include "flapir/physics/airfoil_polar.hpp"
 #include "flapir/physics/leishman_beddoes.hpp"
 #include "flapir/physics/lifting_line.hpp"
+#include "flapir/physics/polar_set.hpp"
 #include "flapir/physics/wagner.hpp"
 
 namespace flapir {
@@ -33,9 +34,15 @@ struct SectionParameters {
   double moment_axis = 0.25; // chordwise position for the reported moment
   double density = 1.225;    // rho, kg/m^3
   const AirfoilPolar* polar = nullptr;  // not owned; outlives the section
+  // A Reynolds-number set (not owned; outlives the section), or null: `polar` at every
+  // Reynolds number. With a set, the coefficients interpolate by Re = rho U c / viscosity.
+  const ReynoldsPolarSet* reynolds_set = nullptr;
+  double viscosity = 1.789e-5;  // mu, Pa s
   // Dynamic stall on `polar` (its polar() is the same table), or null: the circulatory
   // coefficients are then the static polar's at the effective angle.
   std::shared_ptr<const LeishmanBeddoesAirfoil> dynamic_stall;
+  // With `reynolds_set`: dynamic stall on its polars (`dynamic_stall` is then ignored), or null.
+  std::shared_ptr<const LeishmanBeddoesSet> dynamic_stall_set;
   // The Wagner function of the circulatory lag (model.md §2).
   WagnerFunction wagner = kAccurateWagner;
 };
@@ -111,6 +118,10 @@ class SectionArray final : public SectionLiftCurves {
   // angle alpha_n (rad, unwrapped: continuous across reversed flow), and the unsteady
   // (wake-lagged) three-quarter-chord angle alpha_unsteady (rad).
   const double* speed() const { return u_.data(); }
+  // With a Reynolds-number set: each element's Reynolds number at the last step, and how many
+  // lay outside the set's Reynolds range (held at its first or last polar).
+  const double* reynolds() const { return reynolds_.data(); }
+  int reynolds_outside() const { return reynolds_outside_; }
   const double* alpha_geometric() const { return alpha_n_.data(); }
   const double* alpha_unsteady() const { return alpha_us_.data(); }
 
@@ -131,6 +142,12 @@ class SectionArray final : public SectionLiftCurves {
   std::vector<double> ds_, cm_quarter_;  // reduced-time step; c_m about the quarter chord
   LeishmanBeddoesArray stall_;
   SectionLoadArrays loads_;
+  // With a Reynolds-number set, per element: Re, its bracket in the set's table (member row
+  // offsets, the upper member's weight, the angle range of both); and the step's count outside
+  // the Re range.
+  std::vector<double> reynolds_, reynolds_w_, reynolds_alpha_min_, reynolds_alpha_max_;
+  std::vector<int> reynolds_lo_, reynolds_hi_;
+  int reynolds_outside_ = 0;
 };
 
 // One blade element: a SectionArray of size one, for 2-D studies and tests.

@@ -23,6 +23,10 @@ struct WingStep {
   double flap_rate = 0.0;      // d beta / dt, rad/s (downstroke: < 0)
   Eigen::Vector3d tip = Eigen::Vector3d::Zero();  // wing-tip position in body axes, m
   int out_of_range = 0;        // elements whose effective angle left the polar
+  // With a Reynolds-number set: elements outside its Reynolds range, and the least and greatest
+  // element Reynolds numbers (0 without a set).
+  int reynolds_outside = 0;
+  double reynolds_min = 0.0, reynolds_max = 0.0;
   // Effective angle of attack (the angle entering the polar, deg): its least and greatest over
   // the elements, and at the elements nearest 25, 50 and 75 % of the span (kAngleStations).
   double alpha_eff_min_deg = 0.0, alpha_eff_max_deg = 0.0;
