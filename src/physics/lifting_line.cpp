@@ -79,16 +79,56 @@ LiftingLine::LiftingLine(const std::vector<double>& edges, const std::vector<dou
   downwash_.resize(n);
   slope_.resize(n);
   half_chord_slope_.resize(n);
-  jacobian_.resize(n, n);
-  lu_ = Eigen::PartialPivLU<Eigen::MatrixXd>(n);
+  lu_.resize(n, n);
+  pivots_.assign(static_cast<std::size_t>(n), 0);
   factor(Eigen::VectorXd::Constant(n, 2.0 * std::numbers::pi));
 }
 
 void LiftingLine::factor(const Eigen::VectorXd& slopes) {
+  // J = I + diag(c_i a_i / 2) K (the derivative of eq. 3.37 in Gamma).
   half_chord_slope_ = 0.5 * chord_.cwiseProduct(slopes);
-  jacobian_ = half_chord_slope_.asDiagonal() * k_;
-  jacobian_.diagonal().array() += 1.0;
-  lu_.compute(jacobian_);
+  lu_.noalias() = half_chord_slope_.asDiagonal() * k_;
+  lu_.diagonal().array() += 1.0;
+  // Right-looking LU with partial pivoting, in place (Golub & Van Loan, Alg. 3.4.1); a zero
+  // pivot leaves inf or NaN, which the iteration treats as a failed step.
+  const auto n = static_cast<int>(lu_.rows());
+  double* a = lu_.data();
+  int* piv = pivots_.data();
+  detail::run_vectorised([&]() FLAPIR_INLINE_BODY {
+    for (int k = 0; k < n; ++k) {
+      int p = k;
+      for (int i = k + 1; i < n; ++i)
+        if (std::abs(a[i + k * n]) > std::abs(a[p + k * n])) p = i;
+      piv[k] = p;
+      if (p != k)
+        for (int j = 0; j < n; ++j) std::swap(a[k + j * n], a[p + j * n]);
+      const double inv = 1.0 / a[k + k * n];
+      double* __restrict lower = a + k * n;
+      for (int i = k + 1; i < n; ++i) lower[i] *= inv;
+      for (int j = k + 1; j < n; ++j) {
+        double* __restrict column = a + j * n;
+        const double u = column[k];
+        for (int i = k + 1; i < n; ++i) column[i] -= lower[i] * u;
+      }
+    }
+  });
+}
+
+void LiftingLine::solve_step() {
+  const auto n = static_cast<int>(lu_.rows());
+  const double* a = lu_.data();
+  step_ = residual_;
+  double* x = step_.data();
+  for (int k = 0; k < n; ++k) std::swap(x[k], x[pivots_[static_cast<std::size_t>(k)]]);
+  for (int j = 0; j < n; ++j) {  // L y = P r, L unit lower, by columns
+    const double y = x[j];
+    for (int i = j + 1; i < n; ++i) x[i] -= a[i + j * n] * y;
+  }
+  for (int j = n - 1; j >= 0; --j) {  // U x = y, by columns
+    x[j] /= a[j + j * n];
+    const double xj = x[j];
+    for (int i = 0; i < j; ++i) x[i] -= a[i + j * n] * xj;
+  }
 }
 
 double LiftingLine::evaluate(const double* speed, const double* alpha_unsteady,
@@ -164,7 +204,7 @@ int LiftingLine::newton(const double* speed, const double* alpha_unsteady,
     // Jacobian from the current slopes when the stored one no longer gives fast convergence.
     if (norm > kSlowConvergence * last_norm) factor(slope_);
     last_norm = norm;
-    step_.noalias() = lu_.solve(residual_);
+    solve_step();
     // Backtracking: past c_l,max the slopes jump, and a full step can overshoot.
     previous_ = gamma_;
     double lambda = 1.0;

@@ -87,7 +87,10 @@ class LiftingLine {
   }
 
  private:
+  // The Jacobian at `slopes` (dc_l/dalpha per strip), factored in place into lu_ and pivots_.
   void factor(const Eigen::VectorXd& slopes);
+  // step_ = J^-1 residual_ with the last factor().
+  void solve_step();
   // Newton's iteration from the current circulation (the contract of solve, one start).
   int newton(const double* speed, const double* alpha_unsteady, const SectionLiftCurves& lift,
              double tolerance, int max_iterations, double* alpha_induced);
@@ -97,8 +100,11 @@ class LiftingLine {
   Eigen::MatrixXd k_;         // downwash influence, 1/m
   Eigen::VectorXd chord_, gamma_, previous_, best_, residual_, step_, downwash_, slope_;
   Eigen::VectorXd half_chord_slope_, trial_alpha_, trial_cl_;
-  Eigen::MatrixXd jacobian_;
-  Eigen::PartialPivLU<Eigen::MatrixXd> lu_;
+  // The Jacobian's LU factors with partial pivoting (column-major, L unit lower, U upper) and
+  // the row swapped with each row k (a hand-written factorisation: at 20 strips Eigen's
+  // PartialPivLU took a quarter of an evaluation with dynamic stall).
+  Eigen::MatrixXd lu_;
+  std::vector<int> pivots_;
   bool converged_ = false;
   Eigen::VectorXd last_solution_, solution_before_;  // the last two solutions (predictor)
   int solutions_ = 0;                                // solves since reset()
