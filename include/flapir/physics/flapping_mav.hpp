@@ -59,8 +59,9 @@ struct Summary {
 // simulate(): the fraction of element-steps whose effective angle fell outside the polar's
 // angle range (where the table is held at its end rows), the effective angles reached and the
 // polar's range; with a Reynolds-number set, the range any of its polars covers (each element
-// is out of the polar outside the range of the two polars it interpolates), and the fraction of element-steps outside its Reynolds range (held at its first or
-// last polar), the element Reynolds numbers reached and the set's range (0 without a set).
+// is out of the polar outside the range of the two polars it interpolates), and the fraction
+// of element-steps outside its Reynolds range (held at its first or last polar), the element
+// Reynolds numbers reached and the set's range (0 without a set).
 struct PolarUse {
   std::string wing, polar;  // the wing's and the polar's (or set's) names
   double out_of_range_fraction = 0.0;

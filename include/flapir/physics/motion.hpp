@@ -51,7 +51,6 @@ class FourierSeries {
   MotionState evaluate(double t) const;
   // Sum over the terms of |amplitude * omega|: a bound on |rate|.
   double rate_bound() const { return rate_bound_; }
-  bool empty() const { return terms_.empty(); }
 
  private:
   struct Term {
