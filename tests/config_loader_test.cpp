@@ -324,6 +324,8 @@ TEST(ConfigLoader, BadReynoldsSetsAreRefusedWithLineAndKey) {
   expect_error(with({low, plain}), {13, "wings[0].airfoil[1]", "give {polar: FILE, reynolds: RE}"});
   expect_error(with({low, "{polar: " + plain + ", reynold: 2e5}"}),
                {13, "wings[0].airfoil[1].reynold", "did you mean 'reynolds'"});
+  expect_error(with({low, "{polar: " + plain + ", reynolds: -2e5}"}),
+               {13, "wings[0].airfoil[1].reynolds", "must be a Reynolds number > 0"});
   expect_error(with({low}), {12, "wings[0].airfoil", "at least 2 polars"});
   expect_error(with({low, high + "_missing"}), {13, "wings[0].airfoil[1]", "polar file not found"});
   // Dynamic stall (the default) on a set: every polar's parameters, checked per polar.

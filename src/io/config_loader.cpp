@@ -269,7 +269,13 @@ std::shared_ptr<const ReynoldsPolarSet> read_polar_set(const Section& s, const s
       e.only({"polar", "reynolds"});
       e.require("polar", "the polar file");
       m.polar = read_wing_polar(s, e.raw("polar"), e.key("polar"), base_dir, notes, &header);
-      if (e.has("reynolds")) header.reynolds = e.number("reynolds", 0.0);
+      if (e.has("reynolds")) {
+        header.reynolds = e.number("reynolds", 0.0);
+        if (!(std::isfinite(header.reynolds) && header.reynolds > 0.0))
+          throw InputError(s.file(), line_of(e.raw("reynolds")), e.key("reynolds"),
+                           "must be a Reynolds number > 0 (got " +
+                               io::detail::number_text(header.reynolds) + ")");
+      }
     } else {
       m.polar = read_wing_polar(s, entry, k, base_dir, notes, &header);
     }
