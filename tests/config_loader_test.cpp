@@ -331,7 +331,7 @@ TEST(ConfigLoader, BadReynoldsSetsAreRefusedWithLineAndKey) {
   // Dynamic stall (the default) on a set: every polar's parameters, checked per polar.
   const io::LoadedDesign stall = io::load_design(write_config(replace(with({low, high}), "    dynamic_stall: none\n", "")));
   ASSERT_TRUE(stall.design.wings[0].dynamic_stall_set);
-  EXPECT_EQ(stall.design.wings[0].dynamic_stall, stall.design.wings[0].dynamic_stall_set->member_pointer(0));
+  EXPECT_EQ(stall.design.wings[0].dynamic_stall, stall.design.wings[0].dynamic_stall_set->member(0));
   expect_error(replace(with({low, high}), "    dynamic_stall: none\n",
                        "    dynamic_stall_parameters: {T_p: -1}\n"),
                {20, "wings[0].dynamic_stall_parameters.T_p", "must be > 0"});

@@ -41,7 +41,7 @@ inline Design on_naca8306_reynolds_set(Design d) {
   if (w.dynamic_stall) {
     w.dynamic_stall_set =
         std::make_shared<const LeishmanBeddoesSet>(w.reynolds_set, std::vector<ParameterOverride>{});
-    w.dynamic_stall = w.dynamic_stall_set->member_pointer(0);
+    w.dynamic_stall = w.dynamic_stall_set->member(0);
   }
   return d;
 }

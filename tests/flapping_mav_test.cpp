@@ -304,7 +304,7 @@ TEST(FlappingMAV, ReynoldsSetOfOnePolarGivesThatPolarsResultsBitForBit) {
         std::vector<ReynoldsPolar>{{3e4, w.airfoil}, {6e4, w.airfoil}, {1e5, w.airfoil}});
     if (dynamic_stall) {
       w.dynamic_stall_set = std::make_shared<const LeishmanBeddoesSet>(w.reynolds_set, std::vector<ParameterOverride>{});
-      w.dynamic_stall = w.dynamic_stall_set->member_pointer(0);
+      w.dynamic_stall = w.dynamic_stall_set->member(0);
     }
     History ha, hb;
     const Summary a = FlappingMAV(single).simulate(&ha), b = FlappingMAV(set).simulate(&hb);

@@ -197,7 +197,7 @@ void read_dynamic_stall(const Section& s, WingDesign& w) {
   try {
     if (w.reynolds_set) {
       w.dynamic_stall_set = std::make_shared<const LeishmanBeddoesSet>(w.reynolds_set, overrides);
-      w.dynamic_stall = w.dynamic_stall_set->member_pointer(0);
+      w.dynamic_stall = w.dynamic_stall_set->member(0);
     } else {
       w.dynamic_stall = std::make_shared<const LeishmanBeddoesAirfoil>(w.airfoil, overrides);
     }

@@ -341,20 +341,15 @@ LeishmanBeddoesSet::LeishmanBeddoesSet(std::shared_ptr<const ReynoldsPolarSet> p
       os << "the set's polar at Re " << m.reynolds << ": " << e.what();
       throw DynamicStallError(e.key(), os.str());
     }
-    std::vector<PolarRow> rows;
-    for (const double a : polars_->grid_deg())
-      rows.push_back({a, members_.back()->separation().lookup(a * kDeg).cl, 0.0, 0.0});
-    curves.push_back(std::make_shared<const AirfoilPolar>(m.polar->name() + " (separation curve)", rows));
+    curves.push_back(resample(members_.back()->separation(), polars_->grid_deg()));
   }
   separation_ = StackedPolars(std::move(curves));
 }
 
 void LeishmanBeddoesArray::ElementParameters::assign(std::size_t n) {
-  for (std::vector<double>* v : {&alpha0, &C_nalpha, &Cn1, &Cn2, &T_f0, &T_V0, &T_p, &T_VL, &St_sh,
-                                 &x_cp_bar, &eta_e, &UACutout, &w, &alpha_min, &alpha_max})
-    v->assign(n, 0.0);
-  lo.assign(n, 0);
-  hi.assign(n, 0);
+#define FLAPIR_LB_ADDRESS(f) &f,
+  for (std::vector<double>* v : {FLAPIR_LB_INTERPOLATED(FLAPIR_LB_ADDRESS)}) v->assign(n, 0.0);
+#undef FLAPIR_LB_ADDRESS
 }
 
 void LeishmanBeddoesArray::States::assign(std::size_t n) {
@@ -379,72 +374,37 @@ LeishmanBeddoesArray::LeishmanBeddoesArray(std::size_t n, std::shared_ptr<const 
   next_.assign(n);
   for (std::vector<double>* v : {&ds_, &e_p_, &e_f_, &e_v_}) v->assign(n, 0.0);
   element_.assign(n);
-  // Until the first set_reynolds(): every element on the first polar.
-  const AirfoilPolar& first = *set_->polars().members().front().polar;
-  const std::vector<int> offsets(n, 0);
-  const std::vector<double> weights(n, 0.0), lows(n, first.alpha_min_rad()),
-      highs(n, first.alpha_max_rad());
-  set_reynolds(offsets.data(), offsets.data(), weights.data(), lows.data(), highs.data());
 }
 
-void LeishmanBeddoesArray::set_reynolds(const int* lo, const int* hi, const double* w,
-                                        const double* alpha_min, const double* alpha_max) {
+void LeishmanBeddoesArray::set_reynolds(const ReynoldsBrackets& brackets) {
+  brackets_ = &brackets;
   const int rows = set_->polars().rows();
   ElementParameters& e = element_;
   for (std::size_t i = 0; i < n_; ++i) {
-    const LeishmanBeddoesParameters& a =
-        set_->member(static_cast<std::size_t>(lo[i] / rows)).parameters();
-    const LeishmanBeddoesParameters& b =
-        set_->member(static_cast<std::size_t>(hi[i] / rows)).parameters();
-    const double wi = w[i];
-    const auto blend = [&](double LeishmanBeddoesParameters::*f) { return a.*f + wi * (b.*f - a.*f); };
-    e.alpha0[i] = blend(&LeishmanBeddoesParameters::alpha0);
-    e.C_nalpha[i] = blend(&LeishmanBeddoesParameters::C_nalpha);
-    e.Cn1[i] = blend(&LeishmanBeddoesParameters::Cn1);
-    e.Cn2[i] = blend(&LeishmanBeddoesParameters::Cn2);
-    e.T_f0[i] = blend(&LeishmanBeddoesParameters::T_f0);
-    e.T_V0[i] = blend(&LeishmanBeddoesParameters::T_V0);
-    e.T_p[i] = blend(&LeishmanBeddoesParameters::T_p);
-    e.T_VL[i] = blend(&LeishmanBeddoesParameters::T_VL);
-    e.St_sh[i] = blend(&LeishmanBeddoesParameters::St_sh);
-    e.x_cp_bar[i] = blend(&LeishmanBeddoesParameters::x_cp_bar);
-    e.eta_e[i] = blend(&LeishmanBeddoesParameters::eta_e);
-    e.UACutout[i] = blend(&LeishmanBeddoesParameters::UACutout);
-    e.lo[i] = lo[i];
-    e.hi[i] = hi[i];
-    e.w[i] = wi;
-    e.alpha_min[i] = alpha_min[i];
-    e.alpha_max[i] = alpha_max[i];
+    const auto& a = set_->member(static_cast<std::size_t>(brackets.lo[i] / rows))->parameters();
+    const auto& b = set_->member(static_cast<std::size_t>(brackets.hi[i] / rows))->parameters();
+    const double w = brackets.w[i];
+#define FLAPIR_LB_BLEND(f) e.f[i] = a.f + w * (b.f - a.f);
+    FLAPIR_LB_INTERPOLATED(FLAPIR_LB_BLEND)
+#undef FLAPIR_LB_BLEND
   }
 }
 
 LeishmanBeddoesParameters LeishmanBeddoesArray::parameters(std::size_t i) const {
   if (!set_) return airfoil_->parameters();
   LeishmanBeddoesParameters p;
-  const ElementParameters& e = element_;
-  p.alpha0 = e.alpha0[i];
-  p.C_nalpha = e.C_nalpha[i];
-  p.Cn1 = e.Cn1[i];
-  p.Cn2 = e.Cn2[i];
-  p.T_f0 = e.T_f0[i];
-  p.T_V0 = e.T_V0[i];
-  p.T_p = e.T_p[i];
-  p.T_VL = e.T_VL[i];
-  p.St_sh = e.St_sh[i];
-  p.x_cp_bar = e.x_cp_bar[i];
-  p.eta_e = e.eta_e[i];
-  p.UACutout = e.UACutout[i];
+#define FLAPIR_LB_READ(f) p.f = element_.f[i];
+  FLAPIR_LB_INTERPOLATED(FLAPIR_LB_READ)
+#undef FLAPIR_LB_READ
   return p;
 }
 
 BracketTable LeishmanBeddoesArray::static_table(std::size_t i) const {
-  const ElementParameters& e = element_;
-  return {polar_table_, e.lo[i], e.hi[i], e.w[i], e.alpha_min[i], e.alpha_max[i]};
+  return brackets_->table(polar_table_, i);
 }
 
 BracketTable LeishmanBeddoesArray::separation_table(std::size_t i) const {
-  const ElementParameters& e = element_;
-  return {separation_table_, e.lo[i], e.hi[i], e.w[i], e.alpha_min[i], e.alpha_max[i]};
+  return brackets_->table(separation_table_, i);
 }
 
 void LeishmanBeddoesArray::start() {
@@ -676,24 +636,18 @@ struct OnePolar {
 
 struct OnReynoldsSet {
   PolarTable polar, separation;
-  const double *__restrict alpha0, *__restrict C_nalpha, *__restrict Cn1, *__restrict Cn2,
-      *__restrict T_VL, *__restrict St_sh, *__restrict x_cp_bar, *__restrict eta_e,
-      *__restrict UACutout, *__restrict w, *__restrict alpha_min, *__restrict alpha_max;
+#define FLAPIR_LB_POINTER(f) const double* __restrict f;
+  FLAPIR_LB_INTERPOLATED(FLAPIR_LB_POINTER)
+#undef FLAPIR_LB_POINTER
+  const double *__restrict w, *__restrict alpha_min, *__restrict alpha_max;
   const int *__restrict lo, *__restrict hi;
   template <bool kTrial>
   FLAPIR_ALWAYS_INLINE ElementStep step(std::size_t i, const ElementState& h, double alpha,
                                         double ds, double eh_p, double eh_f, double eh_v) const {
-    // (The parameters element_step reads; T_p, T_f0, T_V0 entered the decay factors.)
     LeishmanBeddoesParameters p;
-    p.alpha0 = alpha0[i];
-    p.C_nalpha = C_nalpha[i];
-    p.Cn1 = Cn1[i];
-    p.Cn2 = Cn2[i];
-    p.T_VL = T_VL[i];
-    p.St_sh = St_sh[i];
-    p.x_cp_bar = x_cp_bar[i];
-    p.eta_e = eta_e[i];
-    p.UACutout = UACutout[i];
+#define FLAPIR_LB_READ(f) p.f = f[i];
+    FLAPIR_LB_INTERPOLATED(FLAPIR_LB_READ)
+#undef FLAPIR_LB_READ
     const BracketTable at_polar{polar, lo[i], hi[i], w[i], alpha_min[i], alpha_max[i]};
     const BracketTable at_separation{separation, lo[i], hi[i], w[i], alpha_min[i], alpha_max[i]};
     return element_step<kTrial>(p, at_polar, at_separation, h, alpha, ds, eh_p, eh_f, eh_v);
@@ -760,11 +714,12 @@ int LeishmanBeddoesArray::step_elements(const double* alpha_e, double* cl, doubl
     });
   }
   return detail::run_vectorised([&]() FLAPIR_INLINE_BODY {
-    const ElementParameters& e = element_;
-    const OnReynoldsSet airfoil{polar_table_, separation_table_, e.alpha0.data(), e.C_nalpha.data(),
-                                e.Cn1.data(), e.Cn2.data(), e.T_VL.data(), e.St_sh.data(),
-                                e.x_cp_bar.data(), e.eta_e.data(), e.UACutout.data(), e.w.data(),
-                                e.alpha_min.data(), e.alpha_max.data(), e.lo.data(), e.hi.data()};
+    const ReynoldsBrackets& b = *brackets_;
+#define FLAPIR_LB_DATA(f) element_.f.data(),
+    const OnReynoldsSet airfoil{polar_table_, separation_table_,
+                                FLAPIR_LB_INTERPOLATED(FLAPIR_LB_DATA) b.w.data(),
+                                b.alpha_min.data(), b.alpha_max.data(), b.lo.data(), b.hi.data()};
+#undef FLAPIR_LB_DATA
     return element_loop<kTrial>(airfoil, alpha_e, cl, slope, cd, cm, next);
   });
 }

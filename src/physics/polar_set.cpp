@@ -35,6 +35,20 @@ PolarTable StackedPolars::table() const {
   return t;
 }
 
+void ReynoldsBrackets::assign(std::size_t n) {
+  lo.assign(n, 0);
+  hi.assign(n, 0);
+  for (std::vector<double>* v : {&w, &alpha_min, &alpha_max}) v->assign(n, 0.0);
+}
+
+void ReynoldsBrackets::set(std::size_t i, const ReynoldsBracket& b) {
+  lo[i] = b.lo;
+  hi[i] = b.hi;
+  w[i] = b.w;
+  alpha_min[i] = b.alpha_min;
+  alpha_max[i] = b.alpha_max;
+}
+
 std::shared_ptr<const AirfoilPolar> resample(const AirfoilPolar& polar, const std::vector<double>& grid_deg) {
   constexpr double kDegree = std::numbers::pi / 180.0;
   std::vector<PolarRow> rows;

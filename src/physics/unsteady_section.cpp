@@ -37,11 +37,7 @@ SectionArray::SectionArray(const std::vector<double>& chords, const SectionParam
     if (common.dynamic_stall && !common.dynamic_stall_set)
       throw std::logic_error("dynamic stall on a Reynolds-number set needs dynamic_stall_set");
     reynolds_.assign(n, 0.0);
-    reynolds_w_.assign(n, 0.0);
-    reynolds_alpha_min_.assign(n, 0.0);
-    reynolds_alpha_max_.assign(n, 0.0);
-    reynolds_lo_.assign(n, 0);
-    reynolds_hi_.assign(n, 0);
+    brackets_.assign(n);
   }
   if (common.reynolds_set && common.dynamic_stall_set) {
     stall_ = LeishmanBeddoesArray(n, common.dynamic_stall_set);
@@ -88,16 +84,10 @@ void SectionArray::update_kinematics(bool first) {
       const double re = re_per_speed_chord * u_[i] * chord_[i];
       const ReynoldsBracket br = set->bracket(re);
       reynolds_[i] = re;
-      reynolds_lo_[i] = br.lo;
-      reynolds_hi_[i] = br.hi;
-      reynolds_w_[i] = br.w;
-      reynolds_alpha_min_[i] = br.alpha_min;
-      reynolds_alpha_max_[i] = br.alpha_max;
+      brackets_.set(i, br);
       reynolds_outside_ += br.outside ? 1 : 0;
     }
-    if (stall_.enabled())
-      stall_.set_reynolds(reynolds_lo_.data(), reynolds_hi_.data(), reynolds_w_.data(),
-                          reynolds_alpha_min_.data(), reynolds_alpha_max_.data());
+    if (stall_.enabled()) stall_.set_reynolds(brackets_);
   }
 }
 
@@ -172,11 +162,11 @@ void SectionArray::lift_all(std::size_t n, const double* alpha_eff, double* cl,
   } else if (common_.reynolds_set) {
     detail::run_vectorised([&]() FLAPIR_INLINE_BODY {
       const PolarTable set = common_.reynolds_set->table();
-      const double* __restrict a_min = reynolds_alpha_min_.data();
-      const double* __restrict a_max = reynolds_alpha_max_.data();
-      const int* __restrict lo = reynolds_lo_.data();
-      const int* __restrict hi = reynolds_hi_.data();
-      const double* __restrict w = reynolds_w_.data();
+      const double* __restrict a_min = brackets_.alpha_min.data();
+      const double* __restrict a_max = brackets_.alpha_max.data();
+      const int* __restrict lo = brackets_.lo.data();
+      const int* __restrict hi = brackets_.hi.data();
+      const double* __restrict w = brackets_.w.data();
 #pragma omp simd
       for (std::size_t i = 0; i < n; ++i) {
         const PolarPoint pp = BracketTable{set, lo[i], hi[i], w[i], a_min[i], a_max[i]}.lookup(alpha_eff[i]);
@@ -201,11 +191,11 @@ int SectionArray::compute_loads(const double* alpha_induced) {
       : common_.reynolds_set
           ? detail::run_vectorised([&]() FLAPIR_INLINE_BODY {
               const PolarTable set = common_.reynolds_set->table();
-              const double* __restrict a_min = reynolds_alpha_min_.data();
-              const double* __restrict a_max = reynolds_alpha_max_.data();
-              const int* __restrict lo = reynolds_lo_.data();
-              const int* __restrict hi = reynolds_hi_.data();
-              const double* __restrict w = reynolds_w_.data();
+              const double* __restrict a_min = brackets_.alpha_min.data();
+              const double* __restrict a_max = brackets_.alpha_max.data();
+              const int* __restrict lo = brackets_.lo.data();
+              const int* __restrict hi = brackets_.hi.data();
+              const double* __restrict w = brackets_.w.data();
               const double* __restrict alpha_eff = loads_.alpha_eff.data();
               double* __restrict cl = loads_.cl.data();
               double* __restrict cd = loads_.cd.data();

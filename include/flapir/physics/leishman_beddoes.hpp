@@ -69,6 +69,12 @@
 
 namespace flapir {
 
+// The parameters a blade element on a Reynolds-number set takes interpolated between two
+// polars (all that the model reads; see LeishmanBeddoesArray).
+#define FLAPIR_LB_INTERPOLATED(X)                                                             \
+  X(alpha0) X(C_nalpha) X(Cn1) X(Cn2) X(T_f0) X(T_V0) X(T_p) X(T_VL) X(St_sh) X(x_cp_bar) \
+  X(eta_e) X(UACutout)
+
 // Model parameters under OpenFAST UnsteadyAero's names ([3] Table; airfoil file of AeroDyn).
 // Angles in rad here (degrees in design files); time constants in semichords of travel.
 struct LeishmanBeddoesParameters {
@@ -155,8 +161,7 @@ class LeishmanBeddoesSet {
                      std::vector<ParameterOverride> overrides);
   const ReynoldsPolarSet& polars() const { return *polars_; }
   // Polar j's model (its parameters, derived or given).
-  const LeishmanBeddoesAirfoil& member(std::size_t j) const { return *members_[j]; }
-  const std::shared_ptr<const LeishmanBeddoesAirfoil>& member_pointer(std::size_t j) const {
+  const std::shared_ptr<const LeishmanBeddoesAirfoil>& member(std::size_t j) const {
     return members_[j];
   }
   // The separation curves on the common grid, stacked like polars().table().
@@ -195,11 +200,9 @@ class LeishmanBeddoesArray {
   LeishmanBeddoesArray(std::size_t n, std::shared_ptr<const LeishmanBeddoesSet> set);
 
   bool enabled() const { return airfoil_ != nullptr || set_ != nullptr; }
-  // On a set: each element's Reynolds bracket for the coming step (arrays of size(): member
-  // row offsets lo, hi in the set's table, weight w of hi, angle range [alpha_min, alpha_max]
-  // of both); call before start() or begin_step(). Interpolates the parameters.
-  void set_reynolds(const int* lo, const int* hi, const double* w, const double* alpha_min,
-                    const double* alpha_max);
+  // On a set: each element's Reynolds bracket for the coming step (its owner's, read until
+  // the next call); call before start() and every begin_step(). Interpolates the parameters.
+  void set_reynolds(const ReynoldsBrackets& brackets);
   std::size_t size() const { return n_; }
   void start();
   // Commits the last update() and takes the reduced-time increments ds (size(), >= 0).
@@ -223,12 +226,12 @@ class LeishmanBeddoesArray {
     std::vector<double> le_separated, separating, loading;
     void assign(std::size_t n);
   };
-  // On a set, per element: the interpolated parameters the model uses, and the bracket.
+  // On a set, per element: the interpolated parameters the model uses (one array per
+  // FLAPIR_LB_INTERPOLATED field).
   struct ElementParameters {
-    std::vector<double> alpha0, C_nalpha, Cn1, Cn2, T_f0, T_V0, T_p, T_VL, St_sh, x_cp_bar, eta_e,
-        UACutout;
-    std::vector<double> w, alpha_min, alpha_max;
-    std::vector<int> lo, hi;
+#define FLAPIR_LB_DECLARE(f) std::vector<double> f;
+    FLAPIR_LB_INTERPOLATED(FLAPIR_LB_DECLARE)
+#undef FLAPIR_LB_DECLARE
     void assign(std::size_t n);
   };
   // Element i's parameters (the airfoil's, or on a set its interpolated ones).
@@ -252,7 +255,8 @@ class LeishmanBeddoesArray {
   std::shared_ptr<const LeishmanBeddoesSet> set_;          // a Reynolds-number set
   // The airfoil's tables, or the set's stacked ones (valid while it lives).
   PolarTable polar_table_{}, separation_table_{};
-  ElementParameters element_;  // on a set
+  ElementParameters element_;                   // on a set
+  const ReynoldsBrackets* brackets_ = nullptr;  // on a set: the last set_reynolds()'s
   States held_, next_;
   // Per step: ds and sqrt(exp(-ds / T)) for T_p, T_f0, T_V0.
   std::vector<double> ds_, e_p_, e_f_, e_v_;

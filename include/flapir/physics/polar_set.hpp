@@ -65,6 +65,44 @@ struct ReynoldsBracket {
 // outside its range.
 std::shared_ptr<const AirfoilPolar> resample(const AirfoilPolar& polar, const std::vector<double>& grid_deg);
 
+// One element's view of a stacked table (a ReynoldsPolarSet's, or dynamic stall's separation
+// curves stacked alike) at its Reynolds bracket: the coefficients of members lo and hi (row
+// offsets) interpolated with weight w of hi, out of range outside [alpha_min, alpha_max] (rad).
+// The same interface as PolarTable (locate, at, lookup). Branch-free.
+struct BracketTable {
+  PolarTable stacked;
+  int lo = 0, hi = 0;
+  double w = 0.0, alpha_min = 0.0, alpha_max = 0.0;
+
+  struct Segment {
+    PolarTable::Segment at;
+    bool out;
+  };
+  FLAPIR_ALWAYS_INLINE Segment locate(double alpha) const {
+    const bool out = !(alpha >= alpha_min) | (alpha > alpha_max);
+    return {stacked.locate(alpha), out};
+  }
+  FLAPIR_ALWAYS_INLINE PolarPoint at(const Segment& s) const {
+    const PolarPoint a = stacked.at(s.at, lo), b = stacked.at(s.at, hi);
+    return {a.cl + w * (b.cl - a.cl), a.cd + w * (b.cd - a.cd), a.cm + w * (b.cm - a.cm),
+            a.cl_slope + w * (b.cl_slope - a.cl_slope), s.out};
+  }
+  FLAPIR_ALWAYS_INLINE PolarPoint lookup(double alpha) const { return at(locate(alpha)); }
+};
+
+// Every element's bracket at one step, one array per ReynoldsBracket field (for the vectorised
+// element loops).
+struct ReynoldsBrackets {
+  std::vector<int> lo, hi;
+  std::vector<double> w, alpha_min, alpha_max;
+  void assign(std::size_t n);
+  void set(std::size_t i, const ReynoldsBracket& b);
+  // Element i's view of `stacked` at its bracket.
+  BracketTable table(const PolarTable& stacked, std::size_t i) const {
+    return {stacked, lo[i], hi[i], w[i], alpha_min[i], alpha_max[i]};
+  }
+};
+
 class ReynoldsPolarSet {
  public:
   // Builds the set. Throws std::invalid_argument (message naming the member by index) for fewer
@@ -98,29 +136,5 @@ class ReynoldsPolarSet {
   std::string name_;
 };
 
-// One element's view of a stacked table (a ReynoldsPolarSet's, or dynamic stall's separation
-// curves stacked alike) at its Reynolds bracket: the coefficients of members lo and hi (row
-// offsets) interpolated with weight w of hi, out of range outside [alpha_min, alpha_max] (rad).
-// The same interface as PolarTable (locate, at, lookup). Branch-free.
-struct BracketTable {
-  PolarTable stacked;
-  int lo = 0, hi = 0;
-  double w = 0.0, alpha_min = 0.0, alpha_max = 0.0;
-
-  struct Segment {
-    PolarTable::Segment at;
-    bool out;
-  };
-  FLAPIR_ALWAYS_INLINE Segment locate(double alpha) const {
-    const bool out = !(alpha >= alpha_min) | (alpha > alpha_max);
-    return {stacked.locate(alpha), out};
-  }
-  FLAPIR_ALWAYS_INLINE PolarPoint at(const Segment& s) const {
-    const PolarPoint a = stacked.at(s.at, lo), b = stacked.at(s.at, hi);
-    return {a.cl + w * (b.cl - a.cl), a.cd + w * (b.cd - a.cd), a.cm + w * (b.cm - a.cm),
-            a.cl_slope + w * (b.cl_slope - a.cl_slope), s.out};
-  }
-  FLAPIR_ALWAYS_INLINE PolarPoint lookup(double alpha) const { return at(locate(alpha)); }
-};
 
 }  // namespace flapir

@@ -142,11 +142,10 @@ class SectionArray final : public SectionLiftCurves {
   std::vector<double> ds_, cm_quarter_;  // reduced-time step; c_m about the quarter chord
   LeishmanBeddoesArray stall_;
   SectionLoadArrays loads_;
-  // With a Reynolds-number set, per element: Re, its bracket in the set's table (member row
-  // offsets, the upper member's weight, the angle range of both); and the step's count outside
-  // the Re range.
-  std::vector<double> reynolds_, reynolds_w_, reynolds_alpha_min_, reynolds_alpha_max_;
-  std::vector<int> reynolds_lo_, reynolds_hi_;
+  // With a Reynolds-number set, per element: Re and its bracket in the set's table; and the
+  // step's count outside the Re range.
+  std::vector<double> reynolds_;
+  ReynoldsBrackets brackets_;
   int reynolds_outside_ = 0;
 };
 
