@@ -71,35 +71,45 @@ std::vector<AngleSample> read_motion_table(const std::string& path, const std::s
   return out;
 }
 
-AngleMotion read_motion(const Section& s, const std::string& base_dir) {
-  s.only({"mean_deg", "amplitude_deg", "phase_deg", "multiple", "harmonics", "table"});
-  AngleMotion m;
-  m.mean_deg = s.number("mean_deg", 0.0);
-  const bool shorthand = s.has("amplitude_deg") || s.has("phase_deg") || s.has("multiple");
+// The harmonics of a Fourier series in `s` (an angle's or the heave's): one given by
+// `<amplitude_key>` / phase_deg / multiple in s itself (which then needs its amplitude when
+// `shorthand_needs_amplitude`), or a `harmonics` list of them, not both. H is Harmonic or
+// HeaveHarmonic ({amplitude, phase_deg, multiple}); `unit` names the amplitude's unit.
+template <class H>
+std::vector<H> read_harmonics(const Section& s, const std::string& amplitude_key,
+                              const std::string& unit, bool shorthand_needs_amplitude) {
+  std::vector<H> out;
+  const std::string fields = amplitude_key + "/phase_deg/multiple";
+  const bool shorthand = s.has(amplitude_key) || s.has("phase_deg") || s.has("multiple");
   if (shorthand && s.has("harmonics"))
     throw InputError(s.file(), s.line(), s.key("harmonics"),
-                     "give either amplitude_deg/phase_deg/multiple or a harmonics list, not both");
+                     "give either " + fields + " or a harmonics list, not both");
   if (shorthand) {
-    Harmonic h{s.number("amplitude_deg", 0.0), s.number("phase_deg", 0.0),
-               s.number("multiple", 1.0)};
-    for (const char* k : {"amplitude_deg", "phase_deg", "multiple"}) {
+    if (shorthand_needs_amplitude) s.require(amplitude_key, "the amplitude in " + unit);
+    out.push_back({s.number(amplitude_key, 0.0), s.number("phase_deg", 0.0), s.number("multiple", 1.0)});
+    for (const std::string& k : {amplitude_key, std::string("phase_deg"), std::string("multiple")})
       if (s.has(k)) s.lines()[s.key("harmonics[0].") + k] = line_of(s.raw(k));
-    }
-    m.harmonics.push_back(h);
   }
   if (s.has("harmonics")) {
     const YAML::Node list = s.raw("harmonics");
     if (!list.IsSequence())
       throw InputError(s.file(), line_of(list), s.key("harmonics"),
-                       "expected a list of {amplitude_deg, phase_deg, multiple}");
+                       "expected a list of {" + amplitude_key + ", phase_deg, multiple}");
     for (std::size_t i = 0; i < list.size(); ++i) {
       Section h(list[i], s.key("harmonics[" + std::to_string(i) + "]"), s.file(), s.lines());
-      h.only({"amplitude_deg", "phase_deg", "multiple"});
-      h.require("amplitude_deg", "the harmonic's amplitude in degrees");
-      m.harmonics.push_back(
-          {h.number("amplitude_deg", 0.0), h.number("phase_deg", 0.0), h.number("multiple", 1.0)});
+      h.only({amplitude_key, "phase_deg", "multiple"});
+      h.require(amplitude_key, "the harmonic's amplitude in " + unit);
+      out.push_back({h.number(amplitude_key, 0.0), h.number("phase_deg", 0.0), h.number("multiple", 1.0)});
     }
   }
+  return out;
+}
+
+AngleMotion read_motion(const Section& s, const std::string& base_dir) {
+  s.only({"mean_deg", "amplitude_deg", "phase_deg", "multiple", "harmonics", "table"});
+  AngleMotion m;
+  m.mean_deg = s.number("mean_deg", 0.0);
+  m.harmonics = read_harmonics<Harmonic>(s, "amplitude_deg", "degrees", false);
   if (s.has("table")) {
     const YAML::Node t = s.raw("table");
     const std::string key = s.key("table");
@@ -138,32 +148,10 @@ BodyMotion read_body_motion(const Section& s, const std::string& base_dir) {
   if (s.has("heave")) {
     const Section h = s.child("heave");
     h.only({"amplitude_m", "phase_deg", "multiple", "harmonics"});
-    const bool shorthand = h.has("amplitude_m") || h.has("phase_deg") || h.has("multiple");
-    if (shorthand && h.has("harmonics"))
-      throw InputError(h.file(), h.line(), h.key("harmonics"),
-                       "give either amplitude_m/phase_deg/multiple or a harmonics list, not both");
-    if (shorthand) {
-      h.require("amplitude_m", "the heave amplitude in m");
-      b.heave.push_back(
-          {h.number("amplitude_m", 0.0), h.number("phase_deg", 0.0), h.number("multiple", 1.0)});
-      for (const char* k : {"amplitude_m", "phase_deg", "multiple"})
-        if (h.has(k)) h.lines()[h.key("harmonics[0].") + k] = line_of(h.raw(k));
-    } else if (h.has("harmonics")) {
-      const YAML::Node list = h.raw("harmonics");
-      if (!list.IsSequence())
-        throw InputError(h.file(), line_of(list), h.key("harmonics"),
-                         "expected a list of {amplitude_m, phase_deg, multiple}");
-      for (std::size_t i = 0; i < list.size(); ++i) {
-        Section t(list[i], h.key("harmonics[" + std::to_string(i) + "]"), h.file(), h.lines());
-        t.only({"amplitude_m", "phase_deg", "multiple"});
-        t.require("amplitude_m", "the harmonic's amplitude in m");
-        b.heave.push_back(
-            {t.number("amplitude_m", 0.0), t.number("phase_deg", 0.0), t.number("multiple", 1.0)});
-      }
-    } else {
+    b.heave = read_harmonics<HeaveHarmonic>(h, "amplitude_m", "m", true);
+    if (b.heave.empty())
       throw InputError(h.file(), h.line(), "body_motion.heave",
                        "expected amplitude_m (phase_deg, multiple) or a harmonics list");
-    }
   }
   if (s.has("pitch")) b.pitch = read_motion(s.child("pitch"), base_dir);
   return b;

@@ -175,28 +175,30 @@ std::string summary_table(const Summary& s) {
 }
 
 std::string polar_use_warnings(const std::vector<PolarUse>& polar_use) {
+  // (Sized to fit: a set's name holds two file paths.)
+  const auto print = [](std::string& out, const char* format, auto... values) {
+    const int size = std::snprintf(nullptr, 0, format, values...);
+    std::string line(static_cast<std::size_t>(size) + 1, '\0');
+    std::snprintf(line.data(), line.size(), format, values...);
+    line.pop_back();
+    out += line;
+  };
   std::string out;
   for (const PolarUse& u : polar_use) {
-    if (!(u.out_of_range_fraction > 0.0)) continue;
-    char line[512];
-    std::snprintf(line, sizeof line,
-                  "warning: wing '%s': %.3g%% of element-steps outside the polar %s (effective "
-                  "angles %.4g .. %.4g deg reached, the polar covers %.4g .. %.4g deg; outside it "
-                  "the end rows hold)\n",
-                  u.wing.c_str(), 100.0 * u.out_of_range_fraction, u.polar.c_str(),
-                  u.alpha_min_deg, u.alpha_max_deg, u.polar_min_deg, u.polar_max_deg);
-    out += line;
-  }
-  for (const PolarUse& u : polar_use) {
-    if (!(u.reynolds_outside_fraction > 0.0)) continue;
-    char line[512];
-    std::snprintf(line, sizeof line,
-                  "warning: wing '%s': %.3g%% of element-steps outside the Reynolds range of %s "
-                  "(element Reynolds numbers %.4g .. %.4g reached, the set covers %.4g .. %.4g; "
-                  "outside it the first or last polar holds)\n",
-                  u.wing.c_str(), 100.0 * u.reynolds_outside_fraction, u.polar.c_str(),
-                  u.reynolds_min, u.reynolds_max, u.set_reynolds_min, u.set_reynolds_max);
-    out += line;
+    if (u.out_of_range_fraction > 0.0)
+      print(out,
+            "warning: wing '%s': %.3g%% of element-steps outside the polar %s (effective angles "
+            "%.4g .. %.4g deg reached, the polar covers %.4g .. %.4g deg; outside it the end rows "
+            "hold)\n",
+            u.wing.c_str(), 100.0 * u.out_of_range_fraction, u.polar.c_str(), u.alpha_min_deg,
+            u.alpha_max_deg, u.polar_min_deg, u.polar_max_deg);
+    if (u.reynolds_outside_fraction > 0.0)
+      print(out,
+            "warning: wing '%s': %.3g%% of element-steps outside the Reynolds range of %s "
+            "(element Reynolds numbers %.4g .. %.4g reached, the set covers %.4g .. %.4g; outside "
+            "it the first or last polar holds)\n",
+            u.wing.c_str(), 100.0 * u.reynolds_outside_fraction, u.polar.c_str(), u.reynolds_min,
+            u.reynolds_max, u.set_reynolds_min, u.set_reynolds_max);
   }
   return out;
 }

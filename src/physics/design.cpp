@@ -31,6 +31,16 @@ bool finite(double v) { return std::isfinite(v); }
 // Whether v lies in [lo, hi] (false for NaN).
 bool within(double v, double lo, double hi) { return v >= lo && v <= hi; }
 
+// The phase and multiple of harmonic `p` (an angle's or the heave's).
+void check_harmonic_timing(Checker& c, double phase_deg, double multiple, const std::string& p) {
+  c.require(within(phase_deg, -kMaxAngleDeg, kMaxAngleDeg), p + ".phase_deg",
+            "within [-360, 360] deg", phase_deg);
+  // A fractional multiple would make the motion differ from one cycle to the next, and the
+  // averaged cycles would not be periodic.
+  c.require(within(multiple, 1.0, kMaxHarmonicMultiple) && multiple == std::floor(multiple),
+            p + ".multiple", "a whole number from 1 to 20", multiple);
+}
+
 void check_motion(Checker& c, const AngleMotion& m, const std::string& path) {
   c.require(within(m.mean_deg, -kMaxAngleDeg, kMaxAngleDeg), path + ".mean_deg",
             "within [-360, 360] deg", m.mean_deg);
@@ -39,12 +49,7 @@ void check_motion(Checker& c, const AngleMotion& m, const std::string& path) {
     const std::string p = path + ".harmonics[" + std::to_string(i) + "]";
     c.require(within(h.amplitude_deg, -kMaxAmplitudeDeg, kMaxAmplitudeDeg), p + ".amplitude_deg",
               "within [-180, 180] deg", h.amplitude_deg);
-    c.require(within(h.phase_deg, -kMaxAngleDeg, kMaxAngleDeg), p + ".phase_deg",
-              "within [-360, 360] deg", h.phase_deg);
-    // A fractional multiple would make the motion differ from one cycle to the next, and the
-    // averaged cycles would not be periodic.
-    c.require(within(h.multiple, 1.0, kMaxHarmonicMultiple) && h.multiple == std::floor(h.multiple),
-              p + ".multiple", "a whole number from 1 to 20", h.multiple);
+    check_harmonic_timing(c, h.phase_deg, h.multiple, p);
   }
   for (std::size_t i = 0; i < m.table.size(); ++i) {
     const AngleSample& s = m.table[i];
@@ -67,10 +72,7 @@ void check_body(Checker& c, const BodyMotion& b) {
     const std::string p = "body_motion.heave.harmonics[" + std::to_string(i) + "]";
     c.require(within(h.amplitude_m, -kMaxLength, kMaxLength), p + ".amplitude_m",
               "within [-100, 100] m", h.amplitude_m);
-    c.require(within(h.phase_deg, -kMaxAngleDeg, kMaxAngleDeg), p + ".phase_deg",
-              "within [-360, 360] deg", h.phase_deg);
-    c.require(within(h.multiple, 1.0, kMaxHarmonicMultiple) && h.multiple == std::floor(h.multiple),
-              p + ".multiple", "a whole number from 1 to 20", h.multiple);
+    check_harmonic_timing(c, h.phase_deg, h.multiple, p);
   }
   check_motion(c, b.pitch, "body_motion.pitch");
   c.require(b.pitch.mean_deg == 0.0, "body_motion.pitch.mean_deg",
