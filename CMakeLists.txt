@@ -65,6 +65,7 @@ add_library(flapir_opt STATIC
   src/opt/pareto.cpp
   src/opt/batch_evaluator.cpp
   src/opt/differential_evolution.cpp
+  src/opt/success_history.cpp
   src/opt/local_refinement.cpp)
 target_include_directories(flapir_opt PUBLIC include)
 target_link_libraries(flapir_opt PRIVATE NLopt::nlopt flapir_warnings)

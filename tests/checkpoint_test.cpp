@@ -32,6 +32,9 @@ Checkpoint sample() {
   c.evaluations_log_bytes = 678901;
   c.wall_time_s = 12.375;
   c.sessions = 2;
+  c.state.memory_f = {0.3, 0.45, 0.9};
+  c.state.memory_cr = {0.8, opt::kTerminalCr, 0.9};
+  c.state.memory_slot = 1;
   opt::Random rng(5, 0, 0);
   for (int i = 0; i < 6; ++i) {
     opt::Individual ind;
@@ -96,6 +99,9 @@ TEST(Checkpoint, RoundTripsBitForBit) {
     expect_same(a.state.population[i], b.state.population[i]);
     expect_same(a.state.archive[i], b.state.archive[i]);
   }
+  expect_same(b.state.memory_f, a.state.memory_f);
+  expect_same(b.state.memory_cr, a.state.memory_cr);
+  EXPECT_EQ(b.state.memory_slot, 1);
   // The failure text survives, with its line break flattened.
   EXPECT_EQ(b.state.population[2].evaluation.failure, "lifting line did not converge on 3 steps");
   ASSERT_TRUE(b.refinement.has_value());
@@ -105,6 +111,26 @@ TEST(Checkpoint, RoundTripsBitForBit) {
   EXPECT_TRUE(b.refinement->improved);
   expect_same(b.refinement->x, a.refinement->x);
   // Serialising again gives the same text.
+  EXPECT_EQ(serialize_checkpoint(b), serialize_checkpoint(a));
+}
+
+// A checkpoint of format 1 (written before jSO and L-SHADE: no memory line) still reads, as a
+// classic DE state.
+TEST(Checkpoint, ReadsFormat1) {
+  Checkpoint a = sample();
+  a.state.memory_f.clear();
+  a.state.memory_cr.clear();
+  a.state.memory_slot = 0;
+  std::string text = serialize_checkpoint(a);
+  text = text.substr(0, text.rfind("checksum "));
+  text.replace(text.find("flapir-checkpoint 2"), 19, "flapir-checkpoint 1");
+  text.erase(text.find("memory 0 0\n"), 11);
+  text += "checksum " + hash_text(text) + "\n";
+  const Checkpoint b = parse_checkpoint(text, "ck");
+  EXPECT_EQ(b.state.generation, 17);
+  EXPECT_TRUE(b.state.memory_f.empty());
+  ASSERT_EQ(b.state.population.size(), 3u);
+  expect_same(a.state.population[2], b.state.population[2]);
   EXPECT_EQ(serialize_checkpoint(b), serialize_checkpoint(a));
 }
 

@@ -62,9 +62,10 @@ wings:
       twist: {amplitude_deg: 20, phase_deg: 90}
 )";
 
-// A run file maximising thrust at 2 N of lift; `design` is a path.
+// A run file maximising thrust at 2 N of lift; `design` is a path. `algorithm` empty: the
+// default (jSO, whose `generations` set the budget); "classic" for tests that count generations.
 inline std::string run_text(const std::string& design, int generations, int population,
-                     const std::string& extra = "") {
+                     const std::string& extra = "", const std::string& algorithm = "") {
   return "design: " + design + R"(
 variables:
   - {path: frequency_hz, min: 3.0, max: 10.0}
@@ -76,6 +77,7 @@ constraints:
   - {output: mean.lift_N, min: 2.0}
 optimizer:
   population: )" + std::to_string(population) + "\n  generations: " + std::to_string(generations) +
+         (algorithm.empty() ? "" : "\n  algorithm: " + algorithm) +
          R"(
   seed: 11
 refinement:
@@ -84,10 +86,11 @@ refinement:
 }
 
 // Writes the small design and a run file into the scratch directory; returns the run file.
-inline std::string small_run(int generations = 6, int population = 10, const std::string& extra = "") {
+inline std::string small_run(int generations = 6, int population = 10, const std::string& extra = "",
+                             const std::string& algorithm = "") {
   const std::filesystem::path dir = scratch_directory();
   std::ofstream(dir / "design.yaml") << kSmallDesign;
-  std::ofstream(dir / "run_file.yaml") << run_text("design.yaml", generations, population, extra);
+  std::ofstream(dir / "run_file.yaml") << run_text("design.yaml", generations, population, extra, algorithm);
   return (dir / "run_file.yaml").string();
 }
 

@@ -39,6 +39,16 @@ TEST(TestProblems, KnownOptima) {
   EXPECT_DOUBLE_EQ(z1.objectives[1], 0.5);
   EXPECT_DOUBLE_EQ(make_test_problem("zdt2", 10)->evaluate(x).objectives[1], 1.0 - 0.0625);
   EXPECT_EQ(make_test_problem("nonesuch", 5), nullptr);
+  // Every single-objective problem is 0 at its minimiser and positive 1 % of the box away.
+  for (const char* name : kSingleObjectiveTestProblems) {
+    for (std::size_t n : {2, 10, 30}) {
+      const auto p = make_test_problem(name, n);
+      std::vector<double> at = test_problem_minimiser(name, n);
+      EXPECT_NEAR(p->evaluate(at).objectives[0], 0.0, 1e-9) << name << " n " << n;
+      at[0] += 0.01 * (p->upper_bounds()[0] - p->lower_bounds()[0]);
+      EXPECT_GT(p->evaluate(at).objectives[0], 1e-6) << name << " n " << n;
+    }
+  }
 }
 
 TEST(DifferentialEvolution, FeasibilityRules) {
@@ -64,6 +74,7 @@ TEST(DifferentialEvolution, EveryStrategyAndCrossoverSolvesSphere) {
     for (Crossover cx : {Crossover::kBinomial, Crossover::kExponential}) {
       for (std::uint64_t seed : {1, 2, 3}) {
         DeSettings s;
+        s.algorithm = Algorithm::kClassic;
         s.strategy = st;
         s.crossover = cx;
         s.population = 40;
@@ -94,6 +105,7 @@ TEST(DifferentialEvolution, ConvergesOnMultimodalProblemsWithinBudget) {
     std::vector<double> results;
     for (std::uint64_t seed = 1; seed <= 5; ++seed) {
       DeSettings s;
+      s.algorithm = Algorithm::kClassic;
       s.population = 50;
       s.max_generations = 100000;
       s.max_evaluations = budget;
@@ -106,6 +118,74 @@ TEST(DifferentialEvolution, ConvergesOnMultimodalProblemsWithinBudget) {
     }
     std::printf("%s: median best %.3e\n", name, median(results));
     EXPECT_LT(median(results), limit) << name;
+  }
+}
+
+// Every algorithm, for the tests that hold for all of them.
+constexpr Algorithm kAlgorithms[] = {Algorithm::kJso, Algorithm::kLshade, Algorithm::kClassic};
+
+const char* name_of(Algorithm a) {
+  return a == Algorithm::kJso ? "jSO" : a == Algorithm::kLshade ? "L-SHADE" : "classic";
+}
+
+// jSO and L-SHADE: after every generation the population has the size of the linear
+// reduction [5, eq. 7] for the evaluations spent, never grows, and ends at 4 members within
+// the budget; the archive holds at most r_arc times the population; the memories stay valid.
+TEST(DifferentialEvolution, SuccessHistoryShrinksThePopulationOverTheBudget) {
+  const auto p = make_test_problem("rastrigin", 10);
+  BatchEvaluator eval(*p, 1);
+  for (Algorithm algorithm : {Algorithm::kJso, Algorithm::kLshade}) {
+    DeSettings s;
+    s.algorithm = algorithm;
+    s.max_evaluations = 20000;
+    DifferentialEvolution de(*p, s);
+    EXPECT_EQ(de.population_size(), algorithm == Algorithm::kJso ? 182 : 180);  // 25 ln 10 sqrt 10, 18 x 10
+    DeState st = de.initialise(eval);
+    ASSERT_EQ(de.check_state(st), "");
+    std::size_t size = st.population.size();
+    while (st.stop_reason.empty()) {
+      de.step(st, eval);
+      ASSERT_EQ(st.population.size(), static_cast<std::size_t>(de.population_after(st.evaluations)));
+      ASSERT_LE(st.population.size(), size);
+      size = st.population.size();
+      ASSERT_EQ(de.check_state(st), "") << name_of(algorithm) << " generation " << st.generation;
+    }
+    EXPECT_EQ(st.stop_reason, "budget");
+    EXPECT_LE(st.evaluations, 20000);
+    EXPECT_GT(st.evaluations, 20000 - DifferentialEvolution::kMinPopulation - 1);
+    EXPECT_EQ(st.population.size(), 4u);
+  }
+}
+
+// jSO and L-SHADE at 10,000 evaluations per variable (the CEC budget), 10-D, median of 3
+// seeds (printed): the unimodal, ill-conditioned and smooth multimodal problems to 1e-8,
+// Griewank below 0.05, Rosenbrock below 1, Rastrigin below 3 and rotated below 5 (each
+// missed well costs about 1), Schwefel below 120 (one missed well costs 118).
+TEST(DifferentialEvolution, SuccessHistorySolvesTheBenchmarkSet) {
+  struct Case {
+    const char* name;
+    double limit;
+  };
+  const Case cases[] = {{"sphere", 1e-8},   {"ellipsoid", 1e-8},         {"zakharov", 1e-8},
+                        {"rotated_ellipsoid", 1e-8}, {"ackley", 1e-8}, {"griewank", 0.05},
+                        {"rosenbrock", 1.0}, {"rastrigin", 3.0},         {"rotated_rastrigin", 5.0},
+                        {"schwefel", 120.0}, {"levy", 1e-8},             {"rotated_ackley", 1e-8}};
+  for (Algorithm algorithm : {Algorithm::kJso, Algorithm::kLshade}) {
+    for (const auto& [name, limit] : cases) {
+      const auto p = make_test_problem(name, 10);
+      BatchEvaluator eval(*p, 1);
+      std::vector<double> results;
+      for (std::uint64_t seed = 1; seed <= 3; ++seed) {
+        DeSettings s;
+        s.algorithm = algorithm;
+        s.max_evaluations = 100000;
+        s.seed = seed;
+        DifferentialEvolution de(*p, s);
+        results.push_back(best_objective(de, de.run(eval)));
+      }
+      std::printf("%s %s: median best %.3e\n", name_of(algorithm), name, median(results));
+      EXPECT_LT(median(results), limit) << name_of(algorithm) << " " << name;
+    }
   }
 }
 
@@ -131,52 +211,69 @@ class Watchful : public Problem {
 // bound, so the bound is approached geometrically: 1e-6 after 150 generations); evaluations
 // that throw are recorded as failed with the reason, and lose to any working design.
 TEST(DifferentialEvolution, KeepsTrialsInsideBoundsAndSurvivesFailures) {
-  Watchful p;
-  BatchEvaluator eval(p, 2);
-  DeSettings s;
-  s.population = 20;
-  s.max_generations = 150;
-  DifferentialEvolution de(p, s);
-  DeState st = de.initialise(eval);
-  int failures = 0;
-  while (st.stop_reason.empty()) {
-    GenerationRecord rec;
-    de.step(st, eval, &rec);
-    for (const Evaluation& e : rec.evaluations) {
-      if (!e.ok) {
-        ++failures;
-        EXPECT_EQ(e.failure, "no convergence");
+  for (Algorithm algorithm : kAlgorithms) {
+    Watchful p;
+    BatchEvaluator eval(p, 2);
+    DeSettings s;
+    s.algorithm = algorithm;
+    s.population = 20;
+    s.max_generations = 150;
+    DifferentialEvolution de(p, s);
+    DeState st = de.initialise(eval);
+    int failures = 0;
+    while (st.stop_reason.empty()) {
+      GenerationRecord rec;
+      de.step(st, eval, &rec);
+      for (const Evaluation& e : rec.evaluations) {
+        if (!e.ok) {
+          ++failures;
+          EXPECT_EQ(e.failure, "no convergence");
+        }
       }
     }
+    EXPECT_EQ(p.outside.load(), 0) << name_of(algorithm);
+    EXPECT_GT(failures, 0) << name_of(algorithm);
+    const Individual& best = st.population[de.best_index(st)];
+    EXPECT_TRUE(best.evaluation.ok);
+    EXPECT_NEAR(best.x[0], 0.8, 1e-3) << name_of(algorithm);
+    EXPECT_NEAR(best.x[1], 0.5, 1e-6) << name_of(algorithm);
+    EXPECT_NEAR(best.x[2], 3.0, 1e-6) << name_of(algorithm);
   }
-  EXPECT_EQ(p.outside.load(), 0);
-  EXPECT_GT(failures, 0);
-  const Individual& best = st.population[de.best_index(st)];
-  EXPECT_TRUE(best.evaluation.ok);
-  EXPECT_NEAR(best.x[0], 0.8, 1e-3);
-  EXPECT_NEAR(best.x[1], 0.5, 1e-6);
-  EXPECT_NEAR(best.x[2], 3.0, 1e-6);
 }
 
-// Constrained single objective (Deb's constr, x1 alone): the feasibility rules find 7/18.
+// Constrained single objective (Deb's constr, x1 alone): the feasibility rules find 7/18,
+// with every algorithm.
 TEST(DifferentialEvolution, FeasibilityRulesFindTheConstrainedOptimum) {
   const auto p = make_test_problem("constr1", 2);
   BatchEvaluator eval(*p, 1);
-  DeSettings s;
-  s.population = 30;
-  s.max_generations = 200;
-  DifferentialEvolution de(*p, s);
-  const DeState r = de.run(eval);
-  const Individual& best = r.population[de.best_index(r)];
-  EXPECT_TRUE(best.evaluation.feasible());
-  EXPECT_NEAR(best.evaluation.objectives[0], 7.0 / 18.0, 1e-6);
+  for (Algorithm algorithm : kAlgorithms) {
+    DeSettings s;
+    s.algorithm = algorithm;
+    s.population = 30;
+    s.max_generations = 200;
+    DifferentialEvolution de(*p, s);
+    const DeState r = de.run(eval);
+    const Individual& best = r.population[de.best_index(r)];
+    EXPECT_TRUE(best.evaluation.feasible()) << name_of(algorithm);
+    EXPECT_NEAR(best.evaluation.objectives[0], 7.0 / 18.0, 1e-6) << name_of(algorithm);
+  }
 }
 
-// Bit-identical populations for 1, 2 and 4 threads, single- and two-objective.
+// Bit-identical populations (members, F, CR, archive, memories) for 1, 2 and 4 threads:
+// every algorithm on Rastrigin, GDE3 on ZDT1.
 TEST(DifferentialEvolution, IdenticalForAnyThreadCount) {
-  for (const char* name : {"rastrigin", "zdt1"}) {
+  struct Case {
+    const char* problem;
+    Algorithm algorithm;
+  };
+  const Case cases[] = {{"rastrigin", Algorithm::kJso},
+                        {"rastrigin", Algorithm::kLshade},
+                        {"rastrigin", Algorithm::kClassic},
+                        {"zdt1", Algorithm::kClassic}};
+  for (const auto& [name, algorithm] : cases) {
     const auto p = make_test_problem(name, 6);
     DeSettings s;
+    s.algorithm = algorithm;
     s.population = 24;
     s.max_generations = 40;
     s.seed = 99;
@@ -189,32 +286,45 @@ TEST(DifferentialEvolution, IdenticalForAnyThreadCount) {
         EXPECT_EQ(one.population[i].x, many.population[i].x) << name << " threads " << threads;
         EXPECT_EQ(one.population[i].evaluation.objectives, many.population[i].evaluation.objectives);
         EXPECT_EQ(one.population[i].f, many.population[i].f);
+        EXPECT_EQ(one.population[i].cr, many.population[i].cr);
       }
+      ASSERT_EQ(one.archive.size(), many.archive.size());
+      for (std::size_t i = 0; i < one.archive.size(); ++i) EXPECT_EQ(one.archive[i].x, many.archive[i].x);
+      EXPECT_EQ(one.memory_f, many.memory_f);
+      EXPECT_EQ(one.memory_cr, many.memory_cr);
+      EXPECT_EQ(one.memory_slot, many.memory_slot);
     }
   }
 }
 
-// Stopping after 15 generations and continuing from the state gives the 30-generation run.
+// Stopping half-way and continuing from the state (what a checkpoint holds) gives the
+// uninterrupted run, for every algorithm.
 TEST(DifferentialEvolution, ContinuedRunEqualsUninterruptedRun) {
   const auto p = make_test_problem("ackley", 4);
   BatchEvaluator eval(*p, 2);
-  DeSettings s;
-  s.population = 20;
-  s.max_generations = 30;
-  DifferentialEvolution full(*p, s);
-  const DeState uninterrupted = full.run(eval);
-  s.max_generations = 15;
-  DifferentialEvolution first(*p, s);
-  DeState half = first.run(eval);
-  DeState copy = half;  // what a checkpoint holds
-  copy.stop_reason.clear();
-  while (copy.stop_reason.empty()) full.step(copy, eval);
-  ASSERT_EQ(copy.generation, 30);
-  for (std::size_t i = 0; i < copy.population.size(); ++i) {
-    EXPECT_EQ(copy.population[i].x, uninterrupted.population[i].x);
-    EXPECT_EQ(copy.population[i].cr, uninterrupted.population[i].cr);
+  for (Algorithm algorithm : kAlgorithms) {
+    DeSettings s;
+    s.algorithm = algorithm;
+    s.population = 20;
+    s.max_evaluations = 620;  // 30 generations of classic DE
+    s.max_generations = 0;
+    DifferentialEvolution full(*p, s);
+    const DeState uninterrupted = full.run(eval);
+    DeState copy = full.initialise(eval);
+    for (int g = 0; g < 15; ++g) full.step(copy, eval);
+    const DeState saved = copy;
+    copy = saved;
+    while (copy.stop_reason.empty()) full.step(copy, eval);
+    ASSERT_EQ(copy.generation, uninterrupted.generation) << name_of(algorithm);
+    ASSERT_EQ(copy.population.size(), uninterrupted.population.size());
+    for (std::size_t i = 0; i < copy.population.size(); ++i) {
+      EXPECT_EQ(copy.population[i].x, uninterrupted.population[i].x) << name_of(algorithm);
+      EXPECT_EQ(copy.population[i].cr, uninterrupted.population[i].cr);
+    }
+    EXPECT_EQ(copy.memory_f, uninterrupted.memory_f);
+    EXPECT_EQ(copy.evaluations, uninterrupted.evaluations);
+    EXPECT_EQ(full.check_state(copy), "") << name_of(algorithm);
   }
-  EXPECT_EQ(copy.evaluations, uninterrupted.evaluations);
 }
 
 // Hypervolume against (1.1, 1.1) of a dense sample of the true front.
@@ -235,6 +345,7 @@ TEST(DifferentialEvolution, Gde3ReachesTheZdtFronts) {
   for (const char* name : {"zdt1", "zdt2", "zdt3"}) {
     const auto p = make_test_problem(name, 10);
     DeSettings s;
+    s.algorithm = Algorithm::kClassic;
     s.population = 100;
     s.max_generations = 250;
     DifferentialEvolution de(*p, s);
@@ -259,6 +370,14 @@ TEST(DifferentialEvolution, RejectsBadSettings) {
   EXPECT_THROW(DifferentialEvolution(*p, s), std::invalid_argument);
   s = DeSettings{};
   s.cr = 1.5;
+  EXPECT_THROW(DifferentialEvolution(*p, s), std::invalid_argument);
+  s = DeSettings{};  // jSO needs a budget to shrink its population over
+  s.max_generations = 0;
+  s.tolerance = 1e-6;
+  EXPECT_NE(s.validate().find("max_evaluations or max_generations"), std::string::npos);
+  s = DeSettings{};  // and is single-objective
+  EXPECT_THROW(DifferentialEvolution(*make_test_problem("zdt1", 5), s), std::invalid_argument);
+  s.max_evaluations = 10;  // a budget smaller than the population
   EXPECT_THROW(DifferentialEvolution(*p, s), std::invalid_argument);
 }
 

@@ -12,6 +12,7 @@
 #include <thread>
 
 #include "cli_support.hpp"
+#include "flapir/run/checkpoint.hpp"
 
 namespace flapir::test {
 namespace {
@@ -45,12 +46,14 @@ TEST(Optimize, WritesARunDirectoryWhoseBestDesignSimulates) {
   for (const char* f : {"run.yaml", "base_design.yaml", "checkpoint", "checkpoint.prev", "fitness.csv",
                         "evaluations.csv", "pareto.csv", "best.yaml", "status.yaml"})
     EXPECT_TRUE(fs::exists(run / f)) << f;
-  EXPECT_EQ(count_lines(run / "fitness.csv"), 1 + 7);  // header, generations 0..6
-  // 7 x 10 DE evaluations and the refinement's, each logged once.
+  // jSO on a budget of 7 x 10 evaluations, its population shrinking linearly from 10 to 4:
+  // generations 0..9 of 10, 10, 8, 8, 7, 6, 6, 5, 5, 4 members (69 evaluations; the next
+  // generation would exceed the budget), and the refinement's, each logged once.
+  EXPECT_EQ(count_lines(run / "fitness.csv"), 1 + 10);
   const std::string evaluations = slurp(run / "evaluations.csv");
-  EXPECT_EQ(count_lines(run / "evaluations.csv"), 1 + 70 + 30);
-  EXPECT_NE(evaluations.find("\n6,refine,0,"), std::string::npos);  // after generation 6
-  EXPECT_NE(r.err.find("generation 6/6"), std::string::npos) << r.err;
+  EXPECT_EQ(count_lines(run / "evaluations.csv"), 1 + 69 + 30);
+  EXPECT_NE(evaluations.find("\n9,refine,0,"), std::string::npos);  // after generation 9
+  EXPECT_NE(r.err.find("generation 9  evaluations 69/70"), std::string::npos) << r.err;
   const std::string status = slurp(run / "status.yaml");
   EXPECT_NE(status.find("state: finished"), std::string::npos) << status;
   EXPECT_NE(status.find("refinement:"), std::string::npos) << status;
@@ -146,14 +149,15 @@ TEST(Optimize, SigtermStopsTooWithItsOwnExitCode) {
   EXPECT_NE(slurp(stopped / "status.yaml").find("state: finished"), std::string::npos);
 }
 
+// (Classic DE: N more generations of a fixed population equal a run of that many more.)
 TEST(Optimize, ResumeAddsGenerationsToAFinishedRun) {
   const fs::path dir = scratch_directory();
-  const std::string short_file = small_run(4, 10);
+  const std::string short_file = small_run(4, 10, "", "classic");
   const fs::path extended = dir / "extended", longer = dir / "longer";
   ASSERT_EQ(flapir("optimize " + short_file + " -o " + extended.string()).code, 0);
   const CommandResult r = flapir("resume " + extended.string() + " --generations 3");
   ASSERT_EQ(r.code, 0) << r.err;
-  std::ofstream(dir / "run_file.yaml") << run_text("design.yaml", 7, 10);
+  std::ofstream(dir / "run_file.yaml") << run_text("design.yaml", 7, 10, "", "classic");
   ASSERT_EQ(flapir("optimize " + (dir / "run_file.yaml").string() + " -o " + longer.string()).code, 0);
   EXPECT_EQ(count_lines(extended / "fitness.csv"), 1 + 8);
   EXPECT_EQ(without_column(extended / "fitness.csv", "wall_time_s"),
@@ -169,9 +173,28 @@ TEST(Optimize, ResumeAddsGenerationsToAFinishedRun) {
   EXPECT_EQ(slurp(extended / "status.yaml"), status);
 }
 
+// jSO and L-SHADE spend their budget: N more generations are N more of the final population's
+// evaluations, and the population stays at its final size.
+TEST(Optimize, ResumeExtendsAJsoRunByItsFinalPopulation) {
+  const fs::path run = scratch_directory() / "run";
+  ASSERT_EQ(flapir("optimize " + small_run(4, 10) + " -o " + run.string()).code, 0);
+  const run::Checkpoint before = run::read_checkpoint((run / "checkpoint").string());
+  ASSERT_EQ(before.state.population.size(), 4u);
+  const CommandResult r = flapir("resume " + run.string() + " --generations 3");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const run::Checkpoint after = run::read_checkpoint((run / "checkpoint").string());
+  EXPECT_EQ(after.max_evaluations, 50 + 3 * 4);
+  EXPECT_EQ(after.state.evaluations, before.state.evaluations + 3 * 4);
+  EXPECT_EQ(after.state.generation, before.state.generation + 3);
+  EXPECT_EQ(after.state.population.size(), 4u);
+  EXPECT_EQ(after.state.stop_reason, "budget");
+  EXPECT_TRUE(after.refinement.has_value());
+}
+
+// (Classic DE: the generation numbers are the run file's.)
 TEST(Optimize, ADamagedCheckpointIsRefusedAndThePreviousOneResumes) {
   const fs::path run = scratch_directory() / "run";
-  ASSERT_EQ(flapir("optimize " + small_run(5, 10) + " -o " + run.string()).code, 0);
+  ASSERT_EQ(flapir("optimize " + small_run(5, 10, "", "classic") + " -o " + run.string()).code, 0);
   std::string text = slurp(run / "checkpoint");
   text[text.size() / 2] = text[text.size() / 2] == '1' ? '2' : '1';
   std::ofstream(run / "checkpoint", std::ios::binary) << text;

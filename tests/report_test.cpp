@@ -95,7 +95,7 @@ TEST(Report, OneObjectiveShowsTheRunTheBestDesignAndTheRefinement) {
   EXPECT_NE(md.find("| `mean.lift_N` | >= 2 N | " + shown(best.at("constraint:mean.lift_N"), "N") + " | " +
                     shown(best.at("constraint:mean.lift_N") - 2.0, "N") + " |"),
             std::string::npos) << md;
-  EXPECT_NE(md.find("| evaluations (DE) | 70 |"), std::string::npos);
+  EXPECT_NE(md.find("| evaluations (DE) | 69 |"), std::string::npos);
   EXPECT_NE(md.find("| evaluations (refinement) | 30 |"), std::string::npos);
   EXPECT_NE(md.find("| wall time | " + shown(status_value(run, "wall_time_s"), "s") + " |"), std::string::npos);
   EXPECT_NE(md.find("| gain | " + shown(status_value(run, "gain"), "N") + " |"), std::string::npos) << md;

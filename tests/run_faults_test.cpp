@@ -18,9 +18,10 @@ namespace {
 namespace fs = std::filesystem;
 
 // The default design (about 0.6 ms per evaluation), so that signals land inside work.
-std::string default_run(int generations, const std::string& refinement = "max_evaluations: 30") {
+std::string default_run(int generations, const std::string& refinement = "max_evaluations: 30",
+                        const std::string& algorithm = "") {
   const fs::path file = scratch_directory() / "run_file.yaml";
-  std::string text = run_text(kSource + "/configs/default_design.yaml", generations, 12);
+  std::string text = run_text(kSource + "/configs/default_design.yaml", generations, 12, "", algorithm);
   text.replace(text.find("max_evaluations: 30"), 19, refinement);
   std::ofstream(file) << text;
   return file.string();
@@ -76,8 +77,9 @@ TEST(RunFaults, OverwriteNeverDeletesADirectoryThatIsNotARun) {
   EXPECT_EQ(flapir("optimize " + file + " -o " + run.string() + " --overwrite").code, 0);
 }
 
+// (Classic DE: the generation numbers are the run file's.)
 TEST(RunFaults, AMissingOrDanglingCheckpointNeverRestartsARun) {
-  const std::string file = small_run(5, 10);
+  const std::string file = small_run(5, 10, "", "classic");
   const fs::path run = scratch_directory() / "run";
   ASSERT_EQ(flapir("optimize " + file + " -o " + run.string()).code, 0);
   const std::string before = slurp(run / "evaluations.csv");
@@ -166,12 +168,18 @@ TEST(RunFaults, ACheckpointWithAValidChecksumButImpossibleContentIsRefused) {
   } cases[] = {
       {[](run::Checkpoint& c) { c.state.population[3].x[1] = std::nan(""); }, "not finite"},
       {[](run::Checkpoint& c) { c.state.population[0].x[0] = 1e6; }, "frequency_hz = 1e+06 outside its bounds"},
-      {[](run::Checkpoint& c) { c.state.generation = 90; }, "beyond the limit"},
+      {[](run::Checkpoint& c) { c.state.generation = 90; }, "evaluations after generation 90"},
       {[](run::Checkpoint& c) { c.state.evaluations = -5; }, "must be >= 1"},
       {[](run::Checkpoint& c) { c.sessions = 0; }, "sessions"},
       {[](run::Checkpoint& c) { c.state.population.resize(2); }, "fewer than 4 members"},
       {[](run::Checkpoint& c) { c.state.population[1].x.pop_back(); }, "2 variables, not 3"},
       {[](run::Checkpoint& c) { c.wall_time_s = -1.0; }, "wall_time"},
+      // jSO's own state.
+      {[](run::Checkpoint& c) { c.state.memory_slot = 7; }, "memory: slot 7 outside 0..4"},
+      {[](run::Checkpoint& c) { c.state.memory_f[1] = 1.5; }, "F memory outside (0, 1]"},
+      {[](run::Checkpoint& c) { c.state.memory_cr.pop_back(); }, "memory"},
+      {[](run::Checkpoint& c) { c.state.archive.resize(40, c.state.population[0]); }, "archive: 40 members"},
+      {[](run::Checkpoint& c) { c.state.population.push_back(c.state.population[0]); }, "population"},
   };
   for (const auto& c : cases) {
     edit_checkpoint(run, c.edit);
@@ -184,11 +192,11 @@ TEST(RunFaults, ACheckpointWithAValidChecksumButImpossibleContentIsRefused) {
   EXPECT_EQ(flapir("resume " + run.string() + " --generations 1").code, 0);
 }
 
-// Runs 12 generations and up to 1500 refinement evaluations (most of the run) into `whole`,
+// Runs 12 generations of classic DE and up to 1500 refinement evaluations (most of the run) into `whole`,
 // then the same run into `signalled`, sending it `signal` a fifth of the whole run's time after
 // its last generation was logged: inside the refinement. Returns the wait status.
 int signal_during_refinement(const fs::path& whole, const fs::path& signalled, int signal) {
-  const std::string file = default_run(12, "max_evaluations: 1500\n  relative_tolerance: 0");
+  const std::string file = default_run(12, "max_evaluations: 1500\n  relative_tolerance: 0", "classic");
   const auto t0 = std::chrono::steady_clock::now();
   EXPECT_EQ(flapir("optimize " + file + " -o " + whole.string()).code, 0);
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

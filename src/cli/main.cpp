@@ -99,6 +99,11 @@ void print_progress(const flapir::run::RunProgress& p) {
     std::snprintf(generations, sizeof generations, "%d/%d", p.generation, p.max_generations);
   else
     std::snprintf(generations, sizeof generations, "%d", p.generation);
+  char evaluations[48];
+  if (p.max_evaluations > 0)
+    std::snprintf(evaluations, sizeof evaluations, "%lld/%lld", p.evaluations, p.max_evaluations);
+  else
+    std::snprintf(evaluations, sizeof evaluations, "%lld", p.evaluations);
   std::string best;
   for (std::size_t k = 0; k < p.objectives.size(); ++k) {
     char value[64];
@@ -107,8 +112,8 @@ void print_progress(const flapir::run::RunProgress& p) {
   }
   char hv[48] = "";
   if (!std::isnan(p.hypervolume)) std::snprintf(hv, sizeof hv, "  hypervolume %.4g", p.hypervolume);
-  std::fprintf(stderr, "%sgeneration %s  evaluations %lld%s  feasible %3.0f%%%s  %.0f eval/s  %s left%s",
-               live ? "\r\033[K" : "", generations, p.evaluations, best.c_str(),
+  std::fprintf(stderr, "%sgeneration %s  evaluations %s%s  feasible %3.0f%%%s  %.0f eval/s  %s left%s",
+               live ? "\r\033[K" : "", generations, evaluations, best.c_str(),
                100.0 * p.feasible_fraction, hv, p.evaluations_per_second,
                clock_text(p.seconds_left).c_str(), live ? "" : "\n");
 }

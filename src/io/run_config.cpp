@@ -22,6 +22,10 @@ using detail::Section;
 
 namespace {
 
+const std::vector<std::pair<std::string, opt::Algorithm>> kAlgorithms = {
+    {"jso", opt::Algorithm::kJso}, {"lshade", opt::Algorithm::kLshade}, {"classic", opt::Algorithm::kClassic}};
+// The settings of the classic DE alone.
+constexpr const char* kClassicKeys[] = {"strategy", "crossover", "F", "CR", "self_adaptive"};
 const std::vector<std::pair<std::string, opt::Strategy>> kStrategies = {
     {"rand/1", opt::Strategy::kRand1},
     {"best/1", opt::Strategy::kBest1},
@@ -84,6 +88,7 @@ std::vector<Section> items(const Section& top, const std::string& key, const std
 
 }  // namespace
 
+std::string algorithm_name(opt::Algorithm algorithm) { return name_of(algorithm, kAlgorithms); }
 std::string strategy_name(opt::Strategy strategy) { return name_of(strategy, kStrategies); }
 std::string crossover_name(opt::Crossover crossover) { return name_of(crossover, kCrossovers); }
 
@@ -189,10 +194,30 @@ RunConfig load_run_config(const std::string& path) {
   }
 
   opt::DeSettings& de = c.optimizer;
+  // jSO for one objective, the classic DE (GDE3) for several; a file that sets the classic
+  // DE's own keys without naming an algorithm means the classic DE (as files did before
+  // there was a choice, run directories' run.yaml among them).
+  de.algorithm = c.objectives.size() > 1 ? opt::Algorithm::kClassic : opt::Algorithm::kJso;
   if (top.has("optimizer")) {
     const Section s = top.child("optimizer");
-    s.only({"strategy", "crossover", "population", "F", "CR", "self_adaptive", "generations",
-            "max_evaluations", "tolerance", "seed", "archive", "hypervolume_reference"});
+    s.only({"algorithm", "strategy", "crossover", "population", "F", "CR", "self_adaptive",
+            "generations", "max_evaluations", "tolerance", "seed", "archive", "hypervolume_reference"});
+    const char* classic_key = nullptr;
+    for (const char* k : kClassicKeys)
+      if (!classic_key && s.has(k)) classic_key = k;
+    if (classic_key && !s.has("algorithm")) de.algorithm = opt::Algorithm::kClassic;
+    de.algorithm = s.choice("algorithm", de.algorithm, kAlgorithms);
+    if (de.algorithm != opt::Algorithm::kClassic) {
+      if (classic_key)
+        throw InputError(path, line_of(s.raw(classic_key)), s.key(classic_key),
+                         "applies to algorithm: classic only (" + algorithm_name(de.algorithm) +
+                             " adapts its own F and CR and uses current-to-pbest/1 with binomial "
+                             "crossover)");
+      if (c.objectives.size() > 1)
+        throw InputError(path, line_of(s.raw("algorithm")), s.key("algorithm"),
+                         algorithm_name(de.algorithm) +
+                             " is single-objective; several objectives need algorithm: classic (GDE3)");
+    }
     de.strategy = s.choice("strategy", de.strategy, kStrategies);
     de.crossover = s.choice("crossover", de.crossover, kCrossovers);
     de.population = s.integer("population", de.population);
@@ -230,6 +255,10 @@ RunConfig load_run_config(const std::string& path) {
                        "several objectives need a generation limit or an evaluation budget "
                        "(the tolerance rule is single-objective)");
     if (const std::string error = de.validate(); !error.empty()) settings_error(s, error, kDeSettingKeys);
+    const int population = opt::DifferentialEvolution::initial_population(de, c.variables.size());
+    if (de.max_evaluations > 0 && de.max_evaluations < population)
+      throw InputError(path, line_of(s.raw("max_evaluations")), s.key("max_evaluations"),
+                       "must be at least the population (" + std::to_string(population) + ")");
   }
 
   c.refine = c.objectives.size() == 1;
@@ -292,11 +321,13 @@ void write_run_config(const RunConfig& c, const std::string& design_file, const 
   e << YAML::EndSeq;
   const opt::DeSettings& d = c.optimizer;
   e << YAML::Key << "optimizer" << YAML::Value << YAML::BeginMap
-    << YAML::Key << "strategy" << YAML::Value << strategy_name(d.strategy)
-    << YAML::Key << "crossover" << YAML::Value << crossover_name(d.crossover)
-    << YAML::Key << "population" << YAML::Value << d.population
-    << YAML::Key << "F" << YAML::Value << d.f << YAML::Key << "CR" << YAML::Value << d.cr
-    << YAML::Key << "self_adaptive" << YAML::Value << d.self_adaptive
+    << YAML::Key << "algorithm" << YAML::Value << algorithm_name(d.algorithm);
+  if (d.algorithm == opt::Algorithm::kClassic)
+    e << YAML::Key << "strategy" << YAML::Value << strategy_name(d.strategy)
+      << YAML::Key << "crossover" << YAML::Value << crossover_name(d.crossover)
+      << YAML::Key << "F" << YAML::Value << d.f << YAML::Key << "CR" << YAML::Value << d.cr
+      << YAML::Key << "self_adaptive" << YAML::Value << d.self_adaptive;
+  e << YAML::Key << "population" << YAML::Value << d.population
     << YAML::Key << "generations" << YAML::Value << d.max_generations
     << YAML::Key << "max_evaluations" << YAML::Value << d.max_evaluations
     << YAML::Key << "tolerance" << YAML::Value << d.tolerance

@@ -1,4 +1,5 @@
-// Differential Evolution, jDE, feasibility rules and GDE3 (see differential_evolution.hpp).
+// Differential Evolution: settings, the classic DE with jDE and GDE3, feasibility rules and
+// the stopping rules (see differential_evolution.hpp; jSO and L-SHADE: success_history.cpp).
 #include "flapir/opt/differential_evolution.hpp"
 
 #include <algorithm>
@@ -41,6 +42,9 @@ bool better(const Evaluation& a, const Evaluation& b) {
 
 std::string DeSettings::validate() const {
   if (population != 0 && population < 6) return "population must be 0 (automatic) or >= 6";
+  if (algorithm != Algorithm::kClassic && max_generations == 0 && max_evaluations == 0)
+    return "max_evaluations or max_generations must be set for jSO and L-SHADE (their "
+           "population shrinks over the evaluation budget)";
   if (population > kMaxPopulation)
     return "population must be at most " + std::to_string(kMaxPopulation) + " (memory)";
   if (!(f > 0.0 && f <= 2.0)) return "F must be in (0, 2]";
@@ -73,9 +77,25 @@ DifferentialEvolution::DifferentialEvolution(const Problem& problem, DeSettings 
       throw std::invalid_argument(problem.name() + ": bounds of variable " + std::to_string(j) +
                                   " must be finite with lower < upper");
   }
-  population_ = s_.population > 0 ? s_.population : std::max(8, static_cast<int>(10 * d));
-  if (s_.strategy == Strategy::kRand2 && population_ < 6)
-    throw std::invalid_argument("rand/2 needs a population of at least 6");
+  if (shrinks() && problem.objectives() > 1)
+    throw std::invalid_argument(
+        "jSO and L-SHADE are single-objective; use the classic DE (GDE3) for several objectives");
+  population_ = initial_population(s_, d);
+  budget_ = s_.max_evaluations > 0 ? s_.max_evaluations
+            : shrinks()            ? static_cast<long long>(population_) * (s_.max_generations + 1)
+                                   : 0;
+  if (s_.max_evaluations > 0 && s_.max_evaluations < population_)
+    throw std::invalid_argument("max_evaluations must be at least the population (" +
+                                std::to_string(population_) + ")");
+}
+
+int DifferentialEvolution::initial_population(const DeSettings& settings, std::size_t dimension) {
+  if (settings.population > 0) return settings.population;
+  const double n = static_cast<double>(dimension);
+  const double automatic = settings.algorithm == Algorithm::kJso      ? 25.0 * std::log(n) * std::sqrt(n)
+                           : settings.algorithm == Algorithm::kLshade ? 18.0 * n
+                                                                      : 10.0 * n;
+  return std::clamp(static_cast<int>(std::lround(automatic)), 8, kMaxPopulation);
 }
 
 void DifferentialEvolution::round_integers(std::vector<double>& x) const {
@@ -98,6 +118,7 @@ DeState DifferentialEvolution::initialise(const BatchEvaluator& evaluator,
   for (int i = 0; i < population_; ++i) state.population.push_back({xs[i], evals[i], s_.f, s_.cr});
   state.evaluations = population_;
   if (problem_.objectives() > 1) update_archive(state, state.population);
+  if (shrinks()) init_success_history(state);
   if (record) *record = {std::move(xs), std::move(evals), std::move(seconds)};
   state.stop_reason = stop_reason(state);
   return state;
@@ -145,13 +166,16 @@ std::vector<double> DifferentialEvolution::trial(const DeState& state, std::size
       ++length;
     } while (length < d && rng.uniform() < cr);
   }
-  // Bounds: a component outside goes halfway between the parent and the violated bound.
-  for (std::size_t j = 0; j < d; ++j) {
-    if (u[j] < lo_[j]) u[j] = 0.5 * (lo_[j] + xi[j]);
-    if (u[j] > hi_[j]) u[j] = 0.5 * (hi_[j] + xi[j]);
+  repair(u, xi);
+  return u;
+}
+
+void DifferentialEvolution::repair(std::vector<double>& u, const std::vector<double>& parent) const {
+  for (std::size_t j = 0; j < u.size(); ++j) {
+    if (u[j] < lo_[j]) u[j] = 0.5 * (lo_[j] + parent[j]);
+    if (u[j] > hi_[j]) u[j] = 0.5 * (hi_[j] + parent[j]);
   }
   round_integers(u);
-  return u;
 }
 
 std::size_t DifferentialEvolution::best_index(const DeState& state) const {
@@ -169,6 +193,13 @@ std::size_t DifferentialEvolution::best_index(const DeState& state) const {
 
 void DifferentialEvolution::step(DeState& state, const BatchEvaluator& evaluator,
                                  GenerationRecord* record) const {
+  if (shrinks()) step_success_history(state, evaluator, record);
+  else step_classic(state, evaluator, record);
+  state.stop_reason = stop_reason(state);
+}
+
+void DifferentialEvolution::step_classic(DeState& state, const BatchEvaluator& evaluator,
+                                         GenerationRecord* record) const {
   const int g = state.generation + 1;
   const std::size_t n = state.population.size();
   const bool multi = problem_.objectives() > 1;
@@ -237,7 +268,6 @@ void DifferentialEvolution::step(DeState& state, const BatchEvaluator& evaluator
   }
   state.generation = g;
   if (record) *record = {std::move(xs), evals, std::move(seconds)};
-  state.stop_reason = stop_reason(state);
 }
 
 void DifferentialEvolution::update_archive(DeState& state,
@@ -273,9 +303,12 @@ void DifferentialEvolution::update_archive(DeState& state,
 }
 
 std::string DifferentialEvolution::stop_reason(const DeState& state) const {
-  if (s_.max_generations > 0 && state.generation >= s_.max_generations) return "generations";
-  if (s_.max_evaluations > 0 &&
-      state.evaluations + static_cast<long long>(state.population.size()) > s_.max_evaluations)
+  // jSO and L-SHADE stop by their budget alone (max_generations sets it when max_evaluations
+  // is 0).
+  if (!shrinks() && s_.max_generations > 0 && state.generation >= s_.max_generations)
+    return "generations";
+  const long long budget = shrinks() ? budget_ : s_.max_evaluations;
+  if (budget > 0 && state.evaluations + static_cast<long long>(state.population.size()) > budget)
     return "budget";
   if (s_.tolerance > 0.0 && problem_.objectives() == 1) {
     double lo = std::numeric_limits<double>::infinity(), hi = -lo;

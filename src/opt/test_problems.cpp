@@ -2,7 +2,10 @@
 #include "flapir/opt/test_problems.hpp"
 
 #include <cmath>
+#include <algorithm>
 #include <numbers>
+
+#include "flapir/opt/random.hpp"
 
 namespace flapir::opt {
 
@@ -37,50 +40,122 @@ class Analytic : public Problem {
   std::size_t m_, k_;
 };
 
-class Sphere final : public Analytic {
- public:
-  explicit Sphere(std::size_t n) : Analytic("sphere", n, -5.12, 5.12, 1, 0) {}
-  void compute(const std::vector<double>& x, Evaluation& e) const override {
-    double s = 0.0;
-    for (double v : x) s += v * v;
-    e.objectives[0] = s;
-  }
-};
+// Single-objective functions of z (minimum 0).
+double sphere(const std::vector<double>& z) {
+  double s = 0.0;
+  for (double v : z) s += v * v;
+  return s;
+}
 
-class Rosenbrock final : public Analytic {
- public:
-  explicit Rosenbrock(std::size_t n) : Analytic("rosenbrock", n, -5.0, 10.0, 1, 0) {}
-  void compute(const std::vector<double>& x, Evaluation& e) const override {
-    double s = 0.0;
-    for (std::size_t i = 0; i + 1 < x.size(); ++i)
-      s += 100.0 * std::pow(x[i + 1] - x[i] * x[i], 2) + std::pow(1.0 - x[i], 2);
-    e.objectives[0] = s;
-  }
-};
+double ellipsoid(const std::vector<double>& z) {  // condition number 1e6
+  const double n = static_cast<double>(z.size());
+  double s = 0.0;
+  for (std::size_t i = 0; i < z.size(); ++i)
+    s += std::pow(1e6, static_cast<double>(i) / (n - 1.0)) * z[i] * z[i];
+  return s;
+}
 
-class Rastrigin final : public Analytic {
- public:
-  explicit Rastrigin(std::size_t n) : Analytic("rastrigin", n, -5.12, 5.12, 1, 0) {}
-  void compute(const std::vector<double>& x, Evaluation& e) const override {
-    double s = 10.0 * static_cast<double>(x.size());
-    for (double v : x) s += v * v - 10.0 * std::cos(2.0 * kPi * v);
-    e.objectives[0] = s;
-  }
-};
+double rosenbrock(const std::vector<double>& z) {
+  double s = 0.0;
+  for (std::size_t i = 0; i + 1 < z.size(); ++i)
+    s += 100.0 * std::pow(z[i + 1] - z[i] * z[i], 2) + std::pow(1.0 - z[i], 2);
+  return s;
+}
 
-class Ackley final : public Analytic {
- public:
-  explicit Ackley(std::size_t n) : Analytic("ackley", n, -32.768, 32.768, 1, 0) {}
-  void compute(const std::vector<double>& x, Evaluation& e) const override {
-    double sq = 0.0, cs = 0.0;
-    for (double v : x) {
-      sq += v * v;
-      cs += std::cos(2.0 * kPi * v);
+double rastrigin(const std::vector<double>& z) {
+  double s = 10.0 * static_cast<double>(z.size());
+  for (double v : z) s += v * v - 10.0 * std::cos(2.0 * kPi * v);
+  return s;
+}
+
+double ackley(const std::vector<double>& z) {
+  double sq = 0.0, cs = 0.0;
+  for (double v : z) {
+    sq += v * v;
+    cs += std::cos(2.0 * kPi * v);
+  }
+  const double n = static_cast<double>(z.size());
+  return -20.0 * std::exp(-0.2 * std::sqrt(sq / n)) - std::exp(cs / n) + 20.0 + std::numbers::e;
+}
+
+double griewank(const std::vector<double>& z) {
+  double s = 0.0, p = 1.0;
+  for (std::size_t i = 0; i < z.size(); ++i) {
+    s += z[i] * z[i] / 4000.0;
+    p *= std::cos(z[i] / std::sqrt(static_cast<double>(i + 1)));
+  }
+  return s - p + 1.0;
+}
+
+double schwefel(const std::vector<double>& z) {
+  double s = 418.98288727243369 * static_cast<double>(z.size());
+  for (double v : z) s -= v * std::sin(std::sqrt(std::abs(v)));
+  return std::max(s, 0.0);  // the constant is rounded: -1e-11 at the optimum otherwise
+}
+
+double levy(const std::vector<double>& z) {
+  const auto w = [&](std::size_t i) { return 1.0 + (z[i] - 1.0) / 4.0; };
+  const std::size_t n = z.size();
+  double s = std::pow(std::sin(kPi * w(0)), 2);
+  for (std::size_t i = 0; i + 1 < n; ++i)
+    s += std::pow(w(i) - 1.0, 2) * (1.0 + 10.0 * std::pow(std::sin(kPi * w(i) + 1.0), 2));
+  s += std::pow(w(n - 1) - 1.0, 2) * (1.0 + std::pow(std::sin(2.0 * kPi * w(n - 1)), 2));
+  return s;
+}
+
+double zakharov(const std::vector<double>& z) {
+  double s1 = 0.0, s2 = 0.0;
+  for (std::size_t i = 0; i < z.size(); ++i) {
+    s1 += z[i] * z[i];
+    s2 += 0.5 * static_cast<double>(i + 1) * z[i];
+  }
+  return s1 + s2 * s2 + std::pow(s2, 4);
+}
+
+// A fixed orthogonal matrix (Gram-Schmidt on Gaussian columns from a seeded stream) and a
+// shift inside 80 % of the box: the same for a given dimension on every run.
+struct Rotation {
+  std::vector<std::vector<double>> rows;
+  std::vector<double> shift;
+  Rotation(std::size_t n, double bound) : rows(n, std::vector<double>(n)), shift(n) {
+    Random rng(20140917, n, 0);
+    for (std::size_t i = 0; i < n; ++i) {
+      for (double& v : rows[i]) v = rng.normal();
+      for (std::size_t k = 0; k < i; ++k) {
+        double dot = 0.0;
+        for (std::size_t j = 0; j < n; ++j) dot += rows[i][j] * rows[k][j];
+        for (std::size_t j = 0; j < n; ++j) rows[i][j] -= dot * rows[k][j];
+      }
+      double norm = 0.0;
+      for (double v : rows[i]) norm += v * v;
+      for (double& v : rows[i]) v /= std::sqrt(norm);
     }
-    const double n = static_cast<double>(x.size());
-    e.objectives[0] = -20.0 * std::exp(-0.2 * std::sqrt(sq / n)) - std::exp(cs / n) + 20.0 +
-                      std::numbers::e;
+    for (double& o : shift) o = rng.uniform(-0.8 * bound, 0.8 * bound);
   }
+};
+
+class Scalar final : public Analytic {
+ public:
+  using Function = double (*)(const std::vector<double>&);
+  // f(x) on [lo, bound]^n (lo 0: -bound), or f(R (x - o)) when `rotated`.
+  Scalar(std::string name, std::size_t n, double bound, Function f, bool rotated, double lo = 0.0)
+      : Analytic(std::move(name), n, lo == 0.0 ? -bound : lo, bound, 1, 0), f_(f) {
+    if (rotated) rotation_ = std::make_shared<const Rotation>(n, bound);
+  }
+  void compute(const std::vector<double>& x, Evaluation& e) const override {
+    if (!rotation_) {
+      e.objectives[0] = f_(x);
+      return;
+    }
+    std::vector<double> z(x.size(), 0.0);
+    for (std::size_t i = 0; i < x.size(); ++i)
+      for (std::size_t j = 0; j < x.size(); ++j)
+        z[i] += rotation_->rows[i][j] * (x[j] - rotation_->shift[j]);
+    e.objectives[0] = f_(z);
+  }
+ private:
+  Function f_;
+  std::shared_ptr<const Rotation> rotation_;
 };
 
 class Zdt final : public Analytic {
@@ -125,16 +200,33 @@ class Constr final : public Analytic {
 
 std::unique_ptr<Problem> make_test_problem(const std::string& name, std::size_t n) {
   if (n < 2) return nullptr;
-  if (name == "sphere") return std::make_unique<Sphere>(n);
-  if (name == "rosenbrock") return std::make_unique<Rosenbrock>(n);
-  if (name == "rastrigin") return std::make_unique<Rastrigin>(n);
-  if (name == "ackley") return std::make_unique<Ackley>(n);
+  if (name == "sphere") return std::make_unique<Scalar>(name, n, 5.12, sphere, false);
+  if (name == "ellipsoid") return std::make_unique<Scalar>(name, n, 5.12, ellipsoid, false);
+  if (name == "rosenbrock") return std::make_unique<Scalar>(name, n, 10.0, rosenbrock, false, -5.0);
+  if (name == "rastrigin") return std::make_unique<Scalar>(name, n, 5.12, rastrigin, false);
+  if (name == "ackley") return std::make_unique<Scalar>(name, n, 32.768, ackley, false);
+  if (name == "griewank") return std::make_unique<Scalar>(name, n, 600.0, griewank, false);
+  if (name == "schwefel") return std::make_unique<Scalar>(name, n, 500.0, schwefel, false);
+  if (name == "levy") return std::make_unique<Scalar>(name, n, 10.0, levy, false);
+  if (name == "zakharov") return std::make_unique<Scalar>(name, n, 10.0, zakharov, false, -5.0);
+  if (name == "rotated_ellipsoid") return std::make_unique<Scalar>(name, n, 5.12, ellipsoid, true);
+  if (name == "rotated_rastrigin") return std::make_unique<Scalar>(name, n, 5.12, rastrigin, true);
+  if (name == "rotated_ackley") return std::make_unique<Scalar>(name, n, 32.768, ackley, true);
   if (name == "zdt1") return std::make_unique<Zdt>(1, n);
   if (name == "zdt2") return std::make_unique<Zdt>(2, n);
   if (name == "zdt3") return std::make_unique<Zdt>(3, n);
   if (name == "constr") return std::make_unique<Constr>(2);
   if (name == "constr1") return std::make_unique<Constr>(1);
   return nullptr;
+}
+
+std::vector<double> test_problem_minimiser(const std::string& name, std::size_t n) {
+  if (name.rfind("rotated_", 0) == 0) {
+    const double bound = name == "rotated_ackley" ? 32.768 : 5.12;
+    return Rotation(n, bound).shift;
+  }
+  const bool at_one = name == "rosenbrock" || name == "levy";
+  return std::vector<double>(n, name == "schwefel" ? 420.96874635998202 : at_one ? 1.0 : 0.0);
 }
 
 }  // namespace flapir::opt

@@ -1,9 +1,10 @@
 // Checkpoint files (see checkpoint.hpp). Format, one item per line:
-//   flapir-checkpoint 1
+//   flapir-checkpoint 2
 //   config <hash> | max_generations <n> | max_evaluations <n> | generation <n> |
 //   evaluations <n> | wall_time <hex float> | sessions <n> | fitness_log_bytes <n> |
 //   evaluations_log_bytes <n> | stop_reason <text or -> | hypervolume_reference <k> <v>...
 //   population <n>, then n individual lines; archive <n>, then n individual lines
+//   memory <H> <slot> <F memories>... <CR memories>... (H = 0 for classic DE; not in format 1)
 //   refinement none | refinement <evaluations> <algorithm> <improved> <nlopt result>, then
 //   the start and best as individual lines
 //   checksum <FNV-1a of everything above>
@@ -49,7 +50,9 @@ std::string hash_text(const std::string& text) {
 
 namespace {
 
-constexpr const char* kMagic = "flapir-checkpoint 1";
+constexpr const char* kMagic = "flapir-checkpoint 2";
+// Format 1 (before jSO and L-SHADE): no memory line; still read.
+constexpr const char* kMagicFormat1 = "flapir-checkpoint 1";
 
 // Appends the exact hexadecimal form of v without the 0x prefix, e.g. "-1.8e9a3p-1", "inf",
 // "nan". (Appending to one string: an ostream cost three times as much per checkpoint.)
@@ -214,6 +217,13 @@ std::string serialize_checkpoint(const Checkpoint& c) {
   for (const opt::Individual& ind : c.state.population) put_individual(out, ind);
   line("archive", std::to_string(c.state.archive.size()));
   for (const opt::Individual& ind : c.state.archive) put_individual(out, ind);
+  out += "memory " + std::to_string(c.state.memory_f.size()) + ' ' + std::to_string(c.state.memory_slot);
+  for (const std::vector<double>* memory : {&c.state.memory_f, &c.state.memory_cr})
+    for (double v : *memory) {
+      out += ' ';
+      put_hex(out, v);
+    }
+  out += '\n';
   if (!c.refinement) {
     out += "refinement none\n";
   } else {
@@ -238,8 +248,9 @@ Checkpoint parse_checkpoint(const std::string& text, const std::string& file) {
   if (stored != hash_text(body))
     throw InputError(file, checksum_line, "checksum",
                      "checksum mismatch: the checkpoint is corrupt or was edited");
-  if (body.rfind(std::string(kMagic) + "\n", 0) != 0)
-    throw InputError(file, 1, "", "not a FlapIR checkpoint of format 1");
+  const bool format1 = body.rfind(std::string(kMagicFormat1) + "\n", 0) == 0;
+  if (!format1 && body.rfind(std::string(kMagic) + "\n", 0) != 0)
+    throw InputError(file, 1, "", "not a FlapIR checkpoint of format 1 or 2");
 
   Reader r(body.substr(std::string(kMagic).size() + 1), file);
   Checkpoint c;
@@ -269,6 +280,13 @@ Checkpoint parse_checkpoint(const std::string& text, const std::string& file) {
   }
   c.state.population = r.individuals("population");
   c.state.archive = r.individuals("archive");
+  if (!format1) {
+    std::istringstream memory = r.line("memory");
+    std::size_t h = 0;
+    if (!(memory >> h >> c.state.memory_slot) || h > 1000) r.fail("memory", "malformed memory line");
+    for (std::vector<double>* m : {&c.state.memory_f, &c.state.memory_cr})
+      for (std::size_t k = 0; k < h; ++k) m->push_back(r.number(memory, "memory"));
+  }
   std::istringstream is = r.line("refinement");
   std::string first;
   is >> first;

@@ -145,20 +145,28 @@ void check_fits(const Checkpoint& c, const RunFiles& run, const std::string& fil
       fail(key, "an evaluation with the wrong number of objectives or constraints");
   };
   const std::size_t population = c.state.population.size();
-  const int expected = opt::DifferentialEvolution(run.problem(), run.settings(c)).population_size();
+  const opt::DifferentialEvolution de(run.problem(), run.settings(c));
   if (population < 4) fail("population", "fewer than 4 members");
-  if (population != static_cast<std::size_t>(expected))
-    fail("population", std::to_string(population) + " members, not the run's " + std::to_string(expected));
+  if (const std::string wrong = de.check_state(c.state); !wrong.empty()) {
+    const std::size_t colon = wrong.find(':');
+    fail(wrong.substr(0, colon), wrong.substr(colon + 2));
+  }
   for (const opt::Individual& ind : c.state.population) check_member(ind, "population");
   for (const opt::Individual& ind : c.state.archive) check_member(ind, "archive");
-  if (m == 1 && !c.state.archive.empty()) fail("archive", "an archive in a single-objective run");
-  if (c.max_generations > 0 && c.state.generation > c.max_generations)
+  if (m == 1 && !de.shrinks() && !c.state.archive.empty()) fail("archive", "an archive in a single-objective run");
+  if (!de.shrinks() && c.max_generations > 0 && c.state.generation > c.max_generations)
     fail("generation", "generation " + std::to_string(c.state.generation) + " beyond the limit of " +
                            std::to_string(c.max_generations));
-  if (c.state.evaluations != static_cast<long long>(population) * (c.state.generation + 1))
+  // Each generation evaluates the population it starts with: classic DE a fixed one, jSO and
+  // L-SHADE one that only shrinks (so between the current and the initial size per generation).
+  const long long generations = c.state.generation + 1;
+  const long long least = static_cast<long long>(population) * generations;
+  const long long most = static_cast<long long>(de.population_size()) * generations;
+  if (c.state.evaluations < least || c.state.evaluations > most)
     fail("evaluations", std::to_string(c.state.evaluations) + " evaluations after generation " +
                             std::to_string(c.state.generation) + " of " + std::to_string(population) +
                             " members");
+  if (de.shrinks() && c.state.evaluations > de.budget()) fail("evaluations", "more evaluations than the budget");
   if (c.max_evaluations > 0 && c.state.evaluations > c.max_evaluations)
     fail("evaluations", "more evaluations than the budget");
   if (!c.hypervolume_reference.empty() && c.hypervolume_reference.size() != m)
@@ -311,6 +319,9 @@ class Session {
     for (const auto& [name, size] : logs) fs::resize_file(dir_ / name, size);  // rows after the checkpoint
     ++ck_.sessions;
     if (extra_generations > 0) {
+      // jSO and L-SHADE run on a budget: N more generations of the current population.
+      const opt::DifferentialEvolution de(files_.problem(), files_.settings(ck_));
+      if (de.shrinks() && ck_.max_evaluations == 0) ck_.max_evaluations = de.budget();
       ck_.max_generations = std::max(ck_.max_generations, ck_.state.generation) + extra_generations;
       if (ck_.max_evaluations > 0)
         ck_.max_evaluations += static_cast<long long>(extra_generations) *
@@ -399,9 +410,10 @@ class Session {
     if (!options_.on_generation) return;
     RunProgress p;
     p.generation = ck_.state.generation;
-    p.max_generations = ck_.max_generations;
+    // jSO and L-SHADE have no generation limit: their budget is in evaluations.
+    p.max_generations = de_->shrinks() ? 0 : ck_.max_generations;
     p.evaluations = ck_.state.evaluations;
-    p.max_evaluations = ck_.max_evaluations;
+    p.max_evaluations = de_->shrinks() ? de_->budget() : ck_.max_evaluations;
     for (const auto& o : files_.config().objectives) p.objectives.push_back(o.output);
     p.best = stats.best;
     p.feasible_fraction = stats.feasible;
@@ -411,11 +423,11 @@ class Session {
     const double per_generation = static_cast<double>(ck_.state.population.size()) / rate;
     // The nearer of the limits set (NaN when none is: a tolerance stop cannot be foreseen).
     p.seconds_left = kNaN;
-    if (ck_.max_generations > 0)
-      p.seconds_left = (ck_.max_generations - ck_.state.generation) * per_generation;
-    if (ck_.max_evaluations > 0)
+    if (p.max_generations > 0)
+      p.seconds_left = (p.max_generations - ck_.state.generation) * per_generation;
+    if (p.max_evaluations > 0)
       p.seconds_left = std::fmin(p.seconds_left,
-                                 static_cast<double>(ck_.max_evaluations - ck_.state.evaluations) / rate);
+                                 static_cast<double>(p.max_evaluations - ck_.state.evaluations) / rate);
     options_.on_generation(p);
   }
 
@@ -544,7 +556,8 @@ RunSnapshot read_run(const std::string& run_dir) {
   s.problem = std::make_shared<const study::FlappingProblem>(run.problem());
   s.checkpoint = read_checkpoint((dir / "checkpoint").string());
   check_fits(s.checkpoint, run, (dir / "checkpoint").string());
-  const opt::DifferentialEvolution de(*s.problem, run.settings(s.checkpoint));
+  s.settings = run.settings(s.checkpoint);
+  const opt::DifferentialEvolution de(*s.problem, s.settings);
   s.designs = run.results(s.checkpoint, de.best_index(s.checkpoint.state), &s.chosen);
   // State: status.yaml's, except that a "running" run nobody holds was killed.
   const YAML::Node status = read_info_file(dir / "status.yaml");

@@ -510,13 +510,23 @@ ReportResult write_report(const std::string& run_dir_text, const ReportOptions& 
   const int refine_evals = ck.refinement ? ck.refinement->evaluations : 0;
   const double rate = static_cast<double>(ck.state.evaluations + refine_evals) / std::max(ck.wall_time_s, 1e-9);
   const opt::DeSettings& de = cfg.optimizer;
-  const std::string algorithm =
-      std::string(multi ? "GDE3 (Pareto-based DE), " : "Differential Evolution ") +
-      strategy_name(de.strategy) + ", " + crossover_name(de.crossover) + " crossover" +
-      (de.self_adaptive ? ", self-adaptive F and CR (jDE; initial F " + display(de.f) + ", CR " + display(de.cr) + ")"
-                        : ", F " + display(de.f) + ", CR " + display(de.cr)) +
-      ", population " + std::to_string(ck.state.population.size()) +
-      (multi ? ", archive of " + std::to_string(ck.state.archive.size()) + " designs" : "");
+  const opt::DifferentialEvolution optimiser(*run.problem, run.settings);
+  std::string algorithm;
+  if (optimiser.shrinks()) {
+    algorithm = std::string(de.algorithm == opt::Algorithm::kJso ? "jSO" : "L-SHADE") +
+                " (success-history adaptation of F and CR, current-to-pbest/1 with an archive), "
+                "population " + std::to_string(optimiser.population_size()) + " shrinking to " +
+                std::to_string(opt::DifferentialEvolution::kMinPopulation) + " over " +
+                std::to_string(optimiser.budget()) + " evaluations (now " +
+                std::to_string(ck.state.population.size()) + ")";
+  } else {
+    algorithm = std::string(multi ? "GDE3 (Pareto-based DE), " : "Differential Evolution ") +
+                strategy_name(de.strategy) + ", " + crossover_name(de.crossover) + " crossover" +
+                (de.self_adaptive ? ", self-adaptive F and CR (jDE; initial F " + display(de.f) + ", CR " + display(de.cr) + ")"
+                                  : ", F " + display(de.f) + ", CR " + display(de.cr)) +
+                ", population " + std::to_string(ck.state.population.size()) +
+                (multi ? ", archive of " + std::to_string(ck.state.archive.size()) + " designs" : "");
+  }
   std::string limits;
   if (ck.max_generations > 0) limits += std::to_string(ck.max_generations) + " generations";
   if (ck.max_evaluations > 0) limits += (limits.empty() ? "" : ", ") + std::to_string(ck.max_evaluations) + " evaluations";

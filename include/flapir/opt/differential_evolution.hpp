@@ -1,5 +1,7 @@
-// Differential Evolution (Storn & Price 1997) with self-adaptive F and CR (jDE), feasibility
-// rules for constraints, and GDE3 selection for more than one objective.
+// Differential Evolution: jSO (the default) and L-SHADE, the success-history DE of the CEC
+// competitions, for one objective; the classic DE of Storn & Price with fixed or self-adaptive
+// (jDE) F and CR, and GDE3 selection for more than one objective; feasibility rules for
+// constraints in all of them.
 //
 // References
 //  [1] R. Storn, K. Price, "Differential evolution - a simple and efficient heuristic for global
@@ -10,6 +12,10 @@
 //      2000 (feasibility rules).
 //  [4] S. Kukkonen, J. Lampinen, "GDE3: the third evolution step of generalized differential
 //      evolution", IEEE CEC 2005.
+//  [5] R. Tanabe, A. Fukunaga, "Improving the search performance of SHADE using linear
+//      population size reduction", IEEE CEC 2014 (L-SHADE).
+//  [6] J. Brest, M. S. Maucec, B. Boskovic, "Single objective real-parameter optimization:
+//      algorithm jSO", IEEE CEC 2017.
 //
 // Determinism: every random decision for individual i in generation g comes from
 // Random(seed, g, i), and a generation's trials are all built before any is evaluated, so a
@@ -26,6 +32,17 @@
 
 namespace flapir::opt {
 
+// Which optimiser. The success-history algorithms [5, 6] use current-to-pbest/1 mutation with
+// an external archive of replaced parents, binomial crossover, F and CR drawn around memories
+// of the values that succeeded, and a population that shrinks linearly from its initial size
+// to 4 over the evaluation budget; they are single-objective.
+enum class Algorithm {
+  kJso,      // jSO [6]: L-SHADE with a weighted mutation and schedules of p, F and CR
+  kLshade,   // L-SHADE [5] as published
+  kClassic,  // DE [1] with `strategy` and `crossover`, jDE [2] when self_adaptive; GDE3 [4]
+             // for several objectives
+};
+
 // Mutation strategies of [1]: v = base + F (differences).
 enum class Strategy {
   kRand1,           // x_r1 + F (x_r2 - x_r3)
@@ -40,13 +57,19 @@ inline constexpr int kMaxPopulation = 100000;
 
 // Settings with defaults; validate() says what is wrong.
 struct DeSettings {
+  Algorithm algorithm = Algorithm::kJso;
+  // Classic DE only:
   Strategy strategy = Strategy::kRand1;
   Crossover crossover = Crossover::kBinomial;
-  int population = 0;        // 0: 10 x dimension (at least 8)
   double f = 0.5;            // differential weight (initial value when self-adaptive)
   double cr = 0.9;           // crossover rate (initial value when self-adaptive)
   bool self_adaptive = true; // jDE [2]: tau1 = tau2 = 0.1, F in [0.1, 1], CR in [0, 1]
-  int max_generations = 100;      // 0: no limit (another stopping rule is then required)
+  // All algorithms:
+  int population = 0;        // initial size; 0: jSO 25 ln(D) sqrt(D), L-SHADE 18 D, classic
+                             // 10 D (at least 8)
+  int max_generations = 100;      // 0: no limit (another stopping rule is then required).
+                                  // jSO, L-SHADE: no generation limit; without max_evaluations
+                                  // it sets the budget, population x (max_generations + 1)
   long long max_evaluations = 0;  // 0: no budget; else stop before exceeding it
   double tolerance = 0.0;    // single objective: stop when the feasible population's spread of
                              // the objective is <= tolerance (0: never)
@@ -61,15 +84,24 @@ struct DeSettings {
 struct Individual {
   std::vector<double> x;
   Evaluation evaluation;
-  double f = 0.5, cr = 0.9;  // its jDE parameters
+  double f = 0.5, cr = 0.9;  // the F and CR it was made with (jDE: that it carries on)
 };
+
+// Marks a memory of CR that has become terminal (CR = 0 from then on) in jSO and L-SHADE [5].
+inline constexpr double kTerminalCr = -1.0;
 
 // The whole state of a run after a generation: enough to continue it exactly.
 struct DeState {
   int generation = 0;             // generations completed (0 = initial population)
   long long evaluations = 0;
   std::vector<Individual> population;
-  std::vector<Individual> archive;  // several objectives: non-dominated feasible designs
+  // Several objectives: the non-dominated feasible designs. jSO, L-SHADE: the parents
+  // replaced by better trials (the external archive of [5]).
+  std::vector<Individual> archive;
+  // jSO, L-SHADE: the memories of F and CR (each of success_history_size() slots; a CR
+  // memory may be kTerminalCr) and the slot updated next. Empty for classic DE.
+  std::vector<double> memory_f, memory_cr;
+  int memory_slot = 0;
   std::string stop_reason;          // empty while running
 };
 
@@ -100,12 +132,37 @@ class DifferentialEvolution {
   // Why the run should stop now (empty: go on).
   std::string stop_reason(const DeState& state) const;
   const DeSettings& settings() const { return s_; }
+  // The initial population size.
   int population_size() const { return population_; }
+  // The initial population size `settings` give for `dimension` variables.
+  static int initial_population(const DeSettings& settings, std::size_t dimension);
+  // jSO, L-SHADE: true (the population shrinks; the size after generation g depends on the
+  // evaluations spent). Classic DE: false.
+  bool shrinks() const { return s_.algorithm != Algorithm::kClassic; }
+  // The population size jSO or L-SHADE keeps after `evaluations` [5, eq. 7]: from
+  // population_size() linearly down to kMinPopulation at the budget (never below it).
+  int population_after(long long evaluations) const;
+  // The evaluation budget the population shrinks over (0 for classic DE without a budget).
+  long long budget() const { return budget_; }
+  // Number of memory slots of F and CR (0 for classic DE).
+  int success_history_size() const;
+  // Empty when `state` can have been produced by this optimiser (sizes of its memories,
+  // population and archive within their limits), else what is wrong, e.g. for a checkpoint.
+  std::string check_state(const DeState& state) const;
+
+  static constexpr int kMinPopulation = 4;  // final population of jSO and L-SHADE [5, 6]
 
  private:
+  void step_classic(DeState& state, const BatchEvaluator& evaluator, GenerationRecord* record) const;
+  void step_success_history(DeState& state, const BatchEvaluator& evaluator,
+                            GenerationRecord* record) const;
+  void init_success_history(DeState& state) const;
   std::vector<double> trial(const DeState& state, std::size_t i, std::size_t best, double f,
                             double cr, Random& rng) const;
   void round_integers(std::vector<double>& x) const;
+  // Puts each component of trial `u` outside the bounds halfway between the parent's value
+  // and the violated bound, then rounds the integer variables.
+  void repair(std::vector<double>& u, const std::vector<double>& parent) const;
   void update_archive(DeState& state, const std::vector<Individual>& candidates) const;
 
   const Problem& problem_;
@@ -113,6 +170,7 @@ class DifferentialEvolution {
   std::vector<double> lo_, hi_;
   std::vector<bool> integer_;
   int population_;
+  long long budget_ = 0;
 };
 
 // a is better than b by the feasibility rules [3]: feasible beats infeasible, smaller

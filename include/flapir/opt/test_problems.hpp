@@ -8,16 +8,26 @@
 
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "flapir/opt/problem.hpp"
 
 namespace flapir::opt {
 
-// Single-objective problems, minimum 0:
+// Single-objective problems, minimum 0 (of different character: unimodal, ill-conditioned,
+// multimodal, deceptive, non-separable):
 //  sphere      sum x_i^2 on [-5.12, 5.12]^n, at 0
+//  ellipsoid   sum 10^(6 (i-1)/(n-1)) x_i^2 on [-5.12, 5.12]^n, at 0 (condition number 1e6)
 //  rosenbrock  sum 100 (x_{i+1} - x_i^2)^2 + (1 - x_i)^2 on [-5, 10]^n, at 1
 //  rastrigin   10 n + sum x_i^2 - 10 cos(2 pi x_i) on [-5.12, 5.12]^n, at 0
 //  ackley      -20 exp(-0.2 sqrt(mean x^2)) - exp(mean cos 2 pi x) + 20 + e on [-32.768, 32.768]^n, at 0
+//  griewank    sum x_i^2 / 4000 - prod cos(x_i / sqrt(i)) + 1 on [-600, 600]^n, at 0
+//  schwefel    418.9829 n - sum x_i sin(sqrt |x_i|) on [-500, 500]^n, at 420.9687 (deceptive:
+//              the next-best minima are far from it, near the opposite corners)
+//  levy        Levy's function on [-10, 10]^n, at 1
+//  zakharov    sum x_i^2 + (sum i x_i / 2)^2 + (sum i x_i / 2)^4 on [-5, 10]^n, at 0
+//  rotated_ellipsoid, rotated_rastrigin, rotated_ackley: f(R (x - o)) with a fixed random
+//              orthogonal R and shift o per dimension (non-separable; minimum at x = o)
 // Two-objective ZDT1, ZDT2, ZDT3 on [0, 1]^n [2] (Pareto front at x_2..n = 0):
 //  ZDT1 f2 = 1 - sqrt(f1), ZDT2 f2 = 1 - f1^2, ZDT3 f2 = 1 - sqrt(f1) - f1 sin(10 pi f1).
 // A constrained problem (Deb [1], "constr"): minimise (x1, (1 + x2) / x1) on
@@ -26,9 +36,13 @@ namespace flapir::opt {
 // Returns nullptr for an unknown name. `dimension` >= 2.
 std::unique_ptr<Problem> make_test_problem(const std::string& name, std::size_t dimension);
 
-// Names accepted by make_test_problem().
-inline constexpr const char* kTestProblems[] = {"sphere", "rosenbrock", "rastrigin", "ackley",
-                                                "zdt1",   "zdt2",       "zdt3",      "constr",
-                                                "constr1"};
+// Where a single-objective problem's minimum (0) is.
+std::vector<double> test_problem_minimiser(const std::string& name, std::size_t dimension);
+
+// The single-objective names make_test_problem() accepts.
+inline constexpr const char* kSingleObjectiveTestProblems[] = {
+    "sphere",   "ellipsoid", "rosenbrock", "rastrigin",         "ackley",
+    "griewank", "schwefel",  "levy",       "zakharov",          "rotated_ellipsoid",
+    "rotated_rastrigin",     "rotated_ackley"};
 
 }  // namespace flapir::opt

@@ -80,6 +80,7 @@ struct RunSnapshot {
   io::RunConfig config;                                // run.yaml
   std::shared_ptr<const study::FlappingProblem> problem;
   Checkpoint checkpoint;                           // the latest
+  opt::DeSettings settings;                        // the optimiser's, with the checkpoint's limits
   std::vector<opt::Individual> designs;            // the rows of pareto.csv, in order
   std::size_t chosen = 0;                          // the one in best.yaml
   std::string state;      // finished | interrupted | running | failed | stopped (killed or crashed)
