@@ -139,7 +139,7 @@ TEST(DifferentialEvolution, SuccessHistoryShrinksThePopulationOverTheBudget) {
     s.algorithm = algorithm;
     s.max_evaluations = 20000;
     DifferentialEvolution de(*p, s);
-    EXPECT_EQ(de.population_size(), algorithm == Algorithm::kJso ? 182 : 180);  // 25 ln 10 sqrt 10, 18 x 10
+    EXPECT_EQ(de.population_size(), 67);  // 25 ln 10 sqrt 10 = 182 and 18 x 10 = 180, cut to 20000 / 300
     DeState st = de.initialise(eval);
     ASSERT_EQ(de.check_state(st), "");
     std::size_t size = st.population.size();
@@ -371,12 +371,13 @@ TEST(DifferentialEvolution, RejectsBadSettings) {
   s = DeSettings{};
   s.cr = 1.5;
   EXPECT_THROW(DifferentialEvolution(*p, s), std::invalid_argument);
-  s = DeSettings{};  // jSO needs a budget to shrink its population over
+  s = DeSettings{};  // L-SHADE needs a budget to shrink its population over
   s.max_generations = 0;
   s.tolerance = 1e-6;
   EXPECT_NE(s.validate().find("max_evaluations or max_generations"), std::string::npos);
   s = DeSettings{};  // and is single-objective
   EXPECT_THROW(DifferentialEvolution(*make_test_problem("zdt1", 5), s), std::invalid_argument);
+  s.population = 20;
   s.max_evaluations = 10;  // a budget smaller than the population
   EXPECT_THROW(DifferentialEvolution(*p, s), std::invalid_argument);
 }

@@ -46,7 +46,7 @@ TEST(Optimize, WritesARunDirectoryWhoseBestDesignSimulates) {
   for (const char* f : {"run.yaml", "base_design.yaml", "checkpoint", "checkpoint.prev", "fitness.csv",
                         "evaluations.csv", "pareto.csv", "best.yaml", "status.yaml"})
     EXPECT_TRUE(fs::exists(run / f)) << f;
-  // jSO on a budget of 7 x 10 evaluations, its population shrinking linearly from 10 to 4:
+  // L-SHADE on a budget of 7 x 10 evaluations, its population shrinking linearly from 10 to 4:
   // generations 0..9 of 10, 10, 8, 8, 7, 6, 6, 5, 5, 4 members (69 evaluations; the next
   // generation would exceed the budget), and the refinement's, each logged once.
   EXPECT_EQ(count_lines(run / "fitness.csv"), 1 + 10);
@@ -175,7 +175,7 @@ TEST(Optimize, ResumeAddsGenerationsToAFinishedRun) {
 
 // jSO and L-SHADE spend their budget: N more generations are N more of the final population's
 // evaluations, and the population stays at its final size.
-TEST(Optimize, ResumeExtendsAJsoRunByItsFinalPopulation) {
+TEST(Optimize, ResumeExtendsAnLshadeRunByItsFinalPopulation) {
   const fs::path run = scratch_directory() / "run";
   ASSERT_EQ(flapir("optimize " + small_run(4, 10) + " -o " + run.string()).code, 0);
   const run::Checkpoint before = run::read_checkpoint((run / "checkpoint").string());

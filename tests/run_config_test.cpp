@@ -194,27 +194,27 @@ TEST(RunConfig, ErrorsInTheDesignNameTheDesignFile) {
   expect_error(replace(kRun, "design: design.yaml", "design: missing.yaml"), 1, "design", "not found");
 }
 
-// The optimiser: jSO by default for one objective, classic DE (GDE3) for several; the classic
+// The optimiser: L-SHADE by default for one objective, classic DE (GDE3) for several; the classic
 // DE's own keys select it when no algorithm is named (files from before the choice) and are
 // refused beside another algorithm; jSO and L-SHADE refuse several objectives.
 TEST(RunConfig, ChoosesTheAlgorithm) {
   const std::string classic_keys = "  strategy: best/1\n";
-  const std::string jso = replace(kRun, classic_keys, "");
-  EXPECT_EQ(load_run_config(write_run(jso)).optimizer.algorithm, opt::Algorithm::kJso);
+  const std::string lshade = replace(kRun, classic_keys, "");
+  EXPECT_EQ(load_run_config(write_run(lshade)).optimizer.algorithm, opt::Algorithm::kLshade);
   EXPECT_EQ(load_run_config(write_run(kRun)).optimizer.algorithm, opt::Algorithm::kClassic);
-  EXPECT_EQ(load_run_config(write_run(replace(jso, "  population: 10", "  algorithm: lshade\n  population: 10")))
+  EXPECT_EQ(load_run_config(write_run(replace(lshade, "  population: 10", "  algorithm: jso\n  population: 10")))
                 .optimizer.algorithm,
-            opt::Algorithm::kLshade);
+            opt::Algorithm::kJso);
   expect_error(replace(kRun, classic_keys, classic_keys + "  algorithm: jso\n"), 13, "optimizer.strategy",
                "applies to algorithm: classic only");
-  expect_error(replace(jso, "  population: 10", "  algorithm: jSO\n  population: 10"), 13,
+  expect_error(replace(lshade, "  population: 10", "  algorithm: jSO\n  population: 10"), 13,
                "optimizer.algorithm", "did you mean 'jso'");
-  const std::string two = replace(jso, "  - output: mean.thrust_N\n    goal: maximize",
+  const std::string two = replace(lshade, "  - output: mean.thrust_N\n    goal: maximize",
                                   "  - output: mean.thrust_N\n    goal: maximize\n  - {output: mean.power_W, goal: minimize}");
   EXPECT_EQ(load_run_config(write_run(two)).optimizer.algorithm, opt::Algorithm::kClassic);
   expect_error(replace(two, "  population: 10", "  algorithm: jso\n  population: 10"), 14,
                "optimizer.algorithm", "single-objective");
-  expect_error(replace(jso, "  generations: 5", "  generations: 5\n  max_evaluations: 9"), 15,
+  expect_error(replace(lshade, "  generations: 5", "  generations: 5\n  max_evaluations: 9"), 15,
                "optimizer.max_evaluations", "at least the population (10)");
 }
 

@@ -174,8 +174,8 @@ TEST(RunFaults, ACheckpointWithAValidChecksumButImpossibleContentIsRefused) {
       {[](run::Checkpoint& c) { c.state.population.resize(2); }, "fewer than 4 members"},
       {[](run::Checkpoint& c) { c.state.population[1].x.pop_back(); }, "2 variables, not 3"},
       {[](run::Checkpoint& c) { c.wall_time_s = -1.0; }, "wall_time"},
-      // jSO's own state.
-      {[](run::Checkpoint& c) { c.state.memory_slot = 7; }, "memory: slot 7 outside 0..4"},
+      // L-SHADE's own state.
+      {[](run::Checkpoint& c) { c.state.memory_slot = 7; }, "memory: slot 7 outside 0..5"},
       {[](run::Checkpoint& c) { c.state.memory_f[1] = 1.5; }, "F memory outside (0, 1]"},
       {[](run::Checkpoint& c) { c.state.memory_cr.pop_back(); }, "memory"},
       {[](run::Checkpoint& c) { c.state.archive.resize(40, c.state.population[0]); }, "archive: 40 members"},

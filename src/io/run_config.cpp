@@ -23,7 +23,7 @@ using detail::Section;
 namespace {
 
 const std::vector<std::pair<std::string, opt::Algorithm>> kAlgorithms = {
-    {"jso", opt::Algorithm::kJso}, {"lshade", opt::Algorithm::kLshade}, {"classic", opt::Algorithm::kClassic}};
+    {"lshade", opt::Algorithm::kLshade}, {"jso", opt::Algorithm::kJso}, {"classic", opt::Algorithm::kClassic}};
 // The settings of the classic DE alone.
 constexpr const char* kClassicKeys[] = {"strategy", "crossover", "F", "CR", "self_adaptive"};
 const std::vector<std::pair<std::string, opt::Strategy>> kStrategies = {
@@ -194,10 +194,10 @@ RunConfig load_run_config(const std::string& path) {
   }
 
   opt::DeSettings& de = c.optimizer;
-  // jSO for one objective, the classic DE (GDE3) for several; a file that sets the classic
+  // L-SHADE for one objective, the classic DE (GDE3) for several; a file that sets the classic
   // DE's own keys without naming an algorithm means the classic DE (as files did before
   // there was a choice, run directories' run.yaml among them).
-  de.algorithm = c.objectives.size() > 1 ? opt::Algorithm::kClassic : opt::Algorithm::kJso;
+  de.algorithm = c.objectives.size() > 1 ? opt::Algorithm::kClassic : opt::Algorithm::kLshade;
   if (top.has("optimizer")) {
     const Section s = top.child("optimizer");
     s.only({"algorithm", "strategy", "crossover", "population", "F", "CR", "self_adaptive",

@@ -92,9 +92,13 @@ DifferentialEvolution::DifferentialEvolution(const Problem& problem, DeSettings 
 int DifferentialEvolution::initial_population(const DeSettings& settings, std::size_t dimension) {
   if (settings.population > 0) return settings.population;
   const double n = static_cast<double>(dimension);
-  const double automatic = settings.algorithm == Algorithm::kJso      ? 25.0 * std::log(n) * std::sqrt(n)
-                           : settings.algorithm == Algorithm::kLshade ? 18.0 * n
-                                                                      : 10.0 * n;
+  double automatic = settings.algorithm == Algorithm::kJso      ? 25.0 * std::log(n) * std::sqrt(n)
+                     : settings.algorithm == Algorithm::kLshade ? 18.0 * n
+                                                                : 10.0 * n;
+  // The published sizes are for budgets of 10,000 evaluations per variable; on shorter ones
+  // they leave too few generations (measured: results/de_comparison/).
+  if (settings.algorithm != Algorithm::kClassic && settings.max_evaluations > 0)
+    automatic = std::min(automatic, static_cast<double>(settings.max_evaluations) / kEvaluationsPerMember);
   return std::clamp(static_cast<int>(std::lround(automatic)), 8, kMaxPopulation);
 }
 

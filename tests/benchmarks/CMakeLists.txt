@@ -10,6 +10,8 @@ target_compile_definitions(optimizer_benchmark PRIVATE FLAPIR_SOURCE_DIR="${PROJ
 # FlapIR's DE against pagmo2 (optional: libpagmo-dev, installed by scripts/compare_de.sh).
 find_package(Pagmo QUIET CONFIG)
 if(Pagmo_FOUND)
+  target_link_libraries(optimizer_benchmark PRIVATE Pagmo::pagmo)
+  target_compile_definitions(optimizer_benchmark PRIVATE FLAPIR_HAVE_PAGMO)
   add_executable(de_comparison de_comparison.cpp)
   target_link_libraries(de_comparison PRIVATE flapir_opt Pagmo::pagmo)
 endif()

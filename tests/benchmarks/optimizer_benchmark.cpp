@@ -1,6 +1,7 @@
 // Optimiser speed (README "Speed"): parallel evaluation of a generation of the default
-// problem, the optimiser's own cost per evaluation on an analytic problem, and the share of a
-// whole default run (files included) that is not spent in evaluations.
+// problem, the optimiser's own cost per evaluation on an analytic problem (beside pagmo2's de
+// when libpagmo-dev is installed), and the share of a whole default run (files included) that
+// is not spent in evaluations.
 // Run: build/tests/benchmarks/optimizer_benchmark
 #include <benchmark/benchmark.h>
 
@@ -13,6 +14,13 @@
 #include "flapir/io/run_config.hpp"
 #include "flapir/opt/differential_evolution.hpp"
 #include "flapir/opt/test_problems.hpp"
+
+#ifdef FLAPIR_HAVE_PAGMO
+#include <pagmo/algorithm.hpp>
+#include <pagmo/algorithms/de.hpp>
+#include <pagmo/population.hpp>
+#include <pagmo/problem.hpp>
+#endif
 
 namespace {
 
@@ -41,22 +49,55 @@ void BM_DefaultGeneration(benchmark::State& state) {
 }
 BENCHMARK(BM_DefaultGeneration)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
 
-// DE (rand/1/bin, jDE) on the 10-D sphere: the evaluation costs nanoseconds, so the time per
-// evaluation is the optimiser's own overhead.
-void BM_DeOverheadSphere(benchmark::State& state) {
+// A whole run on the 10-D sphere, 50 members, 10,050 evaluations, one or two threads: the
+// evaluation costs nanoseconds, so the time per evaluation (ns_per_evaluation) is the
+// optimiser's own overhead, thread hand-over included. Arg 0: classic DE, rand/1/bin with
+// F = 0.5, CR = 0.9 (like pagmo's de below); 1: jSO (population 50 shrinking to 4).
+void BM_SphereRun(benchmark::State& state) {
   const auto problem = flapir::opt::make_test_problem("sphere", 10);
   flapir::opt::DeSettings s;
+  s.algorithm = state.range(0) == 0 ? flapir::opt::Algorithm::kClassic : flapir::opt::Algorithm::kJso;
+  s.self_adaptive = false;
   s.population = 50;
   s.max_generations = 200;
   const flapir::opt::DifferentialEvolution de(*problem, s);
-  const flapir::opt::BatchEvaluator evaluator(*problem, 1);
+  const flapir::opt::BatchEvaluator evaluator(*problem, static_cast<int>(state.range(1)));
   long long evaluations = 0;
   const auto t0 = std::chrono::steady_clock::now();
   for (auto _ : state) evaluations += de.run(evaluator).evaluations;
   const double ns = std::chrono::duration<double, std::nano>(std::chrono::steady_clock::now() - t0).count();
   state.counters["ns_per_evaluation"] = ns / static_cast<double>(evaluations);
 }
-BENCHMARK(BM_DeOverheadSphere)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_SphereRun)->ArgsProduct({{0, 1}, {1, 2}})->Unit(benchmark::kMillisecond)->UseRealTime();
+
+#ifdef FLAPIR_HAVE_PAGMO
+// The same run with pagmo2's de (rand/1/bin, F = 0.5, CR = 0.9, 50 members, 200 generations),
+// single-threaded as pagmo's algorithms are, for the side-by-side overhead.
+struct PagmoSphere {
+  pagmo::vector_double fitness(const pagmo::vector_double& x) const {
+    double f = 0.0;
+    for (double v : x) f += v * v;
+    return {f};
+  }
+  std::pair<pagmo::vector_double, pagmo::vector_double> get_bounds() const {
+    return {pagmo::vector_double(10, -5.12), pagmo::vector_double(10, 5.12)};
+  }
+};
+void BM_SphereRunPagmoDe(benchmark::State& state) {
+  long long evaluations = 0;
+  unsigned seed = 1;
+  const auto t0 = std::chrono::steady_clock::now();
+  for (auto _ : state) {
+    pagmo::population pop{pagmo::problem{PagmoSphere{}}, 50u, seed};
+    pagmo::algorithm algo{pagmo::de(200u, 0.5, 0.9, 7u, 0.0, 0.0, seed++)};
+    benchmark::DoNotOptimize(algo.evolve(pop).champion_f());
+    evaluations += 50 * 201;
+  }
+  const double ns = std::chrono::duration<double, std::nano>(std::chrono::steady_clock::now() - t0).count();
+  state.counters["ns_per_evaluation"] = ns / static_cast<double>(evaluations);
+}
+BENCHMARK(BM_SphereRunPagmoDe)->Unit(benchmark::kMillisecond)->UseRealTime();
+#endif
 
 // The whole default run (1 or 2 threads, with logs, checkpoints and refinement) against the
 // summed time of its evaluations (evaluations.csv): overhead_percent = 1 - sum / (threads x

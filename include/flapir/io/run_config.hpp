@@ -36,7 +36,7 @@ struct RunConfig {
 // whose path does not exist or that makes the design invalid.
 RunConfig load_run_config(const std::string& path);
 
-// The run-file name of an optimiser ("jso", "lshade", "classic").
+// The run-file name of an optimiser ("lshade", "jso", "classic").
 std::string algorithm_name(opt::Algorithm algorithm);
 // The run-file names of a DE strategy ("rand/1", "best/1", "current-to-best/1", "rand/2") and
 // of a crossover ("binomial", "exponential").

@@ -1,4 +1,4 @@
-// Differential Evolution: jSO (the default) and L-SHADE, the success-history DE of the CEC
+// Differential Evolution: L-SHADE (the default) and jSO, the success-history DE of the CEC
 // competitions, for one objective; the classic DE of Storn & Price with fixed or self-adaptive
 // (jDE) F and CR, and GDE3 selection for more than one objective; feasibility rules for
 // constraints in all of them.
@@ -37,8 +37,9 @@ namespace flapir::opt {
 // of the values that succeeded, and a population that shrinks linearly from its initial size
 // to 4 over the evaluation budget; they are single-objective.
 enum class Algorithm {
+  kLshade,   // L-SHADE [5] as published (the default: ahead of jSO on separable multimodal
+             // problems at short budgets, measured in results/de_comparison/)
   kJso,      // jSO [6]: L-SHADE with a weighted mutation and schedules of p, F and CR
-  kLshade,   // L-SHADE [5] as published
   kClassic,  // DE [1] with `strategy` and `crossover`, jDE [2] when self_adaptive; GDE3 [4]
              // for several objectives
 };
@@ -57,7 +58,7 @@ inline constexpr int kMaxPopulation = 100000;
 
 // Settings with defaults; validate() says what is wrong.
 struct DeSettings {
-  Algorithm algorithm = Algorithm::kJso;
+  Algorithm algorithm = Algorithm::kLshade;
   // Classic DE only:
   Strategy strategy = Strategy::kRand1;
   Crossover crossover = Crossover::kBinomial;
@@ -65,8 +66,9 @@ struct DeSettings {
   double cr = 0.9;           // crossover rate (initial value when self-adaptive)
   bool self_adaptive = true; // jDE [2]: tau1 = tau2 = 0.1, F in [0.1, 1], CR in [0, 1]
   // All algorithms:
-  int population = 0;        // initial size; 0: jSO 25 ln(D) sqrt(D), L-SHADE 18 D, classic
-                             // 10 D (at least 8)
+  int population = 0;        // initial size; 0: jSO 25 ln(D) sqrt(D), L-SHADE 18 D [5, 6]
+                             // (with max_evaluations: at most max_evaluations / 300), classic
+                             // 10 D; at least 8
   int max_generations = 100;      // 0: no limit (another stopping rule is then required).
                                   // jSO, L-SHADE: no generation limit; without max_evaluations
                                   // it sets the budget, population x (max_generations + 1)
@@ -151,6 +153,8 @@ class DifferentialEvolution {
   std::string check_state(const DeState& state) const;
 
   static constexpr int kMinPopulation = 4;  // final population of jSO and L-SHADE [5, 6]
+  // jSO, L-SHADE: the automatic initial population is at most max_evaluations / this.
+  static constexpr double kEvaluationsPerMember = 300.0;
 
  private:
   void step_classic(DeState& state, const BatchEvaluator& evaluator, GenerationRecord* record) const;
