@@ -137,35 +137,30 @@ std::vector<double> DifferentialEvolution::trial(const DeState& state, std::size
   const std::size_t needed = s_.strategy == Strategy::kRand2 ? 5
                              : s_.strategy == Strategy::kRand1 ? 3 : 2;
   pick_distinct(rng, n, i, needed, r);
-  std::vector<double> v(d);
   const std::vector<double>& xi = pop[i].x;
-  for (std::size_t j = 0; j < d; ++j) {
+  const auto mutant = [&](std::size_t j) {  // component j of the mutant vector
     switch (s_.strategy) {
       case Strategy::kRand1:
-        v[j] = pop[r[0]].x[j] + f * (pop[r[1]].x[j] - pop[r[2]].x[j]);
-        break;
+        return pop[r[0]].x[j] + f * (pop[r[1]].x[j] - pop[r[2]].x[j]);
       case Strategy::kBest1:
-        v[j] = pop[best].x[j] + f * (pop[r[0]].x[j] - pop[r[1]].x[j]);
-        break;
+        return pop[best].x[j] + f * (pop[r[0]].x[j] - pop[r[1]].x[j]);
       case Strategy::kCurrentToBest1:
-        v[j] = xi[j] + f * (pop[best].x[j] - xi[j]) + f * (pop[r[0]].x[j] - pop[r[1]].x[j]);
-        break;
+        return xi[j] + f * (pop[best].x[j] - xi[j]) + f * (pop[r[0]].x[j] - pop[r[1]].x[j]);
       case Strategy::kRand2:
-        v[j] = pop[r[0]].x[j] + f * (pop[r[1]].x[j] - pop[r[2]].x[j]) +
-               f * (pop[r[3]].x[j] - pop[r[4]].x[j]);
         break;
     }
-  }
+    return pop[r[0]].x[j] + f * (pop[r[1]].x[j] - pop[r[2]].x[j]) + f * (pop[r[3]].x[j] - pop[r[4]].x[j]);
+  };
   // Crossover with the parent: at least one component from the mutant.
   std::vector<double> u = xi;
   if (s_.crossover == Crossover::kBinomial) {
     const std::size_t jrand = rng.below(d);
     for (std::size_t j = 0; j < d; ++j)
-      if (j == jrand || rng.uniform() < cr) u[j] = v[j];
+      if (j == jrand || rng.uniform() < cr) u[j] = mutant(j);
   } else {
     std::size_t j = rng.below(d), length = 0;
     do {
-      u[j] = v[j];
+      u[j] = mutant(j);
       j = (j + 1) % d;
       ++length;
     } while (length < d && rng.uniform() < cr);
@@ -233,16 +228,18 @@ void DifferentialEvolution::step_classic(DeState& state, const BatchEvaluator& e
     crs[i] = cr;
   }
   std::vector<double> seconds;
-  const std::vector<Evaluation> evals = evaluator.evaluate(xs, &seconds);
+  std::vector<Evaluation> evals = evaluator.evaluate(xs, &seconds);
   state.evaluations += static_cast<long long>(n);
 
-  std::vector<Individual> trials(n);
-  for (std::size_t i = 0; i < n; ++i) trials[i] = {xs[i], evals[i], fs[i], crs[i]};
   if (!multi) {
     for (std::size_t i = 0; i < n; ++i)  // ties go to the trial (lets DE cross plateaus)
-      if (!better(state.population[i].evaluation, trials[i].evaluation))
-        state.population[i] = trials[i];
+      if (!better(state.population[i].evaluation, evals[i])) {
+        if (record) state.population[i] = {xs[i], evals[i], fs[i], crs[i]};
+        else state.population[i] = {std::move(xs[i]), std::move(evals[i]), fs[i], crs[i]};
+      }
   } else {
+    std::vector<Individual> trials(n);
+    for (std::size_t i = 0; i < n; ++i) trials[i] = {xs[i], evals[i], fs[i], crs[i]};
     // GDE3 [4]: the trial replaces a parent it does not lose to; if neither dominates the
     // other both survive, and the grown population is cut back by rank and crowding.
     std::vector<Individual> next;
@@ -271,7 +268,7 @@ void DifferentialEvolution::step_classic(DeState& state, const BatchEvaluator& e
     update_archive(state, trials);
   }
   state.generation = g;
-  if (record) *record = {std::move(xs), evals, std::move(seconds)};
+  if (record) *record = {std::move(xs), std::move(evals), std::move(seconds)};
 }
 
 void DifferentialEvolution::update_archive(DeState& state,
