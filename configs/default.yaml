@@ -1,4 +1,4 @@
-# FlapIR default optimisation run (the README main job, about 25 s on 2 cores):
+# FlapIR default optimisation run (the README main job, about a minute on 2 cores):
 # the most thrust the Fritz & Long gull-sized wing pair of default_design.yaml can make while
 # carrying a 0.25 kg vehicle (2.45 N) within a 35 W peak aerodynamic power.
 # Schema: configs/README.md ("Run files"). Outputs: flapir optimize writes the run directory.
@@ -15,13 +15,9 @@ constraints:
   - {output: mean.lift_N, min: 2.45}            # weight of 0.25 kg
   - {output: extremes.power_max_W, max: 35.0}   # motor limit
 optimizer:
-  strategy: rand/1                 # rand/1 | best/1 | current-to-best/1 | rand/2
-  crossover: binomial              # binomial | exponential
-  population: 50                   # 10 x the number of variables
-  F: 0.6                           # initial values; jDE adapts them per individual
-  CR: 0.9
-  self_adaptive: true
-  generations: 200                # 10,050 evaluations: under a minute with dynamic stall
+  algorithm: lshade                # lshade | jso | classic (configs/README.md, "Run files")
+  max_evaluations: 10050           # the budget L-SHADE's population (34 members, from
+                                   # 10,050 / 300) shrinks over to 4; about a minute
   seed: 1
 refinement:                        # NLopt polish of the best design (COBYLA: constrained)
   enabled: true

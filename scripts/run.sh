@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # The main job: installs what is missing, builds, and runs the shipped default optimisation
-# (configs/default.yaml, about 25 s on 2 cores) into results/default/, replacing an earlier
+# (configs/default.yaml, about a minute on 2 cores) into results/default/, replacing an earlier
 # run there; then writes its report (results/default/report/report.html) and simulates its
 # best design into results/default/best/.
 # Extra arguments go to flapir optimize (e.g. --threads 1).

@@ -191,6 +191,23 @@ TEST(Optimize, ResumeExtendsAnLshadeRunByItsFinalPopulation) {
   EXPECT_TRUE(after.refinement.has_value());
 }
 
+// With the automatic population (18 x 3 variables = 54, its budget 54 x 5 from the
+// generations), extending the budget leaves the initial population the run file's (the
+// automatic size depends on the budget): the checkpoint still fits and the run continues.
+TEST(Optimize, ResumeExtendsAnLshadeRunWithAnAutomaticPopulation) {
+  const fs::path run = scratch_directory() / "run";
+  ASSERT_EQ(flapir("optimize " + small_run(4, 0) + " -o " + run.string()).code, 0);
+  for (int round = 0; round < 2; ++round) {
+    const CommandResult r = flapir("resume " + run.string() + " --generations 2");
+    ASSERT_EQ(r.code, 0) << r.err;
+  }
+  const run::Checkpoint after = run::read_checkpoint((run / "checkpoint").string());
+  EXPECT_EQ(after.max_evaluations, 54 * 5 + 2 * 2 * 4);
+  EXPECT_EQ(after.state.population.size(), 4u);
+  const CommandResult report = flapir("report " + run.string());
+  EXPECT_EQ(report.code, 0) << report.err;
+}
+
 // (Classic DE: the generation numbers are the run file's.)
 TEST(Optimize, ADamagedCheckpointIsRefusedAndThePreviousOneResumes) {
   const fs::path run = scratch_directory() / "run";

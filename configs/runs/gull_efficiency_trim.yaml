@@ -16,9 +16,9 @@ constraints:
   - {output: mean.lift_N, min: 2.45}
   - {output: mean.thrust_N, min: 0.30}
 optimizer:
-  strategy: current-to-best/1
+  algorithm: lshade
+  max_evaluations: 15050           # 50 members shrinking to 4
   population: 50
-  generations: 300
   seed: 7
 refinement:
   enabled: true

@@ -121,6 +121,9 @@ RunFiles::RunFiles(const fs::path& dir)
 
 opt::DeSettings RunFiles::settings(const Checkpoint& c) const {
   opt::DeSettings s = config_.optimizer;
+  // The initial population is the run file's, whatever a resume did to the budget (L-SHADE's
+  // and jSO's automatic size depends on it).
+  s.population = opt::DifferentialEvolution::initial_population(config_.optimizer, config_.variables.size());
   s.max_generations = c.max_generations;
   s.max_evaluations = c.max_evaluations;
   return s;

@@ -52,11 +52,12 @@ BENCHMARK(BM_DefaultGeneration)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->
 // A whole run on the 10-D sphere, 50 members, 10,050 evaluations, one or two threads: the
 // evaluation costs nanoseconds, so the time per evaluation (ns_per_evaluation) is the
 // optimiser's own overhead, thread hand-over included. Arg 0: classic DE, rand/1/bin with
-// F = 0.5, CR = 0.9 (like pagmo's de below); 1: jSO (population 50 shrinking to 4).
+// F = 0.5, CR = 0.9 (like pagmo's de below); 1: L-SHADE, the default (population 50
+// shrinking to 4).
 void BM_SphereRun(benchmark::State& state) {
   const auto problem = flapir::opt::make_test_problem("sphere", 10);
   flapir::opt::DeSettings s;
-  s.algorithm = state.range(0) == 0 ? flapir::opt::Algorithm::kClassic : flapir::opt::Algorithm::kJso;
+  s.algorithm = state.range(0) == 0 ? flapir::opt::Algorithm::kClassic : flapir::opt::Algorithm::kLshade;
   s.self_adaptive = false;
   s.population = 50;
   s.max_generations = 200;
