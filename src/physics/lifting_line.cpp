@@ -83,7 +83,6 @@ LiftingLine::LiftingLine(const std::vector<double>& edges, const std::vector<dou
   half_chord_slope_.resize(n);
   lu_.resize(n, n);
   pivots_.assign(static_cast<std::size_t>(n), 0);
-  lag_gain_ = Eigen::VectorXd::Ones(n);
   lag_response_.assign(static_cast<std::size_t>(n), WagnerState::Response{});
   if (unsteady_) {
     wake_ = TrailingWake(edges, points, mirror, wake_speed);
@@ -105,15 +104,14 @@ void LiftingLine::advance_wake(double dt, const double* reduced_time_step) {
 }
 
 void LiftingLine::set_lag_response(const double* ds) {
-  for (std::size_t i = 0; i < lag_.size(); ++i) {
-    lag_response_[i] = lag_[i].response(wagner_, ds ? ds[i] : 0.0);
-    lag_gain_[static_cast<Eigen::Index>(i)] = lag_response_[i].gain;
-  }
+  for (std::size_t i = 0; i < lag_.size(); ++i) lag_response_[i] = lag_[i].response(wagner_, ds ? ds[i] : 0.0);
 }
 
 void LiftingLine::factor(const Eigen::VectorXd& slopes) {
-  // J = I + diag(c_i a_i / 2) K (the derivative of eq. 3.37 in Gamma).
-  half_chord_slope_ = 0.5 * chord_.cwiseProduct(slopes).cwiseProduct(lag_gain_);
+  // J = I + diag(c_i a_i g_i / 2) K (the derivative of eq. 3.37 in Gamma; g_i the gain of
+  // strip i's downwash lag, 1 quasi-steady).
+  for (Eigen::Index i = 0; i < chord_.size(); ++i)
+    half_chord_slope_[i] = 0.5 * (chord_[i] * slopes[i] * lag_response_[static_cast<std::size_t>(i)].gain);
   lu_.noalias() = half_chord_slope_.asDiagonal() * kernel();
   lu_.diagonal().array() += 1.0;
   // Right-looking LU with partial pivoting, in place (Golub & Van Loan, Alg. 3.4.1); a zero

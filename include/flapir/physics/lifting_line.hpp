@@ -127,14 +127,12 @@ class LiftingLine {
   void set_lag_response(const double* ds);
   Eigen::MatrixXd k_;         // downwash influence, 1/m
   // Unsteady wake: the wake, each strip's Wagner lag of its downwash and this step's response
-  // of it (W[w] = gain w + offset); the gains also as a vector, for the Jacobian (quasi-steady:
-  // gain 1, offset 0).
+  // of it (W[w] = gain w + offset; quasi-steady: gain 1, offset 0).
   bool unsteady_ = false;
   TrailingWake wake_;
   WagnerFunction wagner_ = kAccurateWagner;
   std::vector<WagnerState> lag_;
   std::vector<WagnerState::Response> lag_response_;
-  Eigen::VectorXd lag_gain_;
   Eigen::VectorXd chord_, gamma_, previous_, best_, residual_, step_, downwash_, slope_;
   Eigen::VectorXd half_chord_slope_, trial_alpha_, trial_cl_;
   // The Jacobian's LU factors with partial pivoting (column-major, L unit lower, U upper) and
