@@ -36,7 +36,7 @@ def table(path):
             dimension, budget, seeds = r["dimension"], r["evaluations"], len(values)
             results.setdefault(r["problem"], {}).setdefault(r["optimiser"], []).append(
                 (statistics.median(values), int(r["population"]), values))
-    head = ["problem"] + [c.replace("FlapIR ", "").replace("pagmo ", "pagmo ") for c in COLUMNS] + [
+    head = ["problem"] + [c.replace("FlapIR ", "") for c in COLUMNS] + [
         "L-SHADE against the better of sade and de1220"]
     out = ["%s variables, %s evaluations, %d seeds: median error (worst seed), population in "
            "brackets for the fixed-population optimisers (the best of 20, 50, 100 per problem)"

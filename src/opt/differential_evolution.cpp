@@ -308,8 +308,7 @@ std::string DifferentialEvolution::stop_reason(const DeState& state) const {
   // is 0).
   if (!shrinks() && s_.max_generations > 0 && state.generation >= s_.max_generations)
     return "generations";
-  const long long budget = shrinks() ? budget_ : s_.max_evaluations;
-  if (budget > 0 && state.evaluations + static_cast<long long>(state.population.size()) > budget)
+  if (budget_ > 0 && state.evaluations + static_cast<long long>(state.population.size()) > budget_)
     return "budget";
   if (s_.tolerance > 0.0 && problem_.objectives() == 1) {
     double lo = std::numeric_limits<double>::infinity(), hi = -lo;

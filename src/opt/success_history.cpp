@@ -54,6 +54,11 @@ const SuccessHistoryParameters& parameters(Algorithm a) {
   return a == Algorithm::kJso ? kJso : kLshade;
 }
 
+// The archive's size limit for a population of n, round(r_arc n) [5].
+std::size_t archive_capacity(const SuccessHistoryParameters& p, std::size_t n) {
+  return static_cast<std::size_t>(std::round(p.archive_rate * static_cast<double>(n)));
+}
+
 // Weighted Lehmer mean sum w s^2 / sum w s [5, eq. 9]; 0 when sum w s is 0.
 double lehmer_mean(const std::vector<double>& s, const std::vector<double>& w) {
   double num = 0.0, den = 0.0;
@@ -115,11 +120,10 @@ std::string DifferentialEvolution::check_state(const DeState& state) const {
     return "population: " + std::to_string(n) + " members, not between " +
            std::to_string(kMinPopulation) + " and the " + std::to_string(most) + " of the run after " +
            std::to_string(state.evaluations) + " evaluations";
-  const double rate = parameters(s_.algorithm).archive_rate;
-  if (static_cast<double>(state.archive.size()) > std::round(rate * static_cast<double>(n)))
+  const std::size_t capacity = archive_capacity(parameters(s_.algorithm), n);
+  if (state.archive.size() > capacity)
     return "archive: " + std::to_string(state.archive.size()) + " members, more than " +
-           std::to_string(static_cast<long>(std::round(rate * static_cast<double>(n)))) +
-           " for a population of " + std::to_string(n);
+           std::to_string(capacity) + " for a population of " + std::to_string(n);
   if (state.memory_f.size() != h || state.memory_cr.size() != h)
     return "memory: " + std::to_string(state.memory_f.size()) + " slots, not " + std::to_string(h);
   for (std::size_t k = 0; k < h; ++k) {
@@ -187,7 +191,7 @@ void DifferentialEvolution::step_success_history(DeState& state, const BatchEval
     crs[i] = cr;
   }
   std::vector<double> seconds;
-  const std::vector<Evaluation> evals = evaluator.evaluate(xs, &seconds);
+  std::vector<Evaluation> evals = evaluator.evaluate(xs, &seconds);
   state.evaluations += static_cast<long long>(n);
 
   // Selection, with the successful parameters and their weights.
@@ -238,14 +242,13 @@ void DifferentialEvolution::step_success_history(DeState& state, const BatchEval
       if (kept[i]) next.push_back(std::move(state.population[i]));
     state.population = std::move(next);
   }
-  const std::size_t capacity = static_cast<std::size_t>(
-      std::round(p.archive_rate * static_cast<double>(state.population.size())));
+  const std::size_t capacity = archive_capacity(p, state.population.size());
   Random cut(s_.seed, static_cast<std::uint64_t>(g), kArchiveStream);
   while (state.archive.size() > capacity)
     state.archive.erase(state.archive.begin() +
                         static_cast<std::ptrdiff_t>(cut.below(state.archive.size())));
   state.generation = g;
-  if (record) *record = {std::move(xs), evals, std::move(seconds)};
+  if (record) *record = {std::move(xs), std::move(evals), std::move(seconds)};
 }
 
 }  // namespace flapir::opt

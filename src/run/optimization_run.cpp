@@ -166,9 +166,7 @@ void check_fits(const Checkpoint& c, const RunFiles& run, const std::string& fil
     fail("evaluations", std::to_string(c.state.evaluations) + " evaluations after generation " +
                             std::to_string(c.state.generation) + " of " + std::to_string(population) +
                             " members");
-  if (de.shrinks() && c.state.evaluations > de.budget()) fail("evaluations", "more evaluations than the budget");
-  if (c.max_evaluations > 0 && c.state.evaluations > c.max_evaluations)
-    fail("evaluations", "more evaluations than the budget");
+  if (de.budget() > 0 && c.state.evaluations > de.budget()) fail("evaluations", "more evaluations than the budget");
   if (!c.hypervolume_reference.empty() && c.hypervolume_reference.size() != m)
     fail("hypervolume_reference", "a reference point of the wrong size");
   if (c.refinement) {
@@ -319,9 +317,9 @@ class Session {
     for (const auto& [name, size] : logs) fs::resize_file(dir_ / name, size);  // rows after the checkpoint
     ++ck_.sessions;
     if (extra_generations > 0) {
-      // jSO and L-SHADE run on a budget: N more generations of the current population.
-      const opt::DifferentialEvolution de(files_.problem(), files_.settings(ck_));
-      if (de.shrinks() && ck_.max_evaluations == 0) ck_.max_evaluations = de.budget();
+      // A budget (jSO and L-SHADE always run on one) grows by N generations of the current
+      // population.
+      ck_.max_evaluations = opt::DifferentialEvolution(files_.problem(), files_.settings(ck_)).budget();
       ck_.max_generations = std::max(ck_.max_generations, ck_.state.generation) + extra_generations;
       if (ck_.max_evaluations > 0)
         ck_.max_evaluations += static_cast<long long>(extra_generations) *
@@ -413,7 +411,7 @@ class Session {
     // jSO and L-SHADE have no generation limit: their budget is in evaluations.
     p.max_generations = de_->shrinks() ? 0 : ck_.max_generations;
     p.evaluations = ck_.state.evaluations;
-    p.max_evaluations = de_->shrinks() ? de_->budget() : ck_.max_evaluations;
+    p.max_evaluations = de_->budget();
     for (const auto& o : files_.config().objectives) p.objectives.push_back(o.output);
     p.best = stats.best;
     p.feasible_fraction = stats.feasible;

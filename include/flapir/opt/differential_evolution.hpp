@@ -144,7 +144,8 @@ class DifferentialEvolution {
   // The population size jSO or L-SHADE keeps after `evaluations` [5, eq. 7]: from
   // population_size() linearly down to kMinPopulation at the budget (never below it).
   int population_after(long long evaluations) const;
-  // The evaluation budget the population shrinks over (0 for classic DE without a budget).
+  // The evaluation budget: max_evaluations, or for jSO and L-SHADE without it the one
+  // max_generations sets (0: none).
   long long budget() const { return budget_; }
   // Number of memory slots of F and CR (0 for classic DE).
   int success_history_size() const;
