@@ -40,7 +40,7 @@ TEST(TestProblems, KnownOptima) {
   EXPECT_DOUBLE_EQ(make_test_problem("zdt2", 10)->evaluate(x).objectives[1], 1.0 - 0.0625);
   EXPECT_EQ(make_test_problem("nonesuch", 5), nullptr);
   // Every single-objective problem is 0 at its minimiser and positive 1 % of the box away.
-  for (const char* name : kSingleObjectiveTestProblems) {
+  for (const std::string& name : single_objective_test_problems()) {
     for (std::size_t n : {2, 10, 30}) {
       const auto p = make_test_problem(name, n);
       std::vector<double> at = test_problem_minimiser(name, n);

@@ -137,10 +137,10 @@ struct Rotation {
 class Scalar final : public Analytic {
  public:
   using Function = double (*)(const std::vector<double>&);
-  // f(x) on [lo, bound]^n (lo 0: -bound), or f(R (x - o)) when `rotated`.
-  Scalar(std::string name, std::size_t n, double bound, Function f, bool rotated, double lo = 0.0)
-      : Analytic(std::move(name), n, lo == 0.0 ? -bound : lo, bound, 1, 0), f_(f) {
-    if (rotated) rotation_ = std::make_shared<const Rotation>(n, bound);
+  // f(x) on [lo, hi]^n, or f(R (x - o)) when `rotated` (R, o from Rotation(n, hi)).
+  Scalar(std::string name, std::size_t n, double lo, double hi, Function f, bool rotated)
+      : Analytic(std::move(name), n, lo, hi, 1, 0), f_(f) {
+    if (rotated) rotation_ = std::make_shared<const Rotation>(n, hi);
   }
   void compute(const std::vector<double>& x, Evaluation& e) const override {
     if (!rotation_) {
@@ -157,6 +157,36 @@ class Scalar final : public Analytic {
   Function f_;
   std::shared_ptr<const Rotation> rotation_;
 };
+
+// The single-objective problems: name, function, box, rotation, and where the unrotated
+// function is 0 (every coordinate; rotated ones: at the shift).
+struct ScalarProblem {
+  const char* name;
+  Scalar::Function f;
+  double lo, hi;
+  bool rotated;
+  double minimiser;
+};
+constexpr ScalarProblem kScalarProblems[] = {
+    {"sphere", sphere, -5.12, 5.12, false, 0.0},
+    {"ellipsoid", ellipsoid, -5.12, 5.12, false, 0.0},
+    {"rosenbrock", rosenbrock, -5.0, 10.0, false, 1.0},
+    {"rastrigin", rastrigin, -5.12, 5.12, false, 0.0},
+    {"ackley", ackley, -32.768, 32.768, false, 0.0},
+    {"griewank", griewank, -600.0, 600.0, false, 0.0},
+    {"schwefel", schwefel, -500.0, 500.0, false, 420.96874635998202},
+    {"levy", levy, -10.0, 10.0, false, 1.0},
+    {"zakharov", zakharov, -5.0, 10.0, false, 0.0},
+    {"rotated_ellipsoid", ellipsoid, -5.12, 5.12, true, 0.0},
+    {"rotated_rastrigin", rastrigin, -5.12, 5.12, true, 0.0},
+    {"rotated_ackley", ackley, -32.768, 32.768, true, 0.0},
+};
+
+const ScalarProblem* find_scalar(const std::string& name) {
+  for (const ScalarProblem& p : kScalarProblems)
+    if (name == p.name) return &p;
+  return nullptr;
+}
 
 class Zdt final : public Analytic {
  public:
@@ -200,18 +230,8 @@ class Constr final : public Analytic {
 
 std::unique_ptr<Problem> make_test_problem(const std::string& name, std::size_t n) {
   if (n < 2) return nullptr;
-  if (name == "sphere") return std::make_unique<Scalar>(name, n, 5.12, sphere, false);
-  if (name == "ellipsoid") return std::make_unique<Scalar>(name, n, 5.12, ellipsoid, false);
-  if (name == "rosenbrock") return std::make_unique<Scalar>(name, n, 10.0, rosenbrock, false, -5.0);
-  if (name == "rastrigin") return std::make_unique<Scalar>(name, n, 5.12, rastrigin, false);
-  if (name == "ackley") return std::make_unique<Scalar>(name, n, 32.768, ackley, false);
-  if (name == "griewank") return std::make_unique<Scalar>(name, n, 600.0, griewank, false);
-  if (name == "schwefel") return std::make_unique<Scalar>(name, n, 500.0, schwefel, false);
-  if (name == "levy") return std::make_unique<Scalar>(name, n, 10.0, levy, false);
-  if (name == "zakharov") return std::make_unique<Scalar>(name, n, 10.0, zakharov, false, -5.0);
-  if (name == "rotated_ellipsoid") return std::make_unique<Scalar>(name, n, 5.12, ellipsoid, true);
-  if (name == "rotated_rastrigin") return std::make_unique<Scalar>(name, n, 5.12, rastrigin, true);
-  if (name == "rotated_ackley") return std::make_unique<Scalar>(name, n, 32.768, ackley, true);
+  if (const ScalarProblem* p = find_scalar(name))
+    return std::make_unique<Scalar>(name, n, p->lo, p->hi, p->f, p->rotated);
   if (name == "zdt1") return std::make_unique<Zdt>(1, n);
   if (name == "zdt2") return std::make_unique<Zdt>(2, n);
   if (name == "zdt3") return std::make_unique<Zdt>(3, n);
@@ -221,12 +241,15 @@ std::unique_ptr<Problem> make_test_problem(const std::string& name, std::size_t 
 }
 
 std::vector<double> test_problem_minimiser(const std::string& name, std::size_t n) {
-  if (name.rfind("rotated_", 0) == 0) {
-    const double bound = name == "rotated_ackley" ? 32.768 : 5.12;
-    return Rotation(n, bound).shift;
-  }
-  const bool at_one = name == "rosenbrock" || name == "levy";
-  return std::vector<double>(n, name == "schwefel" ? 420.96874635998202 : at_one ? 1.0 : 0.0);
+  const ScalarProblem* p = find_scalar(name);
+  if (!p) return {};
+  return p->rotated ? Rotation(n, p->hi).shift : std::vector<double>(n, p->minimiser);
+}
+
+std::vector<std::string> single_objective_test_problems() {
+  std::vector<std::string> names;
+  for (const ScalarProblem& p : kScalarProblems) names.emplace_back(p.name);
+  return names;
 }
 
 }  // namespace flapir::opt

@@ -71,7 +71,7 @@ int main(int argc, char** argv) {
   const long long budget = std::atoll(argv[2]);
   const int seeds = std::atoi(argv[3]);
   std::printf("problem,dimension,optimiser,population,evaluations,median,best,worst,values\n");
-  for (const char* name : flapir::opt::kSingleObjectiveTestProblems) {
+  for (const std::string& name : flapir::opt::single_objective_test_problems()) {
     const std::shared_ptr<const Problem> problem = flapir::opt::make_test_problem(name, dimension);
     const auto run_seeds = [&](const std::function<double(unsigned)>& one) {
       std::vector<double> finals;

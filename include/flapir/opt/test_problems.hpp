@@ -36,13 +36,10 @@ namespace flapir::opt {
 // Returns nullptr for an unknown name. `dimension` >= 2.
 std::unique_ptr<Problem> make_test_problem(const std::string& name, std::size_t dimension);
 
-// Where a single-objective problem's minimum (0) is.
+// Where a single-objective problem's minimum (0) is (empty for another name).
 std::vector<double> test_problem_minimiser(const std::string& name, std::size_t dimension);
 
-// The single-objective names make_test_problem() accepts.
-inline constexpr const char* kSingleObjectiveTestProblems[] = {
-    "sphere",   "ellipsoid", "rosenbrock", "rastrigin",         "ackley",
-    "griewank", "schwefel",  "levy",       "zakharov",          "rotated_ellipsoid",
-    "rotated_rastrigin",     "rotated_ackley"};
+// The single-objective names make_test_problem() accepts, in the order above.
+std::vector<std::string> single_objective_test_problems();
 
 }  // namespace flapir::opt
