@@ -1,5 +1,5 @@
 // Differential Evolution on analytic problems: each strategy and crossover, jDE, bounds,
-// feasibility rules, failed evaluations, GDE3 on ZDT1-3 against the known fronts, and
+// feasibility rules, failed evaluations, GDE3 on ZDT1-3 and DEMO on ZDT1-4, 6 and DTLZ2 against the known fronts, and
 // bit-identical results across thread counts and across an interrupted-and-continued run.
 #include "flapir/opt/differential_evolution.hpp"
 
@@ -10,6 +10,7 @@
 #include <cmath>
 #include <cstdio>
 #include <numbers>
+#include <set>
 #include <stdexcept>
 
 #include "flapir/opt/pareto.hpp"
@@ -38,6 +39,16 @@ TEST(TestProblems, KnownOptima) {
   const Evaluation z1 = make_test_problem("zdt1", 10)->evaluate(x);
   EXPECT_DOUBLE_EQ(z1.objectives[1], 0.5);
   EXPECT_DOUBLE_EQ(make_test_problem("zdt2", 10)->evaluate(x).objectives[1], 1.0 - 0.0625);
+  EXPECT_NEAR(make_test_problem("zdt4", 10)->evaluate(x).objectives[1], 0.5, 1e-12);  // g = 1 at 0
+  const Evaluation z6 = make_test_problem("zdt6", 10)->evaluate(x);  // sin(1.5 pi)^6 = 1
+  EXPECT_DOUBLE_EQ(z6.objectives[0], 1.0 - std::exp(-1.0));
+  EXPECT_DOUBLE_EQ(z6.objectives[1], 1.0 - z6.objectives[0] * z6.objectives[0]);
+  EXPECT_EQ(make_test_problem("zdt4", 10)->lower_bounds()[1], -5.0);
+  EXPECT_EQ(make_test_problem("zdt4", 10)->lower_bounds()[0], 0.0);
+  const Evaluation d2 = make_test_problem("dtlz2", 12)->evaluate(std::vector<double>(12, 0.5));
+  EXPECT_NEAR(d2.objectives[0], 0.5, 1e-15);
+  EXPECT_NEAR(d2.objectives[1], 0.5, 1e-15);
+  EXPECT_NEAR(d2.objectives[2], std::sqrt(0.5), 1e-15);
   EXPECT_EQ(make_test_problem("nonesuch", 5), nullptr);
   // Every single-objective problem is 0 at its minimiser and positive 1 % of the box away.
   for (const std::string& name : single_objective_test_problems()) {
@@ -125,7 +136,7 @@ TEST(DifferentialEvolution, ConvergesOnMultimodalProblemsWithinBudget) {
 constexpr Algorithm kAlgorithms[] = {Algorithm::kJso, Algorithm::kLshade, Algorithm::kClassic};
 
 const char* name_of(Algorithm a) {
-  return a == Algorithm::kJso ? "jSO" : a == Algorithm::kLshade ? "L-SHADE" : "classic";
+  return a == Algorithm::kJso ? "jSO" : a == Algorithm::kLshade ? "L-SHADE" : a == Algorithm::kDemo ? "DEMO" : "classic";
 }
 
 // jSO and L-SHADE: after every generation the population has the size of the linear
@@ -260,7 +271,7 @@ TEST(DifferentialEvolution, FeasibilityRulesFindTheConstrainedOptimum) {
 }
 
 // Bit-identical populations (members, F, CR, archive, memories) for 1, 2 and 4 threads:
-// every algorithm on Rastrigin, GDE3 on ZDT1.
+// every algorithm on Rastrigin, GDE3 and DEMO on ZDT1, DEMO on DTLZ2.
 TEST(DifferentialEvolution, IdenticalForAnyThreadCount) {
   struct Case {
     const char* problem;
@@ -269,7 +280,9 @@ TEST(DifferentialEvolution, IdenticalForAnyThreadCount) {
   const Case cases[] = {{"rastrigin", Algorithm::kJso},
                         {"rastrigin", Algorithm::kLshade},
                         {"rastrigin", Algorithm::kClassic},
-                        {"zdt1", Algorithm::kClassic}};
+                        {"zdt1", Algorithm::kClassic},
+                        {"zdt1", Algorithm::kDemo},
+                        {"dtlz2", Algorithm::kDemo}};
   for (const auto& [name, algorithm] : cases) {
     const auto p = make_test_problem(name, 6);
     DeSettings s;
@@ -298,11 +311,11 @@ TEST(DifferentialEvolution, IdenticalForAnyThreadCount) {
 }
 
 // Stopping half-way and continuing from the state (what a checkpoint holds) gives the
-// uninterrupted run, for every algorithm.
+// uninterrupted run, for every algorithm (DEMO on ZDT1).
 TEST(DifferentialEvolution, ContinuedRunEqualsUninterruptedRun) {
-  const auto p = make_test_problem("ackley", 4);
-  BatchEvaluator eval(*p, 2);
-  for (Algorithm algorithm : kAlgorithms) {
+  for (Algorithm algorithm : {Algorithm::kJso, Algorithm::kLshade, Algorithm::kClassic, Algorithm::kDemo}) {
+    const auto p = make_test_problem(algorithm == Algorithm::kDemo ? "zdt1" : "ackley", 4);
+    BatchEvaluator eval(*p, 2);
     DeSettings s;
     s.algorithm = algorithm;
     s.population = 20;
@@ -321,6 +334,8 @@ TEST(DifferentialEvolution, ContinuedRunEqualsUninterruptedRun) {
       EXPECT_EQ(copy.population[i].x, uninterrupted.population[i].x) << name_of(algorithm);
       EXPECT_EQ(copy.population[i].cr, uninterrupted.population[i].cr);
     }
+    ASSERT_EQ(copy.archive.size(), uninterrupted.archive.size());
+    for (std::size_t i = 0; i < copy.archive.size(); ++i) EXPECT_EQ(copy.archive[i].x, uninterrupted.archive[i].x);
     EXPECT_EQ(copy.memory_f, uninterrupted.memory_f);
     EXPECT_EQ(copy.evaluations, uninterrupted.evaluations);
     EXPECT_EQ(full.check_state(copy), "") << name_of(algorithm);
@@ -360,6 +375,44 @@ TEST(DifferentialEvolution, Gde3ReachesTheZdtFronts) {
   }
 }
 
+// DEMO (jDE rand/1/bin, hypervolume truncation, projection onto the bounds), 100 individuals,
+// 250 generations, seed 1: the final population's first front holds at least 95 distinct points
+// (no collapse) and reaches 99 % of the true front's hypervolume on ZDT1, 2, 3, 4 and 6 (10
+// variables; ZDT4 behind its 21^9 local fronts) and 93 % on three-objective DTLZ2 (12 variables,
+// where 100 points cannot cover much more: NSGA-II reaches 87 %, results/de_comparison/).
+TEST(DifferentialEvolution, DemoReachesTheFronts) {
+  struct Case {
+    const char* name;
+    std::size_t dimension;
+    double fraction;
+  };
+  for (const auto& [name, dimension, fraction] :
+       {Case{"zdt1", 10, 0.99}, Case{"zdt2", 10, 0.99}, Case{"zdt3", 10, 0.99}, Case{"zdt4", 10, 0.99},
+        Case{"zdt6", 10, 0.99}, Case{"dtlz2", 12, 0.93}}) {
+    const auto p = make_test_problem(name, dimension);
+    DeSettings s;
+    s.algorithm = Algorithm::kDemo;
+    s.population = 100;
+    s.max_generations = 250;
+    DifferentialEvolution de(*p, s);
+    const DeState r = de.run(BatchEvaluator(*p, 2));
+    std::vector<Evaluation> evals;
+    for (const Individual& ind : r.population) evals.push_back(ind.evaluation);
+    const std::vector<std::vector<std::size_t>> fronts = non_dominated_fronts(evals);
+    std::set<std::vector<double>> front;
+    for (std::size_t i : fronts.front()) front.insert(evals[i].objectives);
+    const std::vector<std::vector<double>> pts(front.begin(), front.end());
+    const std::vector<double> reference(p->objectives(), 1.1);
+    const double hv = hypervolume(pts, reference);
+    const double truth = p->objectives() == 3 ? std::pow(1.1, 3) - std::numbers::pi / 6.0 : true_hypervolume(name);
+    std::printf("%s: first front %zu points, hypervolume %.5f of %.5f (%.2f %%)\n", name, pts.size(), hv, truth,
+                100.0 * hv / truth);
+    EXPECT_GE(pts.size(), 95u) << name;
+    EXPECT_GT(hv / truth, fraction) << name;
+    EXPECT_LE(hv / truth, 1.0 + 1e-9) << name;
+  }
+}
+
 TEST(DifferentialEvolution, RejectsBadSettings) {
   const auto p = make_test_problem("sphere", 3);
   DeSettings s;
@@ -377,6 +430,10 @@ TEST(DifferentialEvolution, RejectsBadSettings) {
   EXPECT_NE(s.validate().find("max_evaluations or max_generations"), std::string::npos);
   s = DeSettings{};  // and is single-objective
   EXPECT_THROW(DifferentialEvolution(*make_test_problem("zdt1", 5), s), std::invalid_argument);
+  s.algorithm = Algorithm::kDemo;  // DEMO is for several objectives
+  EXPECT_THROW(DifferentialEvolution(*p, s), std::invalid_argument);
+  EXPECT_NO_THROW(DifferentialEvolution(*make_test_problem("zdt1", 5), s));
+  s = DeSettings{};
   s.population = 20;
   s.max_evaluations = 10;  // a budget smaller than the population
   EXPECT_THROW(DifferentialEvolution(*p, s), std::invalid_argument);

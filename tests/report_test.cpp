@@ -143,8 +143,7 @@ TEST(Report, TwoObjectivesShowTheFrontAndTheChosenPoint) {
   EXPECT_EQ(rows, designs);
   EXPECT_NE(md.find("The compromise point"), std::string::npos);
   EXPECT_NE(md.find("Not applicable: refinement is for single-objective runs."), std::string::npos);
-  EXPECT_NE(md.find("GDE3"), std::string::npos);
-  // Another point of the front on request.
+  EXPECT_NE(md.find("DEMO (Pareto-based DE, last front cut by hypervolume contribution)"), std::string::npos);
   // Another point of the front on request, into its own directory beside the first.
   const fs::path other = scratch_directory() / "point1";
   const CommandResult r = flapir("report " + run.string() + " --point 1 -o " + other.string());

@@ -194,9 +194,10 @@ TEST(RunConfig, ErrorsInTheDesignNameTheDesignFile) {
   expect_error(replace(kRun, "design: design.yaml", "design: missing.yaml"), 1, "design", "not found");
 }
 
-// The optimiser: L-SHADE by default for one objective, classic DE (GDE3) for several; the classic
-// DE's own keys select it when no algorithm is named (files from before the choice) and are
-// refused beside another algorithm; jSO and L-SHADE refuse several objectives.
+// The optimiser: L-SHADE by default for one objective, DEMO for several; the classic DE's own
+// keys select the classic DE when no algorithm is named (files from before the choice), go with
+// DEMO, and are refused beside jSO or L-SHADE; jSO and L-SHADE refuse several objectives, DEMO
+// one.
 TEST(RunConfig, ChoosesTheAlgorithm) {
   const std::string classic_keys = "  strategy: best/1\n";
   const std::string lshade = replace(kRun, classic_keys, "");
@@ -206,14 +207,23 @@ TEST(RunConfig, ChoosesTheAlgorithm) {
                 .optimizer.algorithm,
             opt::Algorithm::kJso);
   expect_error(replace(kRun, classic_keys, classic_keys + "  algorithm: jso\n"), 13, "optimizer.strategy",
-               "applies to algorithm: classic only");
+               "applies to algorithm: classic or demo only");
   expect_error(replace(lshade, "  population: 10", "  algorithm: jSO\n  population: 10"), 13,
                "optimizer.algorithm", "did you mean 'jso'");
   const std::string two = replace(lshade, "  - output: mean.thrust_N\n    goal: maximize",
                                   "  - output: mean.thrust_N\n    goal: maximize\n  - {output: mean.power_W, goal: minimize}");
-  EXPECT_EQ(load_run_config(write_run(two)).optimizer.algorithm, opt::Algorithm::kClassic);
+  EXPECT_EQ(load_run_config(write_run(two)).optimizer.algorithm, opt::Algorithm::kDemo);
+  EXPECT_EQ(load_run_config(write_run(replace(two, "  population: 10", "  F: 0.4\n  population: 10")))
+                .optimizer.algorithm,
+            opt::Algorithm::kClassic);
+  const RunConfig demo = load_run_config(
+      write_run(replace(two, "  population: 10", "  algorithm: demo\n  CR: 0.3\n  population: 10")));
+  EXPECT_EQ(demo.optimizer.algorithm, opt::Algorithm::kDemo);
+  EXPECT_EQ(demo.optimizer.cr, 0.3);
   expect_error(replace(two, "  population: 10", "  algorithm: jso\n  population: 10"), 14,
                "optimizer.algorithm", "single-objective");
+  expect_error(replace(lshade, "  population: 10", "  algorithm: demo\n  population: 10"), 13,
+               "optimizer.algorithm", "demo is for several objectives");
   expect_error(replace(lshade, "  generations: 5", "  generations: 5\n  max_evaluations: 9"), 15,
                "optimizer.max_evaluations", "at least the population (10)");
 }

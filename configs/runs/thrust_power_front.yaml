@@ -1,5 +1,5 @@
 # The thrust-versus-power trade-off of the gull-sized wing pair carrying 2.45 N: a
-# two-objective GDE3 run whose archive is the Pareto front (pareto.csv); best.yaml is the
+# two-objective DEMO run whose archive is the Pareto front (pareto.csv); best.yaml is the
 # compromise point nearest the ideal. Schema: configs/README.md ("Run files").
 design: ../default_design.yaml
 variables:

@@ -23,8 +23,9 @@ using detail::Section;
 namespace {
 
 const std::vector<std::pair<std::string, opt::Algorithm>> kAlgorithms = {
-    {"lshade", opt::Algorithm::kLshade}, {"jso", opt::Algorithm::kJso}, {"classic", opt::Algorithm::kClassic}};
-// The settings of the classic DE alone.
+    {"lshade", opt::Algorithm::kLshade}, {"jso", opt::Algorithm::kJso}, {"classic", opt::Algorithm::kClassic},
+    {"demo", opt::Algorithm::kDemo}};
+// The settings of the classic DE and DEMO alone.
 constexpr const char* kClassicKeys[] = {"strategy", "crossover", "F", "CR", "self_adaptive"};
 const std::vector<std::pair<std::string, opt::Strategy>> kStrategies = {
     {"rand/1", opt::Strategy::kRand1},
@@ -194,10 +195,11 @@ RunConfig load_run_config(const std::string& path) {
   }
 
   opt::DeSettings& de = c.optimizer;
-  // L-SHADE for one objective, the classic DE (GDE3) for several; a file that sets the classic
-  // DE's own keys without naming an algorithm means the classic DE (as files did before
-  // there was a choice, run directories' run.yaml among them).
-  de.algorithm = c.objectives.size() > 1 ? opt::Algorithm::kClassic : opt::Algorithm::kLshade;
+  // L-SHADE for one objective, DEMO for several; a file that sets the classic DE's own keys
+  // without naming an algorithm means the classic DE (GDE3 for several objectives), as files
+  // did before there was a choice.
+  const bool multi = c.objectives.size() > 1;
+  de.algorithm = multi ? opt::Algorithm::kDemo : opt::Algorithm::kLshade;
   if (top.has("optimizer")) {
     const Section s = top.child("optimizer");
     s.only({"algorithm", "strategy", "crossover", "population", "F", "CR", "self_adaptive",
@@ -207,17 +209,22 @@ RunConfig load_run_config(const std::string& path) {
       if (!classic_key && s.has(k)) classic_key = k;
     if (classic_key && !s.has("algorithm")) de.algorithm = opt::Algorithm::kClassic;
     de.algorithm = s.choice("algorithm", de.algorithm, kAlgorithms);
-    if (de.algorithm != opt::Algorithm::kClassic) {
+    if (opt::is_success_history(de.algorithm)) {
       if (classic_key)
         throw InputError(path, line_of(s.raw(classic_key)), s.key(classic_key),
-                         "applies to algorithm: classic only (" + algorithm_name(de.algorithm) +
+                         "applies to algorithm: classic or demo only (" + algorithm_name(de.algorithm) +
                              " adapts its own F and CR and uses current-to-pbest/1 with binomial "
                              "crossover)");
-      if (c.objectives.size() > 1)
+      if (multi)
         throw InputError(path, line_of(s.raw("algorithm")), s.key("algorithm"),
                          algorithm_name(de.algorithm) +
-                             " is single-objective; several objectives need algorithm: classic (GDE3)");
+                             " is single-objective; several objectives need algorithm: demo (the "
+                             "default) or classic (GDE3)");
     }
+    if (de.algorithm == opt::Algorithm::kDemo && !multi)
+      throw InputError(path, line_of(s.raw("algorithm")), s.key("algorithm"),
+                       "demo is for several objectives; one objective needs lshade (the default), "
+                       "jso or classic");
     de.strategy = s.choice("strategy", de.strategy, kStrategies);
     de.crossover = s.choice("crossover", de.crossover, kCrossovers);
     de.population = s.integer("population", de.population);
@@ -322,7 +329,7 @@ void write_run_config(const RunConfig& c, const std::string& design_file, const 
   const opt::DeSettings& d = c.optimizer;
   e << YAML::Key << "optimizer" << YAML::Value << YAML::BeginMap
     << YAML::Key << "algorithm" << YAML::Value << algorithm_name(d.algorithm);
-  if (d.algorithm == opt::Algorithm::kClassic)
+  if (!opt::is_success_history(d.algorithm))
     e << YAML::Key << "strategy" << YAML::Value << strategy_name(d.strategy)
       << YAML::Key << "crossover" << YAML::Value << crossover_name(d.crossover)
       << YAML::Key << "F" << YAML::Value << d.f << YAML::Key << "CR" << YAML::Value << d.cr

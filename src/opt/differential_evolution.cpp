@@ -1,4 +1,4 @@
-// Differential Evolution: settings, the classic DE with jDE and GDE3, feasibility rules and
+// Differential Evolution: settings, the classic DE with jDE, GDE3 and DEMO, feasibility rules and
 // the stopping rules (see differential_evolution.hpp; jSO and L-SHADE: success_history.cpp).
 #include "flapir/opt/differential_evolution.hpp"
 
@@ -42,7 +42,7 @@ bool better(const Evaluation& a, const Evaluation& b) {
 
 std::string DeSettings::validate() const {
   if (population != 0 && population < 6) return "population must be 0 (automatic) or >= 6";
-  if (algorithm != Algorithm::kClassic && max_generations == 0 && max_evaluations == 0)
+  if (is_success_history(algorithm) && max_generations == 0 && max_evaluations == 0)
     return "max_evaluations or max_generations must be set for jSO and L-SHADE (their "
            "population shrinks over the evaluation budget)";
   if (population > kMaxPopulation)
@@ -79,7 +79,9 @@ DifferentialEvolution::DifferentialEvolution(const Problem& problem, DeSettings 
   }
   if (shrinks() && problem.objectives() > 1)
     throw std::invalid_argument(
-        "jSO and L-SHADE are single-objective; use the classic DE (GDE3) for several objectives");
+        "jSO and L-SHADE are single-objective; use DEMO or the classic DE (GDE3) for several objectives");
+  if (s_.algorithm == Algorithm::kDemo && problem.objectives() < 2)
+    throw std::invalid_argument("DEMO is for several objectives; use L-SHADE, jSO or the classic DE for one");
   population_ = initial_population(s_, d);
   budget_ = s_.max_evaluations > 0 ? s_.max_evaluations
             : shrinks()            ? static_cast<long long>(population_) * (s_.max_generations + 1)
@@ -97,7 +99,7 @@ int DifferentialEvolution::initial_population(const DeSettings& settings, std::s
                                                                 : 10.0 * n;
   // The published sizes are for budgets of 10,000 evaluations per variable; on shorter ones
   // they leave too few generations (measured: results/de_comparison/).
-  if (settings.algorithm != Algorithm::kClassic && settings.max_evaluations > 0)
+  if (is_success_history(settings.algorithm) && settings.max_evaluations > 0)
     automatic = std::min(automatic, static_cast<double>(settings.max_evaluations) / kEvaluationsPerMember);
   return std::clamp(static_cast<int>(std::lround(automatic)), 8, kMaxPopulation);
 }
@@ -170,9 +172,10 @@ std::vector<double> DifferentialEvolution::trial(const DeState& state, std::size
 }
 
 void DifferentialEvolution::repair(std::vector<double>& u, const std::vector<double>& parent) const {
+  const bool project = s_.algorithm == Algorithm::kDemo;
   for (std::size_t j = 0; j < u.size(); ++j) {
-    if (u[j] < lo_[j]) u[j] = 0.5 * (lo_[j] + parent[j]);
-    if (u[j] > hi_[j]) u[j] = 0.5 * (hi_[j] + parent[j]);
+    if (u[j] < lo_[j]) u[j] = project ? lo_[j] : 0.5 * (lo_[j] + parent[j]);
+    if (u[j] > hi_[j]) u[j] = project ? hi_[j] : 0.5 * (hi_[j] + parent[j]);
   }
   round_integers(u);
 }
@@ -240,8 +243,9 @@ void DifferentialEvolution::step_classic(DeState& state, const BatchEvaluator& e
   } else {
     std::vector<Individual> trials(n);
     for (std::size_t i = 0; i < n; ++i) trials[i] = {xs[i], evals[i], fs[i], crs[i]};
-    // GDE3 [4]: the trial replaces a parent it does not lose to; if neither dominates the
-    // other both survive, and the grown population is cut back by rank and crowding.
+    // GDE3 [4], DEMO [7]: the trial replaces a parent it does not lose to; if neither
+    // dominates the other both survive, and the grown population is cut back by rank, then by
+    // crowding (GDE3) or hypervolume contribution (DEMO [8]).
     std::vector<Individual> next;
     for (std::size_t i = 0; i < n; ++i) {
       const Evaluation& p = state.population[i].evaluation;
@@ -258,7 +262,7 @@ void DifferentialEvolution::step_classic(DeState& state, const BatchEvaluator& e
     if (next.size() > n) {
       std::vector<Evaluation> ne;
       for (const Individual& ind : next) ne.push_back(ind.evaluation);
-      std::vector<std::size_t> keep = select_by_rank_and_crowding(ne, n);
+      std::vector<std::size_t> keep = select_by_rank(ne, n);
       std::sort(keep.begin(), keep.end());
       std::vector<Individual> cut;
       for (std::size_t k : keep) cut.push_back(next[k]);
@@ -269,6 +273,12 @@ void DifferentialEvolution::step_classic(DeState& state, const BatchEvaluator& e
   }
   state.generation = g;
   if (record) *record = {std::move(xs), std::move(evals), std::move(seconds)};
+}
+
+std::vector<std::size_t> DifferentialEvolution::select_by_rank(const std::vector<Evaluation>& points,
+                                                               std::size_t keep) const {
+  return s_.algorithm == Algorithm::kDemo ? select_by_rank_and_hypervolume(points, keep)
+                                          : select_by_rank_and_crowding(points, keep);
 }
 
 void DifferentialEvolution::update_archive(DeState& state,
@@ -292,7 +302,7 @@ void DifferentialEvolution::update_archive(DeState& state,
   if (unique.size() > capacity) {
     std::vector<Evaluation> ue;
     for (std::size_t k : unique) ue.push_back(evals[k]);
-    std::vector<std::size_t> keep = select_by_rank_and_crowding(ue, capacity);
+    std::vector<std::size_t> keep = select_by_rank(ue, capacity);
     std::sort(keep.begin(), keep.end());
     std::vector<std::size_t> kept;
     for (std::size_t k : keep) kept.push_back(unique[k]);

@@ -191,17 +191,29 @@ const ScalarProblem* find_scalar(const std::string& name) {
 class Zdt final : public Analytic {
  public:
   Zdt(int variant, std::size_t n)
-      : Analytic("zdt" + std::to_string(variant), n, 0.0, 1.0, 2, 0), variant_(variant) {}
+      : Analytic("zdt" + std::to_string(variant), n, variant == 4 ? -5.0 : 0.0,
+                 variant == 4 ? 5.0 : 1.0, 2, 0),
+        variant_(variant) {
+    lo_[0] = 0.0;
+    hi_[0] = 1.0;
+  }
   void compute(const std::vector<double>& x, Evaluation& e) const override {
+    const double tail = static_cast<double>(x.size() - 1);
     double s = 0.0;
-    for (std::size_t i = 1; i < x.size(); ++i) s += x[i];
-    const double g = 1.0 + 9.0 * s / static_cast<double>(x.size() - 1);
-    const double f1 = x[0], r = f1 / g;
+    for (std::size_t i = 1; i < x.size(); ++i)
+      s += variant_ == 4 ? x[i] * x[i] - 10.0 * std::cos(4.0 * kPi * x[i]) : x[i];
+    const double g = variant_ == 4   ? 1.0 + 10.0 * tail + s
+                     : variant_ == 6 ? 1.0 + 9.0 * std::pow(s / tail, 0.25)
+                                     : 1.0 + 9.0 * s / tail;
+    const double f1 = variant_ == 6 ? 1.0 - std::exp(-4.0 * x[0]) * std::pow(std::sin(6.0 * kPi * x[0]), 6)
+                                    : x[0];
+    const double r = f1 / g;
     double h = 0.0;
     switch (variant_) {
-      case 1: h = 1.0 - std::sqrt(r); break;
-      case 2: h = 1.0 - r * r; break;
-      default: h = 1.0 - std::sqrt(r) - r * std::sin(10.0 * kPi * f1); break;
+      case 2:
+      case 6: h = 1.0 - r * r; break;
+      case 3: h = 1.0 - std::sqrt(r) - r * std::sin(10.0 * kPi * f1); break;
+      default: h = 1.0 - std::sqrt(r); break;  // 1, 4
     }
     e.objectives[0] = f1;
     e.objectives[1] = g * h;
@@ -209,6 +221,22 @@ class Zdt final : public Analytic {
 
  private:
   int variant_;
+};
+
+// DTLZ2 with three objectives [3]: x_1, x_2 place the point on the front, the rest give
+// g = sum (x_i - 0.5)^2, and f = (1 + g) (cos a cos b, cos a sin b, sin a), a = x_1 pi / 2,
+// b = x_2 pi / 2: the front (g = 0) is the unit sphere's positive octant.
+class Dtlz2 final : public Analytic {
+ public:
+  explicit Dtlz2(std::size_t n) : Analytic("dtlz2", n, 0.0, 1.0, 3, 0) {}
+  void compute(const std::vector<double>& x, Evaluation& e) const override {
+    double g = 0.0;
+    for (std::size_t i = 2; i < x.size(); ++i) g += (x[i] - 0.5) * (x[i] - 0.5);
+    const double a = 0.5 * kPi * x[0], b = 0.5 * kPi * x[1];
+    e.objectives[0] = (1.0 + g) * std::cos(a) * std::cos(b);
+    e.objectives[1] = (1.0 + g) * std::cos(a) * std::sin(b);
+    e.objectives[2] = (1.0 + g) * std::sin(a);
+  }
 };
 
 class Constr final : public Analytic {
@@ -232,9 +260,9 @@ std::unique_ptr<Problem> make_test_problem(const std::string& name, std::size_t 
   if (n < 2) return nullptr;
   if (const ScalarProblem* p = find_scalar(name))
     return std::make_unique<Scalar>(name, n, p->lo, p->hi, p->f, p->rotated);
-  if (name == "zdt1") return std::make_unique<Zdt>(1, n);
-  if (name == "zdt2") return std::make_unique<Zdt>(2, n);
-  if (name == "zdt3") return std::make_unique<Zdt>(3, n);
+  for (const int variant : {1, 2, 3, 4, 6})
+    if (name == "zdt" + std::to_string(variant)) return std::make_unique<Zdt>(variant, n);
+  if (name == "dtlz2") return n >= 3 ? std::make_unique<Dtlz2>(n) : nullptr;
   if (name == "constr") return std::make_unique<Constr>(2);
   if (name == "constr1") return std::make_unique<Constr>(1);
   return nullptr;

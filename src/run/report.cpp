@@ -520,7 +520,11 @@ ReportResult write_report(const std::string& run_dir_text, const ReportOptions& 
                 std::to_string(optimiser.budget()) + " evaluations (now " +
                 std::to_string(ck.state.population.size()) + ")";
   } else {
-    algorithm = std::string(multi ? "GDE3 (Pareto-based DE), " : "Differential Evolution ") +
+    const char* name = de.algorithm == opt::Algorithm::kDemo
+                           ? "DEMO (Pareto-based DE, last front cut by hypervolume contribution), "
+                       : multi ? "GDE3 (Pareto-based DE, last front cut by crowding), "
+                               : "Differential Evolution ";
+    algorithm = std::string(name) +
                 strategy_name(de.strategy) + ", " + crossover_name(de.crossover) + " crossover" +
                 (de.self_adaptive ? ", self-adaptive F and CR (jDE; initial F " + display(de.f) + ", CR " + display(de.cr) + ")"
                                   : ", F " + display(de.f) + ", CR " + display(de.cr)) +

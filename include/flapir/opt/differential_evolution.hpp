@@ -1,7 +1,7 @@
 // Differential Evolution: L-SHADE (the default) and jSO, the success-history DE of the CEC
 // competitions, for one objective; the classic DE of Storn & Price with fixed or self-adaptive
-// (jDE) F and CR, and GDE3 selection for more than one objective; feasibility rules for
-// constraints in all of them.
+// (jDE) F and CR; for several objectives DEMO with hypervolume truncation (the default) and
+// GDE3; feasibility rules for constraints in all of them.
 //
 // References
 //  [1] R. Storn, K. Price, "Differential evolution - a simple and efficient heuristic for global
@@ -16,6 +16,10 @@
 //      population size reduction", IEEE CEC 2014 (L-SHADE).
 //  [6] J. Brest, M. S. Maucec, B. Boskovic, "Single objective real-parameter optimization:
 //      algorithm jSO", IEEE CEC 2017.
+//  [7] T. Robic, B. Filipic, "DEMO: differential evolution for multiobjective optimization",
+//      EMO 2005, LNCS 3410.
+//  [8] N. Beume, B. Naujoks, M. Emmerich, "SMS-EMOA: multiobjective selection based on
+//      dominated hypervolume", EJOR 181(3), 2007.
 //
 // Determinism: every random decision for individual i in generation g comes from
 // Random(seed, g, i), and a generation's trials are all built before any is evaluated, so a
@@ -42,7 +46,16 @@ enum class Algorithm {
   kJso,      // jSO [6]: L-SHADE with a weighted mutation and schedules of p, F and CR
   kClassic,  // DE [1] with `strategy` and `crossover`, jDE [2] when self_adaptive; GDE3 [4]
              // for several objectives
+  kDemo,     // several objectives only (their default): the classic DE's variation and
+             // GDE3's trial-against-parent rule, as in DEMO [7], with the front that does not
+             // fit cut by hypervolume contribution as in SMS-EMOA [8] instead of by crowding,
+             // and trials outside the bounds projected onto them (ahead of NSGA-II on ZDT1-4,
+             // ZDT6 and DTLZ2, measured in results/de_comparison/)
 };
+
+// True for the single-objective success-history algorithms (jSO, L-SHADE), whose population
+// shrinks over the evaluation budget.
+constexpr bool is_success_history(Algorithm a) { return a == Algorithm::kLshade || a == Algorithm::kJso; }
 
 // Mutation strategies of [1]: v = base + F (differences).
 enum class Strategy {
@@ -59,7 +72,7 @@ inline constexpr int kMaxPopulation = 100000;
 // Settings with defaults; validate() says what is wrong.
 struct DeSettings {
   Algorithm algorithm = Algorithm::kLshade;
-  // Classic DE only:
+  // Classic DE and DEMO only:
   Strategy strategy = Strategy::kRand1;
   Crossover crossover = Crossover::kBinomial;
   double f = 0.5;            // differential weight (initial value when self-adaptive)
@@ -76,7 +89,8 @@ struct DeSettings {
   double tolerance = 0.0;    // single objective: stop when the feasible population's spread of
                              // the objective is <= tolerance (0: never)
   std::uint64_t seed = 1;
-  int archive_capacity = 0;  // several objectives: non-dominated archive size (0: 2 x population)
+  int archive_capacity = 0;  // several objectives: non-dominated archive size (0: 2 x population),
+                             // cut as the population is (DEMO: by hypervolume; GDE3: crowding)
 
   // Empty when valid, else a message that starts with the field at fault (e.g. "population").
   std::string validate() const;
@@ -140,7 +154,7 @@ class DifferentialEvolution {
   static int initial_population(const DeSettings& settings, std::size_t dimension);
   // jSO, L-SHADE: true (the population shrinks; the size after generation g depends on the
   // evaluations spent). Classic DE: false.
-  bool shrinks() const { return s_.algorithm != Algorithm::kClassic; }
+  bool shrinks() const { return is_success_history(s_.algorithm); }
   // The population size jSO or L-SHADE keeps after `evaluations` [5, eq. 7]: from
   // population_size() linearly down to kMinPopulation at the budget (never below it).
   int population_after(long long evaluations) const;
@@ -165,10 +179,14 @@ class DifferentialEvolution {
   std::vector<double> trial(const DeState& state, std::size_t i, std::size_t best, double f,
                             double cr, Random& rng) const;
   void round_integers(std::vector<double>& x) const;
-  // Puts each component of trial `u` outside the bounds halfway between the parent's value
-  // and the violated bound, then rounds the integer variables.
+  // Puts each component of trial `u` outside the bounds on the violated bound (DEMO: the
+  // projection NSGA-II's operators use, so that a front on a bound is reached exactly, not
+  // approached geometrically) or halfway between the parent's value and the bound (the
+  // others, as published), then rounds the integer variables.
   void repair(std::vector<double>& u, const std::vector<double>& parent) const;
   void update_archive(DeState& state, const std::vector<Individual>& candidates) const;
+  // The `keep` best of `points` by rank, the last front cut as the algorithm does.
+  std::vector<std::size_t> select_by_rank(const std::vector<Evaluation>& points, std::size_t keep) const;
 
   const Problem& problem_;
   DeSettings s_;

@@ -3,8 +3,11 @@
 // References
 //  [1] K. Deb, A. Pratap, S. Agarwal, T. Meyarivan, "A fast and elitist multiobjective genetic
 //      algorithm: NSGA-II", IEEE TEC 6(2), 2002 (sorting, crowding, constrained dominance).
-//  [2] L. While, P. Hingston, L. Barone, S. Huband, "A faster algorithm for calculating
-//      hypervolume", IEEE TEC 10(1), 2006 (slicing).
+//  [2] N. Beume, C. M. Fonseca, M. Lopez-Ibanez, L. Paquete, J. Vahrenhold, "On the
+//      complexity of computing the hypervolume indicator", IEEE TEC 13(5), 2009 (the
+//      O(n log n) sweep in three objectives).
+//  [3] N. Beume, B. Naujoks, M. Emmerich, "SMS-EMOA: multiobjective selection based on
+//      dominated hypervolume", EJOR 181(3), 2007 (truncation by hypervolume contribution).
 #pragma once
 
 #include <vector>
@@ -29,8 +32,17 @@ std::vector<double> crowding_distances(const std::vector<Evaluation>& points,
 std::vector<std::size_t> select_by_rank_and_crowding(const std::vector<Evaluation>& points,
                                                      std::size_t keep);
 
+// Indices of the `keep` best points by front rank, then, in the front that does not fit
+// whole, by hypervolume contribution [3]: the point whose loss shrinks the front's
+// hypervolume least is dropped, one at a time, contributions recomputed after each drop (exact
+// and greedy). The reference point is the front's worst value in each objective plus a tenth
+// of its range (of |value|, or 1, where the range is 0), so the extreme points are kept unless
+// they add almost nothing. Ties go to the lower index. More than 3 objectives: by crowding.
+std::vector<std::size_t> select_by_rank_and_hypervolume(const std::vector<Evaluation>& points,
+                                                        std::size_t keep);
+
 // Hypervolume dominated by `points` (objective vectors; pass feasible ones) up to `reference` (all objectives
-// minimised), exact for 1, 2 and 3 objectives; points not strictly better than the reference
+// minimised), exact for 1, 2 and 3 objectives (O(n log n) [2]); points not strictly better than the reference
 // in every objective contribute nothing. Returns NaN for more than 3 objectives.
 double hypervolume(const std::vector<std::vector<double>>& points,
                    const std::vector<double>& reference);

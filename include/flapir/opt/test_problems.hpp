@@ -3,7 +3,10 @@
 // References
 //  [1] K. Deb, Multi-Objective Optimization Using Evolutionary Algorithms, Wiley 2001.
 //  [2] E. Zitzler, K. Deb, L. Thiele, "Comparison of multiobjective evolutionary algorithms:
-//      empirical results", Evolutionary Computation 8(2), 2000 (ZDT1-ZDT3).
+//      empirical results", Evolutionary Computation 8(2), 2000 (ZDT1-ZDT6).
+//  [3] K. Deb, L. Thiele, M. Laumanns, E. Zitzler, "Scalable test problems for evolutionary
+//      multiobjective optimization", in Evolutionary Multiobjective Optimization, Springer
+//      2005 (DTLZ2).
 #pragma once
 
 #include <memory>
@@ -28,8 +31,14 @@ namespace flapir::opt {
 //  zakharov    sum x_i^2 + (sum i x_i / 2)^2 + (sum i x_i / 2)^4 on [-5, 10]^n, at 0
 //  rotated_ellipsoid, rotated_rastrigin, rotated_ackley: f(R (x - o)) with a fixed random
 //              orthogonal R and shift o per dimension (non-separable; minimum at x = o)
-// Two-objective ZDT1, ZDT2, ZDT3 on [0, 1]^n [2] (Pareto front at x_2..n = 0):
-//  ZDT1 f2 = 1 - sqrt(f1), ZDT2 f2 = 1 - f1^2, ZDT3 f2 = 1 - sqrt(f1) - f1 sin(10 pi f1).
+// Two-objective ZDT problems [2], front at x_2..n = 0 (g = 1):
+//  ZDT1 on [0, 1]^n, f2 = 1 - sqrt(f1) (convex); ZDT2, f2 = 1 - f1^2 (concave); ZDT3,
+//  f2 = 1 - sqrt(f1) - f1 sin(10 pi f1) (five disconnected pieces); ZDT4, x_1 in [0, 1] and
+//  x_2..n in [-5, 5], ZDT1's front behind 21^(n-1) local fronts (g Rastrigin-like); ZDT6 on
+//  [0, 1]^n, f1 = 1 - exp(-4 x_1) sin^6(6 pi x_1), f2 = 1 - f1^2, g = 1 + 9 (mean x_2..n)^0.25
+//  (non-uniform density along the front and towards it).
+// Three-objective DTLZ2 on [0, 1]^n [3], n >= 3: front the unit sphere's positive octant at
+//  x_3..n = 0.5.
 // A constrained problem (Deb [1], "constr"): minimise (x1, (1 + x2) / x1) on
 // [0.1, 1] x [0, 5] with x2 + 9 x1 >= 6 and -x2 + 9 x1 >= 1; "constr1" minimises x1 alone
 // under the same constraints (minimum 7/18 at x2 = 2.5).
