@@ -34,6 +34,17 @@ inline std::string slurp(const std::filesystem::path& p) {
 
 // Runs `flapir ARGS` through the shell, capturing stdout and stderr in the test's scratch
 // directory.
+// A value of status.yaml ("key: value", first match).
+inline double status_value(const std::filesystem::path& run, const std::string& key) {
+  std::istringstream in(slurp(run / "status.yaml"));
+  for (std::string line; std::getline(in, line);) {
+    const auto at = line.find(key + ": ");
+    if (at != std::string::npos) return std::stod(line.substr(at + key.size() + 2));
+  }
+  ADD_FAILURE() << "no " << key << " in status.yaml";
+  return 0.0;
+}
+
 inline CommandResult flapir(const std::string& args) {
   const std::filesystem::path dir = scratch_directory();
   const std::string cmd = std::string(FLAPIR_BINARY) + " " + args + " > " + (dir / "out").string() +

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "flapir/opt/pareto.hpp"
 #include "flapir/opt/test_problems.hpp"
 
 namespace flapir::opt {
@@ -89,10 +90,44 @@ TEST(LocalRefinement, NeverReturnsWorseThanTheStart) {
   EXPECT_EQ(r.x, x0);
 }
 
+// Epsilon constraint on ZDT1 (3 variables) from (0.5, 0.02, 0.02), behind the front (g = 1.18):
+// minimising f1 with f2 held at its value 0.41189 leads to the front (g = 1) where
+// 1 - sqrt(f1) = f2, f1 = (1 - 0.41189)^2 = 0.34587; the result dominates the start, keeps f2
+// at or below its bound exactly (the best point by the feasibility rules), and the trace holds
+// both objectives of every evaluation.
+TEST(LocalRefinement, EpsilonConstraintMovesAParetoPointOntoTheFront) {
+  const auto zdt = make_test_problem("zdt1", 3);
+  const std::vector<double> x0 = {0.5, 0.02, 0.02};
+  const Evaluation start = zdt->evaluate(x0);
+  EpsilonConstraint held;
+  held.bounds = start.objectives;
+  RefinementSettings s;
+  s.algorithm = LocalAlgorithm::kBobyqa;  // ignored: the held objectives need COBYLA
+  const RefinementResult r = refine(*zdt, x0, start, s, nullptr, &held);
+  EXPECT_EQ(r.algorithm, "COBYLA");
+  ASSERT_TRUE(r.improved) << r.nlopt_result << " after " << r.evaluations;
+  const double target = std::pow(1.0 - start.objectives[1], 2);
+  std::printf("f1 %.6f -> %.6f (front %.6f), f2 %.6f -> %.6f, %d evaluations\n", start.objectives[0],
+              r.best.objectives[0], target, start.objectives[1], r.best.objectives[1], r.evaluations);
+  EXPECT_NEAR(r.best.objectives[0], target, 2e-3);
+  EXPECT_LE(r.best.objectives[1], start.objectives[1]);
+  EXPECT_TRUE(dominates(r.best, start));
+  ASSERT_EQ(r.trace.evaluations.size(), static_cast<std::size_t>(r.evaluations));
+  for (const Evaluation& e : r.trace.evaluations) EXPECT_EQ(e.objectives.size(), 2u);
+  // The scalarised view: objective 0 alone, the held objective as the last constraint.
+  const Evaluation v = scalarised(start, held);
+  ASSERT_EQ(v.objectives.size(), 1u);
+  ASSERT_EQ(v.constraints.size(), 1u);
+  EXPECT_EQ(v.constraints[0], 0.0);
+}
+
 TEST(LocalRefinement, RefusesSeveralObjectivesAndBadSettings) {
   const auto zdt = make_test_problem("zdt1", 3);
   const std::vector<double> x0 = {0.5, 0.5, 0.5};
   EXPECT_THROW(refine(*zdt, x0, zdt->evaluate(x0), {}), std::invalid_argument);
+  EpsilonConstraint wrong;
+  wrong.bounds = {1.0};  // one bound for two objectives
+  EXPECT_THROW(refine(*zdt, x0, zdt->evaluate(x0), {}, nullptr, &wrong), std::invalid_argument);
   const auto sphere = make_test_problem("sphere", 2);
   RefinementSettings bad;
   bad.max_evaluations = 0;

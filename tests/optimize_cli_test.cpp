@@ -265,8 +265,22 @@ TEST(Optimize, TwoObjectivesGiveAParetoFrontWithHypervolume) {
   EXPECT_GT(count_lines(dir / "run" / "pareto.csv"), 3);
   const std::string status = slurp(dir / "run" / "status.yaml");
   EXPECT_NE(status.find("hypervolume: "), std::string::npos) << status;
-  EXPECT_EQ(status.find("refinement:"), std::string::npos) << status;
   EXPECT_NE(slurp(dir / "run" / "fitness.csv").find(",hypervolume,"), std::string::npos);
+  // The compromise point is refined (epsilon constraint): its evaluations are logged as
+  // "refine", and when it improved, the refined design is the chosen row of pareto.csv, no
+  // worse in power than the compromise point and ahead in thrust.
+  EXPECT_NE(status.find("refinement:"), std::string::npos) << status;
+  EXPECT_NE(r.err.find("refining the compromise point with NLopt (mean.thrust_N, with mean.power_W held"),
+            std::string::npos) << r.err;
+  EXPECT_NE(slurp(dir / "run" / "evaluations.csv").find(",refine,"), std::string::npos);
+  const double start = status_value(dir / "run", "start_objective");
+  const double refined = status_value(dir / "run", "refined_objective");
+  if (status.find("improved: true") != std::string::npos) {
+    EXPECT_GT(refined, start);
+    EXPECT_NE(r.err.find("(the refined design joins the front and is best.yaml)"), std::string::npos) << r.err;
+  } else {
+    EXPECT_EQ(refined, start);
+  }
 }
 
 }  // namespace

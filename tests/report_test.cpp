@@ -41,17 +41,6 @@ std::map<std::string, double> first_row(const fs::path& file, std::size_t row = 
   return out;
 }
 
-// A value of status.yaml ("key: value", first match).
-double status_value(const fs::path& run, const std::string& key) {
-  std::istringstream in(slurp(run / "status.yaml"));
-  for (std::string line; std::getline(in, line);) {
-    const auto at = line.find(key + ": ");
-    if (at != std::string::npos) return std::stod(line.substr(at + key.size() + 2));
-  }
-  ADD_FAILURE() << "no " << key << " in status.yaml";
-  return 0.0;
-}
-
 // Runs `run_file` into DIR/run and reports it; returns the run directory.
 fs::path run_and_report(const std::string& run_file, const std::string& report_args = "") {
   const fs::path run = scratch_directory() / "run";
@@ -142,7 +131,9 @@ TEST(Report, TwoObjectivesShowTheFrontAndTheChosenPoint) {
   }
   EXPECT_EQ(rows, designs);
   EXPECT_NE(md.find("The compromise point"), std::string::npos);
-  EXPECT_NE(md.find("Not applicable: refinement is for single-objective runs."), std::string::npos);
+  // The compromise point refined by the epsilon constraint, power held.
+  EXPECT_NE(md.find("COBYLA (epsilon constraint: the first objective improved, the others held)"), std::string::npos) << md;
+  EXPECT_NE(md.find("| `mean.power_W` held: before, after | "), std::string::npos) << md;
   EXPECT_NE(md.find("DEMO (Pareto-based DE, last front cut by hypervolume contribution)"), std::string::npos);
   // Another point of the front on request, into its own directory beside the first.
   const fs::path other = scratch_directory() / "point1";

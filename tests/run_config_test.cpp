@@ -174,11 +174,11 @@ TEST(RunConfig, BadConstraintsAndSettings) {
                "optimizer.hypervolume_reference", "expected 1 numbers");
   expect_error(replace(kRun, "  generations: 5", "  generations: 0"), 15, "optimizer.generations",
                "no stopping rule");
-  // Refinement is single-objective.
-  expect_error(replace(replace(kRun, "    goal: maximize\n",
-                               "    goal: maximize\n  - {output: mean.power_W, goal: minimize}\n"),
-                       "refinement:\n", "refinement:\n  enabled: true\n"),
-               19, "refinement.enabled", "single-objective");
+  // Several objectives are refined by COBYLA (the epsilon constraint), not BOBYQA.
+  const std::string two = replace(kRun, "    goal: maximize\n", "    goal: maximize\n  - {output: mean.power_W, goal: minimize}\n");
+  EXPECT_TRUE(load_run_config(write_run(two)).refine);
+  expect_error(replace(two, "refinement:\n", "refinement:\n  algorithm: bobyqa\n"), 19, "refinement.algorithm",
+               "bobyqa cannot hold the other objectives");
 }
 
 TEST(RunConfig, ErrorsInTheDesignNameTheDesignFile) {

@@ -268,16 +268,16 @@ RunConfig load_run_config(const std::string& path) {
                        "must be at least the population (" + std::to_string(population) + ")");
   }
 
-  c.refine = c.objectives.size() == 1;
   if (top.has("refinement")) {
     const Section s = top.child("refinement");
     s.only({"enabled", "algorithm", "max_evaluations", "relative_tolerance", "initial_step"});
     opt::RefinementSettings& r = c.refinement;
     c.refine = s.boolean("enabled", c.refine);
-    if (c.refine && c.objectives.size() > 1)
-      throw InputError(path, line_of(s.raw("enabled")), s.key("enabled"),
-                       "refinement applies to single-objective runs only");
     r.algorithm = s.choice("algorithm", r.algorithm, kLocalAlgorithms);
+    if (multi && c.refine && r.algorithm == opt::LocalAlgorithm::kBobyqa)
+      throw InputError(path, line_of(s.raw("algorithm")), s.key("algorithm"),
+                       "bobyqa cannot hold the other objectives; several objectives are refined "
+                       "by cobyla (auto)");
     r.max_evaluations = s.integer("max_evaluations", r.max_evaluations);
     r.relative_tolerance = s.number("relative_tolerance", r.relative_tolerance);
     r.initial_step = s.number("initial_step", r.initial_step);

@@ -18,6 +18,18 @@ std::string RefinementSettings::validate() const {
   return "";
 }
 
+Evaluation scalarised(const Evaluation& e, const EpsilonConstraint& eps) {
+  Evaluation s;
+  s.ok = e.ok;
+  s.failure = e.failure;
+  if (!e.ok) return s;
+  s.objectives = {e.objectives[eps.objective]};
+  s.constraints = e.constraints;
+  for (std::size_t j = 0; j < e.objectives.size(); ++j)
+    if (j != eps.objective) s.constraints.push_back(e.objectives[j] - eps.bounds[j]);
+  return s;
+}
+
 namespace {
 
 const char* result_name(nlopt::result r) {
@@ -37,22 +49,27 @@ const char* result_name(nlopt::result r) {
 // The refinement's working state: NLopt sees the free (non-integer) variables scaled to
 // [0, 1]; every evaluation goes through here, which keeps the best point by the feasibility
 // rules and caches the last one (COBYLA asks for the objective and the constraints of one
-// point in two calls).
+// point in two calls). With an epsilon constraint NLopt sees the scalarised evaluation, the
+// trace and the best point keep the problem's own.
 struct Context {
   explicit Context(const Problem& p, const std::vector<double>& x0)
       : problem(p), lo(p.lower_bounds()), hi(p.upper_bounds()), x(x0) {}
 
   const Problem& problem;
   const std::atomic<int>* stop_requested = nullptr;
+  const EpsilonConstraint* epsilon = nullptr;
+  EpsilonConstraint tightened;  // what NLopt is given: each bound a margin inside epsilon's
   std::vector<double> lo, hi, x;  // x: full design vector of the current point
   std::vector<std::size_t> free;
   bool penalise = false;  // BOBYQA with constraints: objective + kPenalty * violation
   double failed_objective = 0.0;
   GenerationRecord trace;  // every evaluation, in order
   std::vector<double> cached_z;
-  Evaluation cached;
+  Evaluation cached;  // as NLopt sees it
   std::vector<double> best_x;
-  Evaluation best;
+  Evaluation best, best_seen;  // the problem's own evaluation, and as NLopt sees it
+
+  Evaluation seen(const Evaluation& e) const { return epsilon ? scalarised(e, *epsilon) : e; }
 
   const Evaluation& at(const double* z) {
     const std::size_t n = free.size();
@@ -66,19 +83,25 @@ struct Context {
       x[i] = std::clamp(lo[i] + std::clamp(z[k], 0.0, 1.0) * (hi[i] - lo[i]), lo[i], hi[i]);
     }
     double seconds = 0.0;
-    cached = evaluate_safely(problem, x, &seconds);
+    Evaluation e = evaluate_safely(problem, x, &seconds);
+    cached = epsilon ? scalarised(e, tightened) : e;
     trace.seconds.push_back(seconds);
     trace.x.push_back(x);
-    trace.evaluations.push_back(cached);
-    if (better(cached, best)) {
-      best = cached;
+    if (Evaluation judged = seen(e); better(judged, best_seen)) {
+      best = e;
+      best_seen = std::move(judged);
       best_x = x;
     }
+    trace.evaluations.push_back(std::move(e));
     return cached;
   }
 };
 
 constexpr double kPenalty = 1e3;
+// Epsilon constraint: NLopt holds each objective this far (relative) inside its bound, since
+// COBYLA walks along an active constraint with violations of rounding size, which the
+// feasibility rules would reject against a start that sits on the bound.
+constexpr double kHeldMargin = 1e-6;
 
 double objective(unsigned n, const double* z, double* grad, void* data) {
   (void)n;
@@ -102,24 +125,34 @@ void constraints(unsigned m, double* result, unsigned n, const double* z, double
 
 RefinementResult refine(const Problem& problem, const std::vector<double>& x,
                         const Evaluation& start, const RefinementSettings& settings,
-                        const std::atomic<int>* stop_requested) {
-  if (problem.objectives() != 1)
-    throw std::invalid_argument("local refinement needs a single-objective problem");
+                        const std::atomic<int>* stop_requested, const EpsilonConstraint* epsilon) {
+  const std::size_t m = problem.objectives();
+  if (m != 1 && !epsilon)
+    throw std::invalid_argument("local refinement of several objectives needs an epsilon constraint");
+  if (epsilon && (epsilon->objective >= m || epsilon->bounds.size() != m))
+    throw std::invalid_argument("epsilon constraint: objective index or bound count does not match the problem");
   if (const std::string error = settings.validate(); !error.empty())
     throw std::invalid_argument("refinement: " + error);
 
   Context c(problem, x);
   c.stop_requested = stop_requested;
+  c.epsilon = epsilon;
+  if (epsilon) {
+    c.tightened = *epsilon;
+    for (double& b : c.tightened.bounds) b -= kHeldMargin * std::max(std::abs(b), 1.0);
+  }
   const std::vector<bool> integer = problem.integer_variables();
   for (std::size_t i = 0; i < x.size(); ++i)
     if (!integer[i]) c.free.push_back(i);
   c.best = start;
+  c.best_seen = c.seen(start);
   c.best_x = x;
-  const double f0 = start.ok ? start.objectives[0] : 0.0;
+  const double f0 = start.ok ? c.best_seen.objectives[0] : 0.0;
   c.failed_objective = f0 + kPenalty * (1.0 + std::abs(f0));
 
-  const bool constrained = problem.constraints() > 0;
-  const bool cobyla = settings.algorithm == LocalAlgorithm::kCobyla ||
+  const std::size_t constraint_count = problem.constraints() + (epsilon ? m - 1 : 0);
+  const bool constrained = constraint_count > 0;
+  const bool cobyla = settings.algorithm == LocalAlgorithm::kCobyla || epsilon ||
                       (settings.algorithm == LocalAlgorithm::kAuto && constrained);
   c.penalise = !cobyla && constrained;
 
@@ -146,8 +179,7 @@ RefinementResult refine(const Problem& problem, const std::vector<double>& x,
     opt.set_upper_bounds(std::vector<double>(n, 1.0));
     opt.set_min_objective(objective, &c);
     if (cobyla)
-      opt.add_inequality_mconstraint(constraints, &c,
-                                     std::vector<double>(problem.constraints(), 0.0));
+      opt.add_inequality_mconstraint(constraints, &c, std::vector<double>(constraint_count, 0.0));
     opt.set_maxeval(settings.max_evaluations);
     opt.set_xtol_rel(settings.relative_tolerance);
     opt.set_initial_step(settings.initial_step);
@@ -166,7 +198,7 @@ RefinementResult refine(const Problem& problem, const std::vector<double>& x,
   out.best = c.best;
   out.evaluations = static_cast<int>(c.trace.x.size());
   out.trace = std::move(c.trace);
-  out.improved = better(c.best, start);
+  out.improved = better(c.best_seen, c.seen(start));
   return out;
 }
 

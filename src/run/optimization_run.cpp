@@ -170,7 +170,6 @@ void check_fits(const Checkpoint& c, const RunFiles& run, const std::string& fil
   if (!c.hypervolume_reference.empty() && c.hypervolume_reference.size() != m)
     fail("hypervolume_reference", "a reference point of the wrong size");
   if (c.refinement) {
-    if (m != 1) fail("refinement", "a refinement in a run of several objectives");
     check_member({c.refinement->start_x, c.refinement->start, 0.0, 0.0}, "refinement");
     check_member({c.refinement->x, c.refinement->best, 0.0, 0.0}, "refinement");
   }
@@ -429,21 +428,31 @@ class Session {
     options_.on_generation(p);
   }
 
-  // NLopt on the DE's best design, once (single objective, when the run file asks for it).
-  // False: stopped by a request before NLopt ended; its evaluations are in evaluations.csv and
-  // its best so far in best.yaml, but the checkpoint does not hold it, so a resume restarts it.
+  // NLopt on the DE's best design, once, when the run file asks for it; with several
+  // objectives on the compromise point (the design best.yaml holds), the first objective
+  // improved with the others held at their values (epsilon constraint). False: stopped by a
+  // request before NLopt ended; its evaluations are in evaluations.csv and its best so far in
+  // best.yaml, but the checkpoint does not hold it, so a resume restarts it.
   bool refine_best() {
     const io::RunConfig& cfg = files_.config();
     if (!cfg.refine || ck_.refinement) return true;
-    const opt::Individual& b = ck_.state.population[de_->best_index(ck_.state)];
-    say("refining the best design with NLopt (" + std::to_string(cfg.refinement.max_evaluations) +
-        " evaluations at most)");
-    opt::RefinementResult r =
-        opt::refine(files_.problem(), b.x, b.evaluation, cfg.refinement, options_.stop_requested);
+    const bool multi = cfg.objectives.size() > 1;
+    std::size_t chosen = 0;
+    const opt::Individual b = files_.results(ck_, de_->best_index(ck_.state), &chosen)[chosen];
+    opt::EpsilonConstraint held;
+    held.bounds = b.evaluation.objectives;
+    std::string others;
+    for (std::size_t k = 1; k < cfg.objectives.size(); ++k) others += (k > 1 ? ", " : "") + cfg.objectives[k].output;
+    say((multi ? "refining the compromise point with NLopt (" + cfg.objectives[0].output + ", with " + others +
+                     (cfg.objectives.size() > 2 ? " held at their values; " : " held at its value; ")
+               : std::string("refining the best design with NLopt (")) +
+        std::to_string(cfg.refinement.max_evaluations) + " evaluations at most)");
+    opt::RefinementResult r = opt::refine(files_.problem(), b.x, b.evaluation, cfg.refinement,
+                                          options_.stop_requested, multi ? &held : nullptr);
     ck_.wall_time_s = wall_before_ + elapsed();
     evaluations_->write(files_.evaluation_rows(ck_.state.generation, "refine", r.trace));
     const auto objective = [&](const opt::Evaluation& e) {
-      return number_text(files_.problem().objective_value(0, e));
+      return e.ok ? number_text(files_.problem().objective_value(0, e)) : std::string("failed");
     };
     if (r.interrupted) {
       stop_here(&r);
@@ -455,7 +464,9 @@ class Session {
     }
     say("refinement (" + r.algorithm + ", " + std::to_string(r.evaluations) + " evaluations, " +
         r.nlopt_result + "): " + cfg.objectives[0].output + " " + objective(r.start) + " -> " +
-        objective(r.best) + (r.improved ? "" : " (no gain: the DE's best stands)"));
+        objective(r.best) +
+        (r.improved ? (multi ? " (the refined design joins the front and is best.yaml)" : "")
+                    : (multi ? " (no gain: the compromise point stands)" : " (no gain: the DE's best stands)")));
     ck_.refinement = std::move(r);
     ck_.evaluations_log_bytes = evaluations_->sync(true);
     write_checkpoint(ck_, checkpoint_link().string());

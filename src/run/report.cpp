@@ -556,19 +556,25 @@ ReportResult write_report(const std::string& run_dir_text, const ReportOptions& 
   if (ck.refinement) {
     const opt::RefinementResult& r = *ck.refinement;
     const std::string unit = unit_of(cfg.objectives[0].output);
-    doc.table({{"item", "value"},
-               {"algorithm", r.algorithm},
-               {"evaluations", std::to_string(r.evaluations)},
-               {"NLopt result", r.nlopt_result},
-               {"objective before", display(problem.objective_value(0, r.start), unit)},
-               {"objective after", display(problem.objective_value(0, r.best), unit)},
-               {"gain", display(problem.objective_value(0, r.best) - problem.objective_value(0, r.start), unit)},
-               {"improved", r.improved ? "yes" : "no (the DE's best stands)"}},
-              false);
+    std::vector<std::vector<std::string>> rows = {
+        {"item", "value"},
+        {"algorithm", r.algorithm + (multi ? " (epsilon constraint: the first objective improved, the others held)" : "")},
+        {"evaluations", std::to_string(r.evaluations)},
+        {"NLopt result", r.nlopt_result},
+        {"objective before", display(problem.objective_value(0, r.start), unit)},
+        {"objective after", display(problem.objective_value(0, r.best), unit)},
+        {"gain", display(problem.objective_value(0, r.best) - problem.objective_value(0, r.start), unit)}};
+    for (std::size_t k = 1; k < cfg.objectives.size(); ++k) {
+      const std::string& output = cfg.objectives[k].output;
+      rows.push_back({"`" + output + "` held: before, after",
+                      display(problem.objective_value(k, r.start), unit_of(output)) + ", " +
+                          display(problem.objective_value(k, r.best), unit_of(output))});
+    }
+    rows.push_back({"improved", r.improved ? (multi ? "yes (the refined design joins the front and is best.yaml)" : "yes")
+                                           : (multi ? "no (the compromise point stands)" : "no (the DE's best stands)")});
+    doc.table(rows, false);
   } else {
-    doc.paragraph(multi ? "Not applicable: refinement is for single-objective runs."
-                  : cfg.refine ? "Not run yet: it follows the last generation."
-                               : "Disabled in the run file.");
+    doc.paragraph(cfg.refine ? "Not run yet: it follows the last generation." : "Disabled in the run file.");
   }
 
   doc.heading("Convergence");

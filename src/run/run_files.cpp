@@ -282,6 +282,16 @@ std::vector<opt::Individual> RunFiles::results(const Checkpoint& c, std::size_t 
     return {c.state.population[best]};
   }
   if (c.state.archive.empty()) return {c.state.population[best]};
+  if (refinement && refinement->improved) {
+    // The refined design dominates the compromise point it started from (the other objectives
+    // held): it joins the front, which loses the designs it dominates, and is the chosen one.
+    std::vector<opt::Individual> designs;
+    for (const opt::Individual& d : c.state.archive)
+      if (!opt::dominates(refinement->best, d.evaluation)) designs.push_back(d);
+    designs.push_back({refinement->x, refinement->best, 0.0, 0.0});
+    *chosen = designs.size() - 1;
+    return designs;
+  }
   *chosen = opt::compromise_point(front(c.state));
   return c.state.archive;
 }

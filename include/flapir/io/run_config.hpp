@@ -21,7 +21,7 @@ struct RunConfig {
   std::vector<study::Objective> objectives;
   std::vector<study::Constraint> constraints;
   opt::DeSettings optimizer;
-  bool refine = true;  // NLopt refinement of the best design (default on for one objective, off otherwise)
+  bool refine = true;  // NLopt refinement of the best design (several objectives: of the compromise point)
   opt::RefinementSettings refinement;
   int threads = 0;                          // 0: all hardware threads
   double max_out_of_polar_fraction = 0.05;  // of element-steps; more is a failed evaluation

@@ -1,5 +1,11 @@
 // Local refinement of a design with NLopt's derivative-free algorithms: BOBYQA (Powell 2009)
-// for bound constraints only, COBYLA (Powell 1994) when the problem has constraints.
+// for bound constraints only, COBYLA (Powell 1994) when the problem has constraints. With
+// several objectives, the epsilon-constraint scalarisation (Haimes, Lasdon & Wismer 1971;
+// Miettinen, Nonlinear Multiobjective Optimization, 1999, sec. 3.2): one objective is minimised
+// with each other one held at or below a bound (COBYLA); from a Pareto point with the bounds at
+// its own values, every improvement dominates the start, so the result stays on the front.
+// NLopt is given each bound 1e-6 (relative) inside, as COBYLA walks along an active constraint
+// with violations of rounding size.
 //
 // NLopt traps handled here: BOBYQA may return a point a rounding error outside the bounds
 // (the result is clipped), COBYLA may return its last point rather than its best, and
@@ -32,25 +38,40 @@ struct RefinementSettings {
   std::string validate() const;
 };
 
+// Which objective an epsilon-constraint refinement minimises, and the bound on each objective
+// (one per objective; the entry of `objective` itself is ignored).
+struct EpsilonConstraint {
+  std::size_t objective = 0;
+  std::vector<double> bounds;
+};
+
+// `e` as the epsilon-constraint problem sees it: objective `eps.objective` alone, constraints
+// e's own followed by f_j - bounds[j] <= 0 for every other objective j (in order).
+Evaluation scalarised(const Evaluation& e, const EpsilonConstraint& eps);
+
 struct RefinementResult {
   std::vector<double> start_x, x;  // where it started, the best point found (inside bounds)
-  Evaluation start, best;          // their evaluations
+  Evaluation start, best;          // their evaluations (every objective of the problem)
   int evaluations = 0;             // evaluations spent
   std::string algorithm;           // "BOBYQA" or "COBYLA"
   std::string nlopt_result;        // NLopt's stop reason, e.g. "XTOL_REACHED", "ROUNDOFF_LIMITED"
-  bool improved = false;           // better(best, start)
+  bool improved = false;           // better(best, start) (epsilon-constraint: scalarised)
   bool interrupted = false;        // stopped by a stop request before NLopt ended
   GenerationRecord trace;          // every evaluation made, in order (not checkpointed)
 };
 
-// Refines the single-objective design `x` (evaluated as `start`) of `problem`. Integer
-// variables stay fixed. Failed evaluations count as infeasible. Never throws for NLopt's own
-// failures (they end the refinement with the best point so far); throws std::invalid_argument
-// when the problem has more than one objective or the settings are invalid. When
+// Refines design `x` (evaluated as `start`) of `problem`: its one objective, or with
+// `epsilon` the epsilon-constraint problem (always by COBYLA; the best point by the
+// feasibility rules on scalarised evaluations). Integer variables stay fixed. Failed
+// evaluations count as infeasible. Never throws for NLopt's own failures (they end the
+// refinement with the best point so far); throws std::invalid_argument when the problem has
+// several objectives and no `epsilon` (or one that does not match it) or the settings are
+// invalid. When
 // `stop_requested` is given and becomes non-zero, no further evaluation starts: NLopt is
 // force-stopped and the result (the best point so far) has `interrupted` set.
 RefinementResult refine(const Problem& problem, const std::vector<double>& x,
                         const Evaluation& start, const RefinementSettings& settings,
-                        const std::atomic<int>* stop_requested = nullptr);
+                        const std::atomic<int>* stop_requested = nullptr,
+                        const EpsilonConstraint* epsilon = nullptr);
 
 }  // namespace flapir::opt
