@@ -1,6 +1,7 @@
 // Faults around a run directory, as a user or the machine causes them: --overwrite of a live
 // or a foreign directory, deleted, dangling or replaced checkpoints, a checkpoint with a valid
-// checksum but impossible content, a stop during the NLopt refinement, a full disk.
+// checksum but impossible content, a stop during the NLopt refinement (one objective and
+// several), a full disk.
 #include <gtest/gtest.h>
 #include <signal.h>
 #include <sys/wait.h>
@@ -192,11 +193,18 @@ TEST(RunFaults, ACheckpointWithAValidChecksumButImpossibleContentIsRefused) {
   EXPECT_EQ(flapir("resume " + run.string() + " --generations 1").code, 0);
 }
 
-// Runs 12 generations of classic DE and up to 1500 refinement evaluations (most of the run) into `whole`,
-// then the same run into `signalled`, sending it `signal` a fifth of the whole run's time after
-// its last generation was logged: inside the refinement. Returns the wait status.
-int signal_during_refinement(const fs::path& whole, const fs::path& signalled, int signal) {
-  const std::string file = default_run(12, "max_evaluations: 1500\n  relative_tolerance: 0", "classic");
+// Runs 12 generations of classic DE (two objectives: DEMO, power minimised beside thrust) and up
+// to 1500 refinement evaluations (most of the run) into `whole`, then the same run into
+// `signalled`, sending it `signal` a fifth of the whole run's time after its last generation was
+// logged: inside the refinement. Returns the wait status.
+int signal_during_refinement(const fs::path& whole, const fs::path& signalled, int signal,
+                             bool two_objectives = false) {
+  std::string file = default_run(12, "max_evaluations: 1500\n  relative_tolerance: 0", two_objectives ? "demo" : "classic");
+  if (two_objectives) {
+    std::string text = slurp(file);
+    text.replace(text.find("constraints:"), 0, "  - {output: mean.power_W, goal: minimize}\n");
+    std::ofstream(file) << text;
+  }
   const auto t0 = std::chrono::steady_clock::now();
   EXPECT_EQ(flapir("optimize " + file + " -o " + whole.string()).code, 0);
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -219,6 +227,23 @@ TEST(RunFaults, ASignalDuringTheRefinementStopsItAndResumeGivesTheUninterruptedR
   EXPECT_EQ(logs(stopped), logs(whole));
   EXPECT_EQ(slurp(stopped / "best.yaml"), slurp(whole / "best.yaml"));
   EXPECT_EQ(slurp(stopped / "pareto.csv"), slurp(whole / "pareto.csv"));
+}
+
+// The same with two objectives: the epsilon-constraint refinement of the compromise point.
+TEST(RunFaults, ASignalDuringAParetoRefinementStopsItAndResumeGivesTheUninterruptedResult) {
+  const fs::path whole = scratch_directory() / "whole", stopped = scratch_directory() / "stopped";
+  const int status = signal_during_refinement(whole, stopped, SIGINT, true);
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 130);
+  const std::string state = slurp(stopped / "status.yaml");
+  EXPECT_NE(state.find("state: interrupted"), std::string::npos) << state;
+  EXPECT_NE(state.find("result: FORCED_STOP"), std::string::npos) << state;
+  const CommandResult r = flapir("resume " + stopped.string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(logs(stopped), logs(whole));
+  EXPECT_EQ(slurp(stopped / "best.yaml"), slurp(whole / "best.yaml"));
+  EXPECT_EQ(slurp(stopped / "pareto.csv"), slurp(whole / "pareto.csv"));
+  EXPECT_NE(slurp(whole / "status.yaml").find("algorithm: COBYLA"), std::string::npos);
 }
 
 TEST(RunFaults, ASigkillDuringTheRefinementResumesToTheUninterruptedResult) {
