@@ -379,7 +379,7 @@ TEST(DifferentialEvolution, Gde3ReachesTheZdtFronts) {
 // 250 generations, seed 1: the final population's first front holds at least 95 distinct points
 // (no collapse) and reaches 99 % of the true front's hypervolume on ZDT1, 2, 3, 4 and 6 (10
 // variables; ZDT4 behind its 21^9 local fronts) and 93 % on three-objective DTLZ2 (12 variables,
-// where 100 points cannot cover much more: NSGA-II reaches 87 %, results/de_comparison/).
+// where 100 points cannot cover much more: NSGA-II reaches 87-89 %, results/de_comparison/).
 TEST(DifferentialEvolution, DemoReachesTheFronts) {
   struct Case {
     const char* name;

@@ -41,9 +41,10 @@ std::vector<std::size_t> select_by_rank_and_crowding(const std::vector<Evaluatio
 std::vector<std::size_t> select_by_rank_and_hypervolume(const std::vector<Evaluation>& points,
                                                         std::size_t keep);
 
-// Hypervolume dominated by `points` (objective vectors; pass feasible ones) up to `reference` (all objectives
-// minimised), exact for 1, 2 and 3 objectives (O(n log n) [2]); points not strictly better than the reference
-// in every objective contribute nothing. Returns NaN for more than 3 objectives.
+// Hypervolume dominated by `points` (objective vectors; pass feasible ones) up to `reference`
+// (all objectives minimised), exact for 1, 2 and 3 objectives (O(n log n) [2]); points not
+// strictly better than the reference in every objective contribute nothing. Returns NaN for
+// more than 3 objectives.
 double hypervolume(const std::vector<std::vector<double>>& points,
                    const std::vector<double>& reference);
 
