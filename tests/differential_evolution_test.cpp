@@ -354,17 +354,21 @@ double true_hypervolume(const char* name) {
   return hypervolume(front, {1.1, 1.1});
 }
 
+// A Pareto run of `algorithm`: 100 individuals, 250 generations, seed 1, 2 threads.
+DeState run_pareto(const Problem& p, Algorithm algorithm) {
+  DeSettings s;
+  s.algorithm = algorithm;
+  s.population = 100;
+  s.max_generations = 250;
+  return DifferentialEvolution(p, s).run(BatchEvaluator(p, 2));
+}
+
 // GDE3 (jDE rand/1/bin), 10 variables, 100 individuals, 250 generations: the archive's
 // hypervolume reaches 99 % of the true front's on ZDT1, ZDT2 and ZDT3 (seed 1; printed).
 TEST(DifferentialEvolution, Gde3ReachesTheZdtFronts) {
   for (const char* name : {"zdt1", "zdt2", "zdt3"}) {
     const auto p = make_test_problem(name, 10);
-    DeSettings s;
-    s.algorithm = Algorithm::kClassic;
-    s.population = 100;
-    s.max_generations = 250;
-    DifferentialEvolution de(*p, s);
-    const DeState r = de.run(BatchEvaluator(*p, 2));
+    const DeState r = run_pareto(*p, Algorithm::kClassic);
     std::vector<std::vector<double>> pts;
     for (const Individual& ind : r.archive) pts.push_back(ind.evaluation.objectives);
     const double hv = hypervolume(pts, {1.1, 1.1}), ref = true_hypervolume(name);
@@ -390,12 +394,7 @@ TEST(DifferentialEvolution, DemoReachesTheFronts) {
        {Case{"zdt1", 10, 0.99}, Case{"zdt2", 10, 0.99}, Case{"zdt3", 10, 0.99}, Case{"zdt4", 10, 0.99},
         Case{"zdt6", 10, 0.99}, Case{"dtlz2", 12, 0.93}}) {
     const auto p = make_test_problem(name, dimension);
-    DeSettings s;
-    s.algorithm = Algorithm::kDemo;
-    s.population = 100;
-    s.max_generations = 250;
-    DifferentialEvolution de(*p, s);
-    const DeState r = de.run(BatchEvaluator(*p, 2));
+    const DeState r = run_pareto(*p, Algorithm::kDemo);
     std::vector<Evaluation> evals;
     for (const Individual& ind : r.population) evals.push_back(ind.evaluation);
     const std::vector<std::vector<std::size_t>> fronts = non_dominated_fronts(evals);
