@@ -50,7 +50,7 @@ const char* result_name(nlopt::result r) {
 // [0, 1]; every evaluation goes through here, which keeps the best point by the feasibility
 // rules and caches the last one (COBYLA asks for the objective and the constraints of one
 // point in two calls). With an epsilon constraint NLopt sees the scalarised evaluation, the
-// trace and the best point keep the problem's own.
+// trace and the best point keep the problem's own; the best is chosen on the scalarised one.
 struct Context {
   explicit Context(const Problem& p, const std::vector<double>& x0)
       : problem(p), lo(p.lower_bounds()), hi(p.upper_bounds()), x(x0) {}
@@ -58,14 +58,14 @@ struct Context {
   const Problem& problem;
   const std::atomic<int>* stop_requested = nullptr;
   const EpsilonConstraint* epsilon = nullptr;
-  EpsilonConstraint tightened;  // what NLopt is given: each bound a margin inside epsilon's
+  std::vector<double> margin;  // COBYLA: how far inside its bound NLopt is asked to keep each constraint
   std::vector<double> lo, hi, x;  // x: full design vector of the current point
   std::vector<std::size_t> free;
   bool penalise = false;  // BOBYQA with constraints: objective + kPenalty * violation
   double failed_objective = 0.0;
   GenerationRecord trace;  // every evaluation, in order
   std::vector<double> cached_z;
-  Evaluation cached;  // as NLopt sees it
+  Evaluation cached;  // as NLopt sees it (scalarised with an epsilon constraint)
   std::vector<double> best_x;
   Evaluation best, best_seen;  // the problem's own evaluation, and as NLopt sees it
 
@@ -84,12 +84,12 @@ struct Context {
     }
     double seconds = 0.0;
     Evaluation e = evaluate_safely(problem, x, &seconds);
-    cached = epsilon ? scalarised(e, tightened) : e;
+    cached = seen(e);
     trace.seconds.push_back(seconds);
     trace.x.push_back(x);
-    if (Evaluation judged = seen(e); better(judged, best_seen)) {
+    if (better(cached, best_seen)) {
       best = e;
-      best_seen = std::move(judged);
+      best_seen = cached;
       best_x = x;
     }
     trace.evaluations.push_back(std::move(e));
@@ -98,10 +98,11 @@ struct Context {
 };
 
 constexpr double kPenalty = 1e3;
-// Epsilon constraint: NLopt holds each objective this far (relative) inside its bound, since
-// COBYLA walks along an active constraint with violations of rounding size, which the
-// feasibility rules would reject against a start that sits on the bound.
-constexpr double kHeldMargin = 1e-6;
+// COBYLA is asked to keep each constraint this far (relative to its value at the start, at
+// least 1) inside its bound: it walks along an active constraint with small violations, which
+// the feasibility rules reject against a feasible start, so without a margin a start on a
+// bound (an epsilon constraint's always is) is never improved.
+constexpr double kConstraintMargin = 1e-6;
 
 double objective(unsigned n, const double* z, double* grad, void* data) {
   (void)n;
@@ -118,7 +119,7 @@ void constraints(unsigned m, double* result, unsigned n, const double* z, double
   (void)grad;
   auto& c = *static_cast<Context*>(data);
   const Evaluation& e = c.at(z);
-  for (unsigned j = 0; j < m; ++j) result[j] = e.ok ? e.constraints[j] : 1.0;
+  for (unsigned j = 0; j < m; ++j) result[j] = e.ok ? e.constraints[j] + c.margin[j] : 1.0;
 }
 
 }  // namespace
@@ -137,10 +138,6 @@ RefinementResult refine(const Problem& problem, const std::vector<double>& x,
   Context c(problem, x);
   c.stop_requested = stop_requested;
   c.epsilon = epsilon;
-  if (epsilon) {
-    c.tightened = *epsilon;
-    for (double& b : c.tightened.bounds) b -= kHeldMargin * std::max(std::abs(b), 1.0);
-  }
   const std::vector<bool> integer = problem.integer_variables();
   for (std::size_t i = 0; i < x.size(); ++i)
     if (!integer[i]) c.free.push_back(i);
@@ -151,6 +148,8 @@ RefinementResult refine(const Problem& problem, const std::vector<double>& x,
   c.failed_objective = f0 + kPenalty * (1.0 + std::abs(f0));
 
   const std::size_t constraint_count = problem.constraints() + (epsilon ? m - 1 : 0);
+  for (std::size_t j = 0; j < constraint_count; ++j)
+    c.margin.push_back(kConstraintMargin * std::max(1.0, c.best_seen.ok ? std::abs(c.best_seen.constraints[j]) : 0.0));
   const bool constrained = constraint_count > 0;
   const bool cobyla = settings.algorithm == LocalAlgorithm::kCobyla || epsilon ||
                       (settings.algorithm == LocalAlgorithm::kAuto && constrained);

@@ -4,8 +4,9 @@
 // Miettinen, Nonlinear Multiobjective Optimization, 1999, sec. 3.2): one objective is minimised
 // with each other one held at or below a bound (COBYLA); from a Pareto point with the bounds at
 // its own values, every improvement dominates the start, so the result stays on the front.
-// NLopt is given each bound 1e-6 (relative) inside, as COBYLA walks along an active constraint
-// with violations of rounding size.
+// COBYLA is asked to keep every constraint (its own and the held objectives) 1e-6 inside its
+// bound (relative to the start's value, at least 1): it walks along an active constraint with
+// small violations, which the feasibility rules would reject against a feasible start.
 //
 // NLopt traps handled here: BOBYQA may return a point a rounding error outside the bounds
 // (the result is clipped), COBYLA may return its last point rather than its best, and
