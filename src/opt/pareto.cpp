@@ -211,37 +211,21 @@ std::vector<std::size_t> truncate_by_hypervolume(const std::vector<Evaluation>& 
                                                  std::size_t places) {
   const std::size_t n = front.size(), m = p[front[0]].objectives.size();
   if (m != 2 && m != 3) return truncate_by_crowding(p, front, places);
-  std::vector<double> lo(m, std::numeric_limits<double>::infinity()), hi(m, -lo[0]);
-  std::vector<std::size_t> finite;  // positions in `front`
-  for (std::size_t i = 0; i < n; ++i)
-    if (all_finite(p[front[i]].objectives)) {
-      finite.push_back(i);
-      for (std::size_t k = 0; k < m; ++k) {
-        lo[k] = std::min(lo[k], p[front[i]].objectives[k]);
-        hi[k] = std::max(hi[k], p[front[i]].objectives[k]);
-      }
-    }
-  std::vector<double> reference(m, 1.0);
-  for (std::size_t k = 0; k < m && !finite.empty(); ++k) {
-    const double range = hi[k] - lo[k];
-    reference[k] = hi[k] + 0.1 * (range > 0.0 ? range : std::max(std::abs(hi[k]), 1.0));
+  std::vector<std::vector<double>> points;  // the finite ones
+  std::vector<std::size_t> slot(n);         // each member's position among them (none: not finite)
+  const std::size_t none = n;
+  for (std::size_t i = 0; i < n; ++i) {
+    const bool finite = all_finite(p[front[i]].objectives);
+    slot[i] = finite ? points.size() : none;
+    if (finite) points.push_back(p[front[i]].objectives);
   }
-  std::vector<std::vector<double>> points;
-  for (std::size_t i : finite) points.push_back(p[front[i]].objectives);
-  SubsetVolume volume(points, reference);
+  SubsetVolume volume(points, points.empty() ? std::vector<double>(m, 1.0) : reference_beyond(points));
   std::vector<char> alive(points.size(), 1);
-  const std::size_t none = points.size();
   double total = volume(alive, none);
-  std::vector<double> contribution(n, 0.0);  // by position in `front`; non-finite: 0
-  std::vector<int> computed_at(n, 0);        // the drop count when it was computed
-  std::vector<std::size_t> slot(n, none);    // position among `points`
-  for (std::size_t k = 0; k < finite.size(); ++k) {
-    slot[finite[k]] = k;
-    contribution[finite[k]] = total - volume(alive, k);
-  }
+  std::vector<int> computed_at(n, 0);  // the drop count when its contribution was computed
   using Entry = std::pair<double, std::size_t>;  // (contribution, position in front)
   std::priority_queue<Entry, std::vector<Entry>, std::greater<>> least;
-  for (std::size_t i = 0; i < n; ++i) least.push({contribution[i], i});
+  for (std::size_t i = 0; i < n; ++i) least.push({slot[i] == none ? 0.0 : total - volume(alive, slot[i]), i});
   std::vector<char> kept(n, 1);
   int drops = 0;
   for (std::size_t remaining = n; remaining > places;) {
@@ -309,6 +293,14 @@ ObjectiveRange objective_range(const std::vector<std::vector<double>>& points) {
       r.hi[k] = std::max(r.hi[k], p[k]);
     }
   return r;
+}
+
+std::vector<double> reference_beyond(const std::vector<std::vector<double>>& points) {
+  const auto [lo, hi] = objective_range(points);
+  std::vector<double> reference(hi.size());
+  for (std::size_t k = 0; k < hi.size(); ++k)
+    reference[k] = hi[k] + 0.1 * (hi[k] > lo[k] ? hi[k] - lo[k] : std::max(std::abs(hi[k]), 1e-12));
+  return reference;
 }
 
 std::size_t compromise_point(const std::vector<std::vector<double>>& front) {

@@ -196,13 +196,7 @@ void RunFiles::fix_reference(Checkpoint& c) const {
     return;
   }
   const auto pts = front(c.state);
-  if (pts.empty()) return;
-  const auto [lo, hi] = opt::objective_range(pts);
-  for (std::size_t k = 0; k < m; ++k) {
-    const double margin =
-        hi[k] > lo[k] ? 0.1 * (hi[k] - lo[k]) : 0.1 * std::max(std::abs(hi[k]), 1e-12);
-    c.hypervolume_reference.push_back(hi[k] + margin);
-  }
+  if (!pts.empty()) c.hypervolume_reference = opt::reference_beyond(pts);
 }
 
 double RunFiles::hypervolume(const Checkpoint& c) const {

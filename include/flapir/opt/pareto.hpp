@@ -35,9 +35,9 @@ std::vector<std::size_t> select_by_rank_and_crowding(const std::vector<Evaluatio
 // Indices of the `keep` best points by front rank, then, in the front that does not fit
 // whole, by hypervolume contribution [3]: the point whose loss shrinks the front's
 // hypervolume least is dropped, one at a time, contributions recomputed after each drop (exact
-// and greedy). The reference point is the front's worst value in each objective plus a tenth
-// of its range (of |value|, or 1, where the range is 0), so the extreme points are kept unless
-// they add almost nothing. Ties go to the lower index. More than 3 objectives: by crowding.
+// and greedy). The reference point is reference_beyond() the front's finite points, so the
+// extreme points are kept unless they add almost nothing. Ties go to the lower index. Points
+// with a non-finite objective go first. More than 3 objectives: by crowding.
 std::vector<std::size_t> select_by_rank_and_hypervolume(const std::vector<Evaluation>& points,
                                                         std::size_t keep);
 
@@ -53,6 +53,10 @@ struct ObjectiveRange {
   std::vector<double> lo, hi;
 };
 ObjectiveRange objective_range(const std::vector<std::vector<double>>& points);
+
+// A reference point just beyond `points` (non-empty): each objective's worst value plus a
+// tenth of its range, or of |worst| (at least 1e-12) where the range is 0.
+std::vector<double> reference_beyond(const std::vector<std::vector<double>>& points);
 
 // Index of the compromise point of a non-empty front: the one nearest (Euclidean) to the
 // ideal point after scaling each objective to [0, 1] over the front.
