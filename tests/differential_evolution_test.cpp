@@ -9,7 +9,6 @@
 #include <atomic>
 #include <cmath>
 #include <cstdio>
-#include <numbers>
 #include <set>
 #include <stdexcept>
 
@@ -342,18 +341,6 @@ TEST(DifferentialEvolution, ContinuedRunEqualsUninterruptedRun) {
   }
 }
 
-// Hypervolume against (1.1, 1.1) of a dense sample of the true front.
-double true_hypervolume(const char* name) {
-  std::vector<std::vector<double>> front;
-  const auto p = make_test_problem(name, 10);
-  for (int k = 0; k <= 20000; ++k) {
-    std::vector<double> x(10, 0.0);
-    x[0] = k / 20000.0;
-    front.push_back(p->evaluate(x).objectives);
-  }
-  return hypervolume(front, {1.1, 1.1});
-}
-
 // A Pareto run of `algorithm`: 100 individuals, 250 generations, seed 1, 2 threads.
 DeState run_pareto(const Problem& p, Algorithm algorithm) {
   DeSettings s;
@@ -371,7 +358,7 @@ TEST(DifferentialEvolution, Gde3ReachesTheZdtFronts) {
     const DeState r = run_pareto(*p, Algorithm::kClassic);
     std::vector<std::vector<double>> pts;
     for (const Individual& ind : r.archive) pts.push_back(ind.evaluation.objectives);
-    const double hv = hypervolume(pts, {1.1, 1.1}), ref = true_hypervolume(name);
+    const double hv = hypervolume(pts, {1.1, 1.1}), ref = true_front_hypervolume(name, 1.1);
     std::printf("%s: archive %zu points, hypervolume %.5f of %.5f (%.2f %%)\n", name, pts.size(), hv,
                 ref, 100.0 * hv / ref);
     EXPECT_GT(hv / ref, 0.99) << name;
@@ -403,7 +390,7 @@ TEST(DifferentialEvolution, DemoReachesTheFronts) {
     const std::vector<std::vector<double>> pts(front.begin(), front.end());
     const std::vector<double> reference(p->objectives(), 1.1);
     const double hv = hypervolume(pts, reference);
-    const double truth = p->objectives() == 3 ? std::pow(1.1, 3) - std::numbers::pi / 6.0 : true_hypervolume(name);
+    const double truth = true_front_hypervolume(name, 1.1);
     std::printf("%s: first front %zu points, hypervolume %.5f of %.5f (%.2f %%)\n", name, pts.size(), hv, truth,
                 100.0 * hv / truth);
     EXPECT_GE(pts.size(), 95u) << name;

@@ -3,8 +3,10 @@
 
 #include <cmath>
 #include <algorithm>
+#include <limits>
 #include <numbers>
 
+#include "flapir/opt/pareto.hpp"
 #include "flapir/opt/random.hpp"
 
 namespace flapir::opt {
@@ -272,6 +274,16 @@ std::vector<double> test_problem_minimiser(const std::string& name, std::size_t 
   const ScalarProblem* p = find_scalar(name);
   if (!p) return {};
   return p->rotated ? Rotation(n, p->hi).shift : std::vector<double>(n, p->minimiser);
+}
+
+double true_front_hypervolume(const std::string& name, double reference) {
+  if (name == "dtlz2") return std::pow(reference, 3) - kPi / 6.0;
+  if (name.rfind("zdt", 0) != 0) return std::numeric_limits<double>::quiet_NaN();
+  const std::unique_ptr<Problem> p = make_test_problem(name, 2);
+  if (!p) return std::numeric_limits<double>::quiet_NaN();
+  std::vector<std::vector<double>> front;
+  for (int i = 0; i <= 10000; ++i) front.push_back(p->evaluate({i / 10000.0, 0.0}).objectives);
+  return hypervolume(front, {reference, reference});  // ignores ZDT3's dominated samples
 }
 
 std::vector<std::string> single_objective_test_problems() {

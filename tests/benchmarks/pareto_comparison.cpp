@@ -15,12 +15,10 @@
 #include <pagmo/problem.hpp>
 
 #include <algorithm>
-#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <functional>
 #include <memory>
-#include <numbers>
 #include <set>
 #include <string>
 #include <vector>
@@ -60,19 +58,6 @@ Front first_front(const Front& points) {
   return {unique.begin(), unique.end()};
 }
 
-// The hypervolume of the true front, sampled densely (ZDT: 10,001 points along f1, of which
-// hypervolume() ignores ZDT3's dominated ones; DTLZ2: exact, 1.1^3 - pi / 6).
-double true_hypervolume(const std::string& name, const std::vector<double>& reference) {
-  if (name == "dtlz2") return std::pow(1.1, 3) - std::numbers::pi / 6.0;
-  const std::shared_ptr<const Problem> p = flapir::opt::make_test_problem(name, 2);
-  Front front;
-  for (int i = 0; i <= 10000; ++i) {
-    const std::vector<double> x = {i / 10000.0, 0.0};
-    front.push_back(p->evaluate(x).objectives);
-  }
-  return flapir::opt::hypervolume(front, reference);
-}
-
 double score(const Front& population, const std::vector<double>& reference) {
   return flapir::opt::hypervolume(first_front(population), reference);
 }
@@ -107,7 +92,7 @@ int main(int argc, char** argv) {
     if (!only.empty() && std::find(only.begin(), only.end(), c.name) == only.end()) continue;
     const std::shared_ptr<const Problem> problem = flapir::opt::make_test_problem(c.name, c.dimension);
     const std::vector<double> reference(problem->objectives(), 1.1);
-    const double truth = true_hypervolume(c.name, reference);
+    const double truth = flapir::opt::true_front_hypervolume(c.name, reference[0]);
     const auto run_seeds = [&](const std::function<Front(unsigned)>& one) {
       std::vector<double> v;
       for (int seed = 1; seed <= seeds; ++seed) v.push_back(score(one(static_cast<unsigned>(seed)), reference));

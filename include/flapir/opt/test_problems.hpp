@@ -48,6 +48,11 @@ std::unique_ptr<Problem> make_test_problem(const std::string& name, std::size_t 
 // Where a single-objective problem's minimum (0) is (empty for another name).
 std::vector<double> test_problem_minimiser(const std::string& name, std::size_t dimension);
 
+// The hypervolume of the true front of ZDT1, 2, 3, 4, 6 or DTLZ2 against `reference` (> 1) in
+// every objective: ZDT's sampled at 10,001 points along x_1 (the rest at the front's values),
+// DTLZ2's exact, reference^3 - pi / 6. NaN for another name.
+double true_front_hypervolume(const std::string& name, double reference);
+
 // The single-objective names make_test_problem() accepts, in the order above.
 std::vector<std::string> single_objective_test_problems();
 
