@@ -299,15 +299,9 @@ void DifferentialEvolution::update_archive(DeState& state,
   }
   const std::size_t capacity = s_.archive_capacity > 0 ? static_cast<std::size_t>(s_.archive_capacity)
                                                        : 2 * static_cast<std::size_t>(population_);
-  if (unique.size() > capacity) {
-    std::vector<Evaluation> ue;
-    for (std::size_t k : unique) ue.push_back(evals[k]);
-    std::vector<std::size_t> keep = select_by_rank(ue, capacity);
-    std::sort(keep.begin(), keep.end());
-    std::vector<std::size_t> kept;
-    for (std::size_t k : keep) kept.push_back(unique[k]);
-    unique = std::move(kept);
-  }
+  if (unique.size() > capacity)  // one front already: thinned, not sorted again
+    unique = s_.algorithm == Algorithm::kDemo ? thin_by_hypervolume(evals, unique, capacity)
+                                              : thin_by_crowding(evals, unique, capacity);
   std::vector<Individual> archive;
   for (std::size_t k : unique) archive.push_back(pool[k]);
   state.archive = std::move(archive);

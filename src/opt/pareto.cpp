@@ -107,10 +107,10 @@ std::vector<std::size_t> select_by_rank(const std::vector<Evaluation>& p, std::s
   return out;
 }
 
-// Drops the most crowded member of `front` one at a time (recomputing distances) until
-// `places` remain, so that the survivors stay spread along the front.
-std::vector<std::size_t> truncate_by_crowding(const std::vector<Evaluation>& p,
-                                              std::vector<std::size_t> rest, std::size_t places) {
+}  // namespace
+
+std::vector<std::size_t> thin_by_crowding(const std::vector<Evaluation>& p,
+                                          std::vector<std::size_t> rest, std::size_t places) {
   while (rest.size() > places) {
     const std::vector<double> d = crowding_distances(p, rest);
     std::size_t worst = 0;
@@ -120,6 +120,8 @@ std::vector<std::size_t> truncate_by_crowding(const std::vector<Evaluation>& p,
   }
   return rest;
 }
+
+namespace {
 
 bool all_finite(const std::vector<double>& v) {
   return std::all_of(v.begin(), v.end(), [](double x) { return std::isfinite(x); });
@@ -200,17 +202,15 @@ class SubsetVolume {
   std::vector<std::pair<double, double>> staircase_;
 };
 
-// Drops the member of `front` with the least hypervolume contribution one at a time until
-// `places` remain (select_by_rank_and_hypervolume). A point's contribution (its exclusive
-// volume) can only grow as others go, so contributions computed before the last drop are
-// lower bounds: the least is recomputed and dropped only if it is still the least (exact
-// greedy truncation, few recomputations per drop). Points with a non-finite objective add
-// nothing and go first.
-std::vector<std::size_t> truncate_by_hypervolume(const std::vector<Evaluation>& p,
-                                                 const std::vector<std::size_t>& front,
-                                                 std::size_t places) {
+}  // namespace
+
+// A point's contribution (its exclusive volume) can only grow as others go, so contributions
+// computed before the last drop are lower bounds: the least is recomputed and dropped only if it
+// is still the least (exact greedy thinning, few recomputations per drop).
+std::vector<std::size_t> thin_by_hypervolume(const std::vector<Evaluation>& p,
+                                             const std::vector<std::size_t>& front, std::size_t places) {
   const std::size_t n = front.size(), m = p[front[0]].objectives.size();
-  if (m != 2 && m != 3) return truncate_by_crowding(p, front, places);
+  if (m != 2 && m != 3) return thin_by_crowding(p, front, places);
   std::vector<std::vector<double>> points;  // the finite ones
   std::vector<std::size_t> slot(n);         // each member's position among them (none: not finite)
   const std::size_t none = n;
@@ -248,19 +248,17 @@ std::vector<std::size_t> truncate_by_hypervolume(const std::vector<Evaluation>& 
   return rest;
 }
 
-}  // namespace
-
 std::vector<std::size_t> select_by_rank_and_crowding(const std::vector<Evaluation>& p,
                                                      std::size_t keep) {
   return select_by_rank(p, keep, [&](const std::vector<std::size_t>& front, std::size_t places) {
-    return truncate_by_crowding(p, front, places);
+    return thin_by_crowding(p, front, places);
   });
 }
 
 std::vector<std::size_t> select_by_rank_and_hypervolume(const std::vector<Evaluation>& p,
                                                         std::size_t keep) {
   return select_by_rank(p, keep, [&](const std::vector<std::size_t>& front, std::size_t places) {
-    return truncate_by_hypervolume(p, front, places);
+    return thin_by_hypervolume(p, front, places);
   });
 }
 

@@ -28,16 +28,22 @@ std::vector<std::vector<std::size_t>> non_dominated_fronts(const std::vector<Eva
 std::vector<double> crowding_distances(const std::vector<Evaluation>& points,
                                        const std::vector<std::size_t>& front);
 
-// Indices of the `keep` best points by front rank, then by crowding distance (ties by index).
+// The members of `front` (indices into `points`, one non-dominated front) left, in their order,
+// after dropping down to `keep` of them one at a time. By crowding: the most crowded goes,
+// distances recomputed after each drop (ties by position). By hypervolume contribution [3]: the
+// one whose loss shrinks the front's hypervolume least goes, contributions recomputed after each
+// drop (exact and greedy), against reference_beyond() the front's finite points, so the extreme
+// points stay unless they add almost nothing; ties go to the lower position, points with a
+// non-finite objective go first, more than 3 objectives are thinned by crowding.
+std::vector<std::size_t> thin_by_crowding(const std::vector<Evaluation>& points,
+                                          std::vector<std::size_t> front, std::size_t keep);
+std::vector<std::size_t> thin_by_hypervolume(const std::vector<Evaluation>& points,
+                                             const std::vector<std::size_t>& front, std::size_t keep);
+
+// Indices of the `keep` best points by front rank, the front that does not fit whole thinned by
+// crowding or by hypervolume contribution (above).
 std::vector<std::size_t> select_by_rank_and_crowding(const std::vector<Evaluation>& points,
                                                      std::size_t keep);
-
-// Indices of the `keep` best points by front rank, then, in the front that does not fit
-// whole, by hypervolume contribution [3]: the point whose loss shrinks the front's
-// hypervolume least is dropped, one at a time, contributions recomputed after each drop (exact
-// and greedy). The reference point is reference_beyond() the front's finite points, so the
-// extreme points are kept unless they add almost nothing. Ties go to the lower index. Points
-// with a non-finite objective go first. More than 3 objectives: by crowding.
 std::vector<std::size_t> select_by_rank_and_hypervolume(const std::vector<Evaluation>& points,
                                                         std::size_t keep);
 
