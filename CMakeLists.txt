@@ -9,6 +9,7 @@ project(FlapIR VERSION 0.1.0 LANGUAGES CXX)
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
+include(GNUInstallDirs)
 if(NOT CMAKE_BUILD_TYPE)
   set(CMAKE_BUILD_TYPE Release)
 endif()
@@ -17,12 +18,17 @@ option(FLAPIR_WERROR "Treat compiler warnings as errors" OFF)
 option(FLAPIR_SANITIZE "Build with address and undefined-behaviour sanitizers" OFF)
 option(FLAPIR_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(FLAPIR_BUILD_BENCHMARKS "Build the Google Benchmark targets" ON)
+option(FLAPIR_BUILD_PYTHON "Build the Python module flapir (pybind11, Debian's python3 and NumPy)" ON)
 
 # Dependencies: Debian packages only (scripts/deps.sh names them).
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(yaml-cpp REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(NLopt REQUIRED CONFIG)
+
+# Position-independent code, so that the Python module can link the same static libraries;
+# no semantic interposition keeps the calls between the solver's functions inlinable.
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 
 # Link-time optimisation: the blade-element loop calls across translation units every step.
 include(CheckIPOSupported)
@@ -38,7 +44,7 @@ target_compile_options(flapir_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshad
 # vectorised through `omp simd` (no OpenMP runtime) and need sqrt without errno and selects
 # between values that may be inf or NaN (no floating-point traps: IEEE results unchanged).
 target_compile_options(flapir_warnings INTERFACE -ffp-contract=off -fopenmp-simd
-  -fno-math-errno -fno-trapping-math)
+  -fno-math-errno -fno-trapping-math -fno-semantic-interposition)
 if(FLAPIR_SANITIZE)
   target_compile_options(flapir_warnings INTERFACE -fsanitize=address,undefined -fno-omit-frame-pointer)
   target_link_options(flapir_warnings INTERFACE -fsanitize=address,undefined)
@@ -56,8 +62,9 @@ add_library(flapir_physics STATIC
   src/physics/flapping_mav.cpp
   src/physics/design.cpp
   src/physics/theory.cpp)
-target_include_directories(flapir_physics PUBLIC include)
-target_link_libraries(flapir_physics PUBLIC Eigen3::Eigen PRIVATE flapir_warnings)
+target_include_directories(flapir_physics PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_link_libraries(flapir_physics PUBLIC Eigen3::Eigen PRIVATE $<BUILD_INTERFACE:flapir_warnings>)
 
 add_library(flapir_opt STATIC
   src/opt/problem.cpp
@@ -67,12 +74,14 @@ add_library(flapir_opt STATIC
   src/opt/differential_evolution.cpp
   src/opt/success_history.cpp
   src/opt/local_refinement.cpp)
-target_include_directories(flapir_opt PUBLIC include)
-target_link_libraries(flapir_opt PRIVATE NLopt::nlopt flapir_warnings)
+target_include_directories(flapir_opt PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_link_libraries(flapir_opt PRIVATE NLopt::nlopt $<BUILD_INTERFACE:flapir_warnings>)
 
 add_library(flapir_study STATIC src/study/flapping_problem.cpp src/study/pitching_airfoil.cpp)
-target_include_directories(flapir_study PUBLIC include)
-target_link_libraries(flapir_study PUBLIC flapir_physics flapir_opt PRIVATE flapir_warnings)
+target_include_directories(flapir_study PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_link_libraries(flapir_study PUBLIC flapir_physics flapir_opt PRIVATE $<BUILD_INTERFACE:flapir_warnings>)
 
 # The version and the commit the build comes from, refreshed at every build.
 set(FLAPIR_VERSION_CPP "${PROJECT_BINARY_DIR}/generated/version.cpp")
@@ -90,8 +99,9 @@ add_library(flapir_io STATIC
   src/io/atomic_file.cpp
   src/io/input_error.cpp
   src/io/run_config.cpp)
-target_include_directories(flapir_io PUBLIC include)
-target_link_libraries(flapir_io PUBLIC flapir_physics flapir_study PRIVATE yaml-cpp flapir_warnings)
+target_include_directories(flapir_io PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_link_libraries(flapir_io PUBLIC flapir_physics flapir_study PRIVATE yaml-cpp $<BUILD_INTERFACE:flapir_warnings>)
 add_dependencies(flapir_io flapir_version_source)
 
 # The run layer: an optimisation run on disk (checkpoints, the run loop, the report).
@@ -100,13 +110,44 @@ add_library(flapir_run STATIC
   src/run/run_files.cpp
   src/run/optimization_run.cpp
   src/run/report.cpp)
-target_include_directories(flapir_run PUBLIC include)
-target_link_libraries(flapir_run PUBLIC flapir_io PRIVATE yaml-cpp flapir_warnings)
-# flapir report draws its pictures with scripts/plot_report.py from the source tree.
-target_compile_definitions(flapir_run PRIVATE FLAPIR_SCRIPTS_DIR="${PROJECT_SOURCE_DIR}/scripts")
+target_include_directories(flapir_run PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_link_libraries(flapir_run PUBLIC flapir_io PRIVATE yaml-cpp $<BUILD_INTERFACE:flapir_warnings>)
+# flapir report draws its pictures with plot_report.py: installed, from DATADIR/flapir/scripts
+# beside the executable's BINDIR; in the build tree, from the source tree's scripts/.
+target_compile_definitions(flapir_run PRIVATE FLAPIR_SOURCE_SCRIPTS_DIR="${PROJECT_SOURCE_DIR}/scripts"
+  FLAPIR_INSTALLED_SCRIPTS_DIR="${CMAKE_INSTALL_DATADIR}/flapir/scripts"
+  FLAPIR_INSTALLED_BIN_DIR="${CMAKE_INSTALL_BINDIR}")
 
 add_executable(flapir src/cli/main.cpp)
 target_link_libraries(flapir PRIVATE flapir_run CLI11::CLI11 flapir_warnings)
+
+# The Python module (src/python/): built into PROJECT_BINARY_DIR/python/flapir.
+if(FLAPIR_BUILD_PYTHON)
+  add_subdirectory(src/python)
+endif()
+
+# Installation: the executable, the libraries and headers with a CMake package (flapir::physics,
+# flapir::opt, flapir::study, flapir::io, flapir::run), the plotting scripts.
+foreach(layer physics opt study io run)
+  set_target_properties(flapir_${layer} PROPERTIES EXPORT_NAME ${layer})
+  add_library(flapir::${layer} ALIAS flapir_${layer})
+endforeach()
+install(TARGETS flapir RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(TARGETS flapir_physics flapir_opt flapir_study flapir_io flapir_run EXPORT flapirTargets
+        ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(DIRECTORY include/flapir DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(FILES scripts/plot_report.py scripts/flapir_plotting.py
+        DESTINATION ${CMAKE_INSTALL_DATADIR}/flapir/scripts)
+set(FLAPIR_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/flapir)
+install(EXPORT flapirTargets NAMESPACE flapir:: DESTINATION ${FLAPIR_CMAKE_DIR})
+include(CMakePackageConfigHelpers)
+configure_package_config_file(cmake/flapirConfig.cmake.in
+  ${PROJECT_BINARY_DIR}/generated/flapirConfig.cmake INSTALL_DESTINATION ${FLAPIR_CMAKE_DIR})
+write_basic_package_version_file(${PROJECT_BINARY_DIR}/generated/flapirConfigVersion.cmake
+  COMPATIBILITY SameMinorVersion)
+install(FILES ${PROJECT_BINARY_DIR}/generated/flapirConfig.cmake
+        ${PROJECT_BINARY_DIR}/generated/flapirConfigVersion.cmake DESTINATION ${FLAPIR_CMAKE_DIR})
 
 if(FLAPIR_BUILD_TESTS)
   enable_testing()

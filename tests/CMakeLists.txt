@@ -35,3 +35,22 @@ flapir_test(optimize_cli_test cli)
 flapir_test(run_faults_test cli)
 flapir_test(report_test cli)
 flapir_test(trailing_wake_test validation)
+
+# The Python module's tests (pytest), against the package assembled in the build tree.
+if(FLAPIR_BUILD_PYTHON)
+  add_test(NAME python.module
+           COMMAND ${FLAPIR_PYTHON_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python)
+  set_tests_properties(python.module PROPERTIES LABELS python
+    ENVIRONMENT "PYTHONPATH=${FLAPIR_PYTHON_BUILD_DIR};PYTHONDONTWRITEBYTECODE=1;FLAPIR_SOURCE_DIR=${PROJECT_SOURCE_DIR};FLAPIR_BINARY=$<TARGET_FILE:flapir>")
+endif()
+
+# cmake --install into a fresh prefix, and a project of its own built against it.
+set(FLAPIR_TEST_PYTHON "")
+if(FLAPIR_BUILD_PYTHON)
+  set(FLAPIR_TEST_PYTHON ${FLAPIR_PYTHON_EXECUTABLE})
+endif()
+add_test(NAME package.install
+         COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+                 -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/package_install -DPYTHON=${FLAPIR_TEST_PYTHON}
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/package/check_install.cmake)
+set_tests_properties(package.install PROPERTIES LABELS package)

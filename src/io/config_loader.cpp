@@ -393,11 +393,9 @@ WingDesign read_wing(const Section& s, const std::string& base_dir, std::size_t 
   throw InputError(file, 0, path, rest);
 }
 
-}  // namespace
-
-LoadedDesign load_design(const std::string& path) {
-  const YAML::Node root = detail::load_yaml_file(path, "design file");
-  const std::string base_dir = fs::path(path).parent_path().string();
+// The design of the document `root` read from `path`, its relative file names resolved
+// against `base_dir`.
+LoadedDesign read_design(const YAML::Node& root, const std::string& path, const std::string& base_dir) {
   std::map<std::string, int> lines;
   LoadedDesign out;
   Design& d = out.design;
@@ -464,6 +462,21 @@ LoadedDesign load_design(const std::string& path) {
   if (!error.empty()) raise_invalid(path, error, lines);
   out.lines = std::move(lines);
   return out;
+}
+
+}  // namespace
+
+LoadedDesign load_design(const std::string& path) {
+  return read_design(detail::load_yaml_file(path, "design file"), path,
+                     fs::path(path).parent_path().string());
+}
+
+LoadedDesign load_design_text(const std::string& text, const std::string& source_name,
+                              const std::string& base_dir) {
+  if (text.size() > kMaxYamlFileBytes)
+    throw InputError(source_name, 0, "", "the design is larger than " +
+                                             std::to_string(kMaxYamlFileBytes) + " bytes");
+  return read_design(detail::parse_yaml_text(text, source_name, "design"), source_name, base_dir);
 }
 
 namespace {

@@ -237,8 +237,10 @@ inline std::string resolve(const std::string& base_dir, const std::string& name)
 // The YAML document of the file at `path` (`what` names it in messages, e.g. "run file"):
 // InputError for a missing, unreadable or oversized file (read_input_file), a syntax error
 // (with its line) or an empty document.
-inline YAML::Node load_yaml_file(const std::string& path, const std::string& what) {
-  const std::string text = read_input_file(path, what, kMaxYamlFileBytes);
+// Parses `text`, read from `path` (a file, or a name for text from elsewhere), as one YAML
+// document, the `what` of a message.
+inline YAML::Node parse_yaml_text(const std::string& text, const std::string& path,
+                                  const std::string& what) {
   YAML::Node root;
   try {
     root = YAML::Load(text);
@@ -249,6 +251,10 @@ inline YAML::Node load_yaml_file(const std::string& path, const std::string& wha
   }
   if (!root || root.IsNull()) throw InputError(path, 0, "", "the " + what + " is empty");
   return root;
+}
+
+inline YAML::Node load_yaml_file(const std::string& path, const std::string& what) {
+  return parse_yaml_text(read_input_file(path, what, kMaxYamlFileBytes), path, what);
 }
 
 }  // namespace flapir::io::detail

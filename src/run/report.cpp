@@ -277,10 +277,8 @@ Simulated simulate(const Design& d) {
 
 
 // Runs the plotting script; returns "" or why it could not draw.
-std::string run_plots(const ReportOptions& o, const fs::path& run_dir, const fs::path& report_dir) {
-  const std::string script = o.plot_script.empty()
-                                 ? (fs::path(FLAPIR_SCRIPTS_DIR) / "plot_report.py").string()
-                                 : o.plot_script;
+std::string run_plots(const ReportOptions& o, const std::string& script, const fs::path& run_dir,
+                      const fs::path& report_dir) {
   if (!fs::exists(o.python)) return "the plotting tool " + o.python + " is not installed (apt-get install python3-matplotlib)";
   if (!fs::exists(script)) return "the plotting script " + script + " is missing";
   const fs::path log = report_dir / "data" / "plot_log.txt";
@@ -317,6 +315,17 @@ std::string constraint_status(const study::Constraint& c, double value) {
 }
 
 }  // namespace
+
+std::string default_plot_script() {
+  std::error_code ec;
+  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
+  if (!ec && exe.parent_path().filename() == FLAPIR_INSTALLED_BIN_DIR) {
+    const fs::path installed =
+        exe.parent_path().parent_path() / FLAPIR_INSTALLED_SCRIPTS_DIR / "plot_report.py";
+    if (fs::exists(installed, ec)) return installed.string();
+  }
+  return (fs::path(FLAPIR_SOURCE_SCRIPTS_DIR) / "plot_report.py").string();
+}
 
 ReportResult write_report(const std::string& run_dir_text, const ReportOptions& options) {
   const fs::path run_dir(run_dir_text);
@@ -404,7 +413,8 @@ ReportResult write_report(const std::string& run_dir_text, const ReportOptions& 
 
   ReportResult result;
   result.directory = dir.string();
-  result.plot_error = run_plots(options, run_dir, dir);
+  result.plot_script = options.plot_script.empty() ? default_plot_script() : options.plot_script;
+  result.plot_error = run_plots(options, result.plot_script, run_dir, dir);
 
   Document doc;
   const std::string title = "FlapIR optimisation report: " + run_dir.filename().string();
@@ -613,7 +623,8 @@ ReportResult write_report(const std::string& run_dir_text, const ReportOptions& 
   doc.picture("spanwise.png", "Lift per unit span of the right wing at mid-downstroke and mid-upstroke (" + phases + ")");
   doc.heading("Files");
   doc.paragraph("Data behind the pictures: `data/` beside this report (`best_history.csv`, `base_history.csv`, `spanwise.csv`, `plot.json`); "
-                "logs: `fitness.csv`, `evaluations.csv`, `pareto.csv`, `status.yaml` in the run directory.");
+                "logs: `fitness.csv`, `evaluations.csv`, `pareto.csv`, `status.yaml` in the run directory. "
+                "Pictures drawn by `" + result.plot_script + "` with `" + options.python + "`.");
   doc.set_missing_note(result.plot_error.empty() ? "the plotting script did not write it" : result.plot_error);
 
   for (const char* p : {"convergence.png", "pareto.png", "kinematics.png", "loads.png", "spanwise.png"}) {

@@ -23,6 +23,12 @@ struct LoadedDesign {
 // value (negative chord, zero steps, NaN, sizes beyond the solver's limits).
 LoadedDesign load_design(const std::string& path);
 
+// The same for a design given as YAML (or JSON) text rather than a file (the Python module's
+// designs from a dict): errors name `source_name` as their file, and relative file names are
+// resolved against `base_dir` (empty: the working directory).
+LoadedDesign load_design_text(const std::string& text, const std::string& source_name,
+                              const std::string& base_dir);
+
 // Writes `design` as a complete YAML design file that load_design() reads back to the same
 // design (motion tables inline, airfoil by its file path). Atomic.
 void write_design(const Design& design, const std::string& path);

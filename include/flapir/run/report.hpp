@@ -13,7 +13,7 @@ struct ReportOptions {
   std::string output_dir;  // empty: RUN_DIR/report
   // The plotting tool: Debian's python3 with matplotlib running scripts/plot_report.py.
   std::string python = "/usr/bin/python3";
-  std::string plot_script;  // empty: the copy in the source tree's scripts/
+  std::string plot_script;  // empty: default_plot_script()
 };
 
 struct ReportResult {
@@ -21,7 +21,13 @@ struct ReportResult {
   std::vector<std::string> pictures;        // written
   std::vector<std::string> missing;         // not drawn (each has a note in the report)
   std::string plot_error;                   // why, when any is missing
+  std::string plot_script;                  // the plotting script run
 };
+
+// The plotting script flapir report runs: in an installed tree, PREFIX/share/flapir/scripts/
+// plot_report.py beside the running executable's PREFIX/bin; otherwise the source tree's
+// scripts/plot_report.py (a build tree's executable, or a program other than flapir).
+std::string default_plot_script();
 
 // Writes the report of the run in `run_dir` (into options.output_dir, default RUN_DIR/report)
 // as it stands (finished, interrupted, killed or
