@@ -3,8 +3,9 @@
 # Usage: scripts/test.sh [ctest arguments, e.g. -L unit]
 set -euo pipefail
 cd "$(dirname "$0")/.."
-# chromium: the report test opens report.html headless (a test dependency, not the main job's).
-scripts/deps.sh chromium
+# Test dependencies, not the main job's: chromium (the report test opens report.html headless),
+# python3-scipy and python3-pandas (the Python module's tests use them as its users do).
+scripts/deps.sh chromium python3-scipy python3-pandas
 scripts/build.sh
 cd build
 exec ctest --output-on-failure --timeout 600 "$@"

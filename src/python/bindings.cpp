@@ -10,6 +10,7 @@
 #include <cmath>
 #include <csignal>
 #include <limits>
+#include <map>
 #include <memory>
 #include <optional>
 #include <string>
@@ -35,10 +36,13 @@ namespace {
 
 using Array = py::array_t<double, py::array::c_style | py::array::forcecast>;
 
+// The source name of a design given as a Python dict (flapir.design).
+constexpr const char* kDictSource = "<dict>";
+
 // A design with the notes its loader made and the lines its keys came from.
 struct PyDesign {
   io::LoadedDesign loaded;
-  std::string source;  // the file or "<dict>"
+  std::string source;  // the file or kDictSource
 };
 
 // The value at `path` of the design (flapir.Design.get).
@@ -86,10 +90,12 @@ py::dict polar_use_dict(const PolarUse& u) {
 }
 
 // flapir._core.simulate: the summary (named outputs, as the run file names them, and the
-// solver's statistics), the history's columns and the spanwise lift.
+// solver's statistics), the history's columns and the spanwise lift. A too-large history of a
+// design from a dict is refused naming no line (its JSON text's lines are not the user's).
 py::dict simulate(const PyDesign& d, double max_memory_mib) {
-  io::check_history_size(d.loaded.design, d.loaded.lines, d.source, max_memory_mib,
-                         std::numeric_limits<double>::infinity());
+  const bool from_dict = d.source == kDictSource;
+  io::check_history_size(d.loaded.design, from_dict ? std::map<std::string, int>{} : d.loaded.lines,
+                         d.source, max_memory_mib, std::numeric_limits<double>::infinity());
   History history;
   Summary summary;
   std::vector<PolarUse> polar_use;
@@ -344,18 +350,24 @@ PYBIND11_MODULE(_core, m) {
     }
   });
 
-  py::class_<PyDesign>(m, "Design")
-      .def_readonly("source", &PyDesign::source)
-      .def_property_readonly("notes", [](const PyDesign& d) { return d.loaded.notes; })
+  py::class_<PyDesign>(m, "Design",
+                       "A validated design (flapir.load_design, flapir.design, Problem.design_at).")
+      .def_readonly("source", &PyDesign::source, "The file it was read from, or \"<dict>\".")
+      .def_property_readonly("notes", [](const PyDesign& d) { return d.loaded.notes; },
+                             "The loader's notes (polar gaps, merged angles).")
       .def_property_readonly("wings", [](const PyDesign& d) {
         std::vector<std::string> names;
         for (const WingDesign& w : d.loaded.design.wings) names.push_back(w.name);
         return names;
-      })
-      .def("get", &design_get, py::arg("path"))
-      .def("with_values", &design_with, py::arg("values"))
+      }, "The wings' names (the history columns' prefixes).")
+      .def("get", &design_get, py::arg("path"),
+           "The value of the numeric field at `path`, as run files address it (\"frequency_hz\", "
+           "\"wings[0].kinematics.flap.amplitude_deg\"); KeyError naming the valid choices.")
+      .def("with_values", &design_with, py::arg("values"),
+           "A copy with the fields of the dict `values` (path -> value) set, in order, and "
+           "checked: KeyError for an unknown path, ValueError for an invalid design.")
       .def("write", [](const PyDesign& d, const std::string& path) { io::write_design(d.loaded.design, path); },
-           py::arg("path"));
+           py::arg("path"), "Writes the design as a complete design file (atomically).");
 
   m.def("load_design", [](const std::string& path) { return PyDesign{io::load_design(path), path}; },
         py::arg("path"));

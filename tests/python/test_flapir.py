@@ -130,7 +130,7 @@ def test_history_size_is_refused_before_allocating():
     spec["simulation"].update({"cycles": 2000, "cycles_averaged": 2000, "steps_per_cycle": 2000})
     with pytest.raises(flapir.InputError) as error:
         flapir.simulate(spec, max_memory_mib=64)
-    assert error.value.key == "simulation.cycles_averaged"
+    assert (error.value.file, error.value.line, error.value.key) == ("<dict>", 0, "simulation.cycles_averaged")
 
 
 def test_simulate_releases_the_gil():
@@ -199,6 +199,8 @@ def test_failed_designs_say_why(small_run_file):
     assert np.isnan(e.objectives[1, 0]) and e.minimised[1, 0] == np.inf
     assert not e.feasible[1] and e.violation[1] == np.inf
     assert p([-1.0, 30.0, 20.0]) == np.inf
+    nan = p.evaluate([[np.nan, 30.0, 20.0]])
+    assert not nan.ok[0] and nan.failure[0]
     with pytest.raises(ValueError, match=r"\(n, 3\)"):
         p.evaluate(np.zeros((2, 4)))
 
@@ -219,10 +221,20 @@ def test_scipy_optimizes_the_problem(small_run_file):
                                              maxiter=4, popsize=5, seed=1, polish=False)
     assert all(lo <= v <= hi for v, (lo, hi) in zip(result.x, p.bounds))
     assert result.fun == p(result.x)
+    # Vectorised (designs as columns, SciPy's layout): one batch per generation on the
+    # problem's threads, constraints and objective from the same simulations.
+    p2 = flapir.Problem(small_run_file, threads=2)
     vectorised = optimize.differential_evolution(
-        lambda xs: p.evaluate(xs.T).minimised[:, 0], p.bounds, vectorized=True, updating="deferred",
+        p2, p2.bounds, constraints=p2.scipy_constraints(), vectorized=True, updating="deferred",
         maxiter=4, popsize=5, seed=1, polish=False)
-    assert np.isfinite(vectorised.fun)
+    assert vectorised.nit == 4
+    members = 5 * p2.dimension
+    # The 5 generations' members, and the design SciPy sizes each constraint function with.
+    assert members * 5 <= p2.evaluations <= members * 5 + 2
+    assert vectorised.fun == p2(vectorised.x)
+    columns = np.stack([result.x, vectorised.x], axis=1)
+    np.testing.assert_array_equal(p2(columns), [p2(result.x), p2(vectorised.x)])
+    assert p2.constraint(columns).shape == (1, 2)
     local = optimize.minimize(p, result.x, method="COBYLA", constraints=p.scipy_constraints(),
                               options={"maxiter": 20})
     assert local.fun <= result.fun or not p.evaluate([result.x]).feasible[0]
@@ -307,3 +319,36 @@ def test_report_draws_with_the_packaged_script(tmp_path, small_run_file):
         flapir.report(tmp_path / "run", point=99)
     with pytest.raises(flapir.InputError):
         flapir.report(tmp_path / "nothing")
+
+
+def test_a_run_directory_in_use_is_refused(tmp_path, small_design_file):
+    run_file = tmp_path / "long_run.yaml"
+    run_file.write_text(run_text(generations=2000))
+    started, release = threading.Event(), threading.Event()
+
+    def hold(progress):
+        started.set()
+        if release.is_set():
+            raise RuntimeError("released")
+
+    errors = []
+
+    def run():
+        try:
+            flapir.optimize(run_file, tmp_path / "run", threads=1, progress=hold, message=None)
+        except RuntimeError as e:
+            errors.append(str(e))
+
+    worker = threading.Thread(target=run)
+    worker.start()
+    try:
+        assert started.wait(60)
+        with pytest.raises(RuntimeError, match="in use by another"):
+            flapir.resume(tmp_path / "run", progress=None, message=None)
+        with pytest.raises((RuntimeError, flapir.InputError), match="in use by another|another process"):
+            flapir.optimize(run_file, tmp_path / "run", overwrite=True, progress=None, message=None)
+    finally:
+        release.set()
+        worker.join()
+    assert errors == ["released"]
+    assert "state: interrupted" in (tmp_path / "run" / "status.yaml").read_text()

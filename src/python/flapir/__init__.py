@@ -188,7 +188,8 @@ class Problem:
                                               constraints=problem.scipy_constraints())
 
     Calling the problem with one vector returns its minimised objective (a float for one
-    objective, an array for several); a failed design gives +inf.
+    objective, an array for several); a failed design gives +inf. ``evaluations`` counts the
+    designs simulated through calls and constraint().
     """
 
     def __init__(self, run_file, threads=None):
@@ -200,8 +201,10 @@ class Problem:
         self.objective_names = list(self._core.objective_names)
         self.maximize = list(self._core.maximize)
         self.constraint_names = list(self._core.constraint_names)
-        self._last_x = None
-        self._last = None
+        self._last = None       # the last batch SciPy asked for, and its rows
+        self._last_rows = {}
+        #: Designs simulated through __call__ and constraint() (for budgets).
+        self.evaluations = 0
 
     @property
     def dimension(self):
@@ -225,26 +228,45 @@ class Problem:
             xs = xs.reshape(1, -1)
         return Evaluations(self._core.evaluate(xs))
 
-    def _evaluate_one(self, x):
-        x = np.asarray(x, dtype=float).reshape(-1)
-        if self._last_x is None or not np.array_equal(x, self._last_x):
-            self._last = self.evaluate(x.reshape(1, -1))
-            self._last_x = x.copy()
-        return self._last
+    def _evaluate_rows(self, rows):
+        """Evaluations of the rows of ``rows`` (n, dimension), reusing the previous batch's
+        results when every row was in it (SciPy asks for constraints and objective apart)."""
+        keys = [r.tobytes() for r in rows]
+        if self._last is None or any(k not in self._last_rows for k in keys):
+            self._last = self.evaluate(rows)
+            self._last_rows = {k: i for i, k in enumerate(keys)}
+            self.evaluations += len(keys)
+        return self._last, [self._last_rows[k] for k in keys]
+
+    def _scipy_rows(self, x):
+        x = np.asarray(x, dtype=float)
+        if x.ndim == 1:
+            return x.reshape(1, -1), False
+        if x.ndim == 2 and x.shape[0] == self.dimension:
+            return np.ascontiguousarray(x.T), True
+        raise ValueError(f"expected {self.dimension} values, or an array of shape "
+                         f"({self.dimension}, S) of S designs (SciPy's vectorized layout)")
 
     def __call__(self, x):
-        e = self._evaluate_one(x)
-        row = e.minimised[0]
-        return float(row[0]) if row.size == 1 else row.copy()
+        """The minimised objective at ``x``: a float (an array for several objectives); +inf
+        for a failed design. ``x`` of shape (dimension, S) gives S values, SciPy's vectorized
+        layout (differential_evolution(..., vectorized=True))."""
+        rows, batch = self._scipy_rows(x)
+        e, at = self._evaluate_rows(rows)
+        values = e.minimised[at]
+        if batch:
+            return values[:, 0].copy() if values.shape[1] == 1 else values.T.copy()
+        return float(values[0, 0]) if values.shape[1] == 1 else values[0].copy()
 
     def constraint(self, x):
-        """The normalised constraint values g(x) (satisfied when <= 0; +inf for a failed
-        design). The last vector's evaluation is reused, so an objective and its constraints
-        cost one simulation."""
-        e = self._evaluate_one(x)
-        g = e.g[0].copy()
+        """The normalised constraint values g(x), satisfied when <= 0 (+inf for a failed
+        design): shape (constraints,), or (constraints, S) for SciPy's vectorized layout. The
+        objective's evaluation of the same designs is reused: one simulation each."""
+        rows, batch = self._scipy_rows(x)
+        e, at = self._evaluate_rows(rows)
+        g = e.g[at]
         g[np.isnan(g)] = math.inf
-        return g
+        return g.T.copy() if batch else g[0].copy()
 
     def scipy_constraints(self):
         """The constraints as a list of scipy.optimize.NonlinearConstraint (g <= 0)."""
