@@ -4,8 +4,11 @@ problem, the median final error over the seeds and the worst seed, of FlapIR's L
 default) and jSO, and of each fixed-population optimiser at its best population (20, 50 or 100,
 chosen per problem by median: the peer as well tuned as it can be), and the verdict of L-SHADE
 against the better of pagmo's sade and de1220 by a two-sided Mann-Whitney U test (p < 0.05).
-Errors below 1e-8 count as 0 (the CEC competitions' rule), so solved problems tie.
+Errors below 1e-8 count as 0 (the CEC competitions' rule), so solved problems tie. SciPy's
+differential_evolution comes from tests/benchmarks/scipy_comparison.py's d<D>_b<budget>_scipy.csv
+beside each file, when it has been run, with its own verdict column.
 Usage: compare_de.py CSV...   prints the Markdown tables"""
+import os
 import csv
 import statistics
 import sys
@@ -15,7 +18,8 @@ from scipy.stats import mannwhitneyu
 SOLVED = 1e-8
 DEFAULT = "FlapIR L-SHADE"
 PEERS = ("pagmo sade", "pagmo de1220")
-COLUMNS = ("FlapIR L-SHADE", "FlapIR jSO", "pagmo sade", "pagmo de1220", "pagmo de",
+SCIPY = "scipy differential_evolution"
+COLUMNS = ("FlapIR L-SHADE", "FlapIR jSO", "pagmo sade", "pagmo de1220", "pagmo de", SCIPY,
            "FlapIR jDE rand/1/bin", "FlapIR jDE rand/1/exp")
 
 
@@ -28,48 +32,72 @@ def fmt(v):
     return "0" if v == 0.0 else "%.3g" % v
 
 
+def verdict(ours, peer):
+    """L-SHADE's verdict against `peer`, each (median, population, values): "ahead", "tie" or
+    "behind" by a two-sided Mann-Whitney U test at p < 0.05, with p."""
+    if ours[2] == peer[2] or (max(ours[2]) == 0.0 and max(peer[2]) == 0.0):
+        p = 1.0
+    else:
+        p = mannwhitneyu(ours[2], peer[2], alternative="two-sided").pvalue
+    word = "tie" if p >= 0.05 else ("ahead" if ours[0] < peer[0] or (
+        ours[0] == peer[0] and sum(ours[2]) < sum(peer[2])) else "behind")
+    return word, p
+
+
 def table(path):
     results, dimension, budget, seeds = {}, "", "", 0
-    with open(path) as f:
-        for r in csv.DictReader(f):
-            values = [error(x) for x in r["values"].split(";")]
-            dimension, budget, seeds = r["dimension"], r["evaluations"], len(values)
-            results.setdefault(r["problem"], {}).setdefault(r["optimiser"], []).append(
-                (statistics.median(values), int(r["population"]), values))
-    head = ["problem"] + [c.replace("FlapIR ", "") for c in COLUMNS] + [
-        "L-SHADE against the better of sade and de1220"]
+    scipy_path = path[:-len(".csv")] + "_scipy.csv"
+    for part in [path] + ([scipy_path] if os.path.exists(scipy_path) else []):
+        with open(part) as f:
+            for r in csv.DictReader(f):
+                values = [error(x) for x in r["values"].split(";")]
+                dimension, budget, seeds = r["dimension"], r["evaluations"], len(values)
+                results.setdefault(r["problem"], {}).setdefault(r["optimiser"], []).append(
+                    (statistics.median(values), int(r["population"]), values))
+    head = ["problem"] + [c.replace("FlapIR ", "").replace(" differential_evolution", " DE")
+                          for c in COLUMNS] + [
+        "L-SHADE against the better of sade and de1220", "L-SHADE against SciPy"]
     out = ["%s variables, %s evaluations, %d seeds: median error (worst seed), population in "
            "brackets for the fixed-population optimisers (the best of 20, 50, 100 per problem)"
            % (dimension, budget, seeds), "", "| " + " | ".join(head) + " |",
            "|---" * len(head) + "|"]
     tally = {"ahead": 0, "tie": 0, "behind": 0}
+    scipy_tally = {"ahead": 0, "tie": 0, "behind": 0}
     for problem, by in results.items():
         best = {o: min(runs, key=lambda t: t[0]) for o, runs in by.items()}
         cells = [problem]
         for o in COLUMNS:
+            if o not in best:
+                cells.append("not run")
+                continue
             m, pop, values = best[o]
             cell = "%s (%s)" % (fmt(m), fmt(max(values)))
             if o not in ("FlapIR L-SHADE", "FlapIR jSO"):
                 cell += " [%d]" % pop
             cells.append(cell)
         ours = best[DEFAULT]
-        peer = min((best[o] for o in PEERS), key=lambda t: t[0])
-        if ours[2] == peer[2] or (max(ours[2]) == 0.0 and max(peer[2]) == 0.0):
-            p = 1.0
+        word, p = verdict(ours, min((best[o] for o in PEERS), key=lambda t: t[0]))
+        tally[word] += 1
+        cells.append("%s (p = %.2g)" % (word, p))
+        if SCIPY in best:
+            word, p = verdict(ours, best[SCIPY])
+            scipy_tally[word] += 1
+            cells.append("%s (p = %.2g)" % (word, p))
         else:
-            p = mannwhitneyu(ours[2], peer[2], alternative="two-sided").pvalue
-        verdict = "tie" if p >= 0.05 else ("ahead" if ours[0] < peer[0] or (
-            ours[0] == peer[0] and sum(ours[2]) < sum(peer[2])) else "behind")
-        tally[verdict] += 1
-        cells.append("%s (p = %.2g)" % (verdict, p))
+            cells.append("not run")
         out.append("| " + " | ".join(cells) + " |")
-    out += ["", "L-SHADE ahead on %(ahead)d, tied on %(tie)d, behind on %(behind)d." % tally, ""]
-    return "\n".join(out)
+    out += ["", "L-SHADE against the better of sade and de1220: ahead on %(ahead)d, tied on %(tie)d, "
+            "behind on %(behind)d." % tally]
+    if sum(scipy_tally.values()):
+        out += ["L-SHADE against SciPy: ahead on %(ahead)d, tied on %(tie)d, behind on %(behind)d."
+                % scipy_tally]
+    return "\n".join(out + [""])
 
 
 def main():
-    print("# FlapIR's optimisers against pagmo2's DE family\n\nWritten by scripts/compare_de.sh "
-          "(README, \"The optimiser against pagmo2\"); every seed's value is in the CSV files.\n")
+    print("# FlapIR's optimisers against pagmo2's DE family and SciPy's differential_evolution\n\n"
+          "Written by scripts/compare_de.sh (README, \"The optimiser against pagmo2\"); every "
+          "seed's value is in the CSV files.\n")
     print("\n".join(table(path) for path in sys.argv[1:]))
 
 

@@ -24,6 +24,7 @@
 #include "flapir/io/run_config.hpp"
 #include "flapir/io/version.hpp"
 #include "flapir/opt/batch_evaluator.hpp"
+#include "flapir/opt/test_problems.hpp"
 #include "flapir/physics/flapping_mav.hpp"
 #include "flapir/run/optimization_run.hpp"
 #include "flapir/run/report.hpp"
@@ -71,6 +72,7 @@ PyDesign design_with(const PyDesign& d, const py::dict& values) {
   return out;
 }
 
+// PolarUse as a dict with its field names.
 py::dict polar_use_dict(const PolarUse& u) {
   py::dict d;
   d["wing"] = u.wing;
@@ -224,6 +226,44 @@ class PyProblem {
   io::RunConfig config_;
   std::unique_ptr<study::FlappingProblem> problem_;
   std::unique_ptr<opt::BatchEvaluator> evaluator_;
+};
+
+// flapir._core.TestProblem: one of the optimiser library's single-objective analytic problems
+// (opt::make_test_problem), for benchmarking other optimisers on exactly the same function.
+class PyTestProblem {
+ public:
+  PyTestProblem(const std::string& name, std::size_t dimension)
+      : problem_(opt::make_test_problem(name, dimension)) {
+    if (!problem_ || problem_->objectives() != 1)
+      throw py::value_error("unknown single-objective test problem '" + name + "' (choices: " +
+                            join(opt::single_objective_test_problems()) + ")");
+  }
+  // The objective of each column of `xs` (dimension x S): SciPy's vectorized layout.
+  Array columns(const Array& xs) const {
+    const std::size_t dim = problem_->dimension();
+    if (xs.ndim() != 2 || static_cast<std::size_t>(xs.shape(0)) != dim)
+      throw py::value_error("expected an array of shape (" + std::to_string(dim) + ", S)");
+    const auto n = static_cast<std::size_t>(xs.shape(1));
+    Array out(static_cast<py::ssize_t>(n));
+    std::vector<double> x(dim);
+    const double* in = xs.data();
+    double* values = out.mutable_data();
+    py::gil_scoped_release release;
+    for (std::size_t j = 0; j < n; ++j) {
+      for (std::size_t i = 0; i < dim; ++i) x[i] = in[i * n + j];
+      values[j] = problem_->evaluate(x).objectives[0];
+    }
+    return out;
+  }
+  const opt::Problem& problem() const { return *problem_; }
+
+ private:
+  static std::string join(const std::vector<std::string>& names) {
+    std::string out;
+    for (const std::string& n : names) out += (out.empty() ? "" : ", ") + n;
+    return out;
+  }
+  std::unique_ptr<opt::Problem> problem_;
 };
 
 // SIGINT during optimize/resume: the run stops after the generation in flight, checkpointed.
@@ -418,6 +458,13 @@ PYBIND11_MODULE(_core, m) {
         d.source = p.config().design_file;
         return d;
       }, py::arg("x"));
+
+  py::class_<PyTestProblem>(m, "TestProblem")
+      .def(py::init<const std::string&, std::size_t>(), py::arg("name"), py::arg("dimension"))
+      .def("columns", &PyTestProblem::columns, py::arg("xs"))
+      .def_property_readonly("lower", [](const PyTestProblem& p) { return p.problem().lower_bounds(); })
+      .def_property_readonly("upper", [](const PyTestProblem& p) { return p.problem().upper_bounds(); });
+  m.attr("test_problem_names") = opt::single_objective_test_problems();
 
   m.def("optimize",
         [](const std::string& run_file, const std::string& out_dir, bool overwrite, int threads,

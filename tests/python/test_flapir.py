@@ -352,3 +352,18 @@ def test_a_run_directory_in_use_is_refused(tmp_path, small_design_file):
         worker.join()
     assert errors == ["released"]
     assert "state: interrupted" in (tmp_path / "run" / "status.yaml").read_text()
+
+
+def test_test_problems_are_the_optimiser_librarys():
+    assert "rastrigin" in flapir.test_problem_names and len(flapir.test_problem_names) >= 10
+    sphere = flapir.TestProblem("sphere", 4)
+    assert sphere.dimension == 4 and len(sphere.bounds) == 4
+    rng = np.random.default_rng(2)
+    xs = sphere.lower[:, None] + rng.random((4, 6)) * (sphere.upper - sphere.lower)[:, None]
+    values = sphere(xs)
+    assert values.shape == (6,)
+    for j in range(6):
+        assert values[j] == sphere(xs[:, j])
+    np.testing.assert_allclose(values, (xs ** 2).sum(axis=0), rtol=1e-15)
+    with pytest.raises(ValueError, match="rastrigin"):
+        flapir.TestProblem("rastrigan", 4)

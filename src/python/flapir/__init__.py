@@ -30,6 +30,7 @@ from . import _core
 from ._core import Design, InputError
 
 __all__ = ["Design", "InputError", "FlapirWarning", "Simulation", "Evaluations", "Problem",
+           "TestProblem", "test_problem_names",
            "load_design", "design", "simulate", "optimize", "resume", "report", "print_progress",
            "__version__", "__commit__"]
 
@@ -282,6 +283,39 @@ class Problem:
     def __repr__(self):
         return (f"<flapir.Problem {self._core.run_file}: {self.dimension} variables, "
                 f"objectives {self.objective_names}, {len(self.constraint_names)} constraints>")
+
+
+class TestProblem:
+    """One of FlapIR's single-objective analytic test problems (``test_problem_names``: sphere,
+    ellipsoid, Rosenbrock, Rastrigin... and their rotated forms), the very functions FlapIR's
+    optimiser comparison uses, for benchmarking another optimiser on them. Minimum 0.
+
+    Called with one vector it returns the value; with a (dimension, S) array, the S values of
+    its columns (SciPy's vectorized layout)."""
+
+    def __init__(self, name, dimension):
+        self._core = _core.TestProblem(name, int(dimension))
+        self.name = name
+        self.lower = np.array(self._core.lower)
+        self.upper = np.array(self._core.upper)
+
+    @property
+    def dimension(self):
+        return len(self.lower)
+
+    @property
+    def bounds(self):
+        return list(zip(self.lower.tolist(), self.upper.tolist()))
+
+    def __call__(self, x):
+        x = np.asarray(x, dtype=float)
+        if x.ndim == 1:
+            return float(self._core.columns(x.reshape(-1, 1))[0])
+        return self._core.columns(x)
+
+
+#: The names TestProblem accepts.
+test_problem_names = list(_core.test_problem_names)
 
 
 def print_progress(progress):
