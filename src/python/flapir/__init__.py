@@ -177,7 +177,20 @@ class Evaluations:
         return len(self.failure)
 
 
-class Problem:
+class _Box:
+    """Box bounds ``lower`` and ``upper`` (arrays set by the subclass)."""
+
+    @property
+    def dimension(self):
+        return len(self.lower)
+
+    @property
+    def bounds(self):
+        """[(lower, upper), ...] per variable: scipy.optimize's form."""
+        return list(zip(self.lower.tolist(), self.upper.tolist()))
+
+
+class Problem(_Box):
     """The design problem of a run file: its design variables, objectives and constraints.
 
     Evaluates batches of design vectors in parallel on ``threads`` threads (default: the run
@@ -206,15 +219,6 @@ class Problem:
         self._last_rows = {}
         #: Designs simulated through __call__ and constraint() (for budgets).
         self.evaluations = 0
-
-    @property
-    def dimension(self):
-        return len(self.names)
-
-    @property
-    def bounds(self):
-        """[(lower, upper), ...] per variable: scipy.optimize's form."""
-        return list(zip(self.lower.tolist(), self.upper.tolist()))
 
     @property
     def threads(self):
@@ -285,7 +289,7 @@ class Problem:
                 f"objectives {self.objective_names}, {len(self.constraint_names)} constraints>")
 
 
-class TestProblem:
+class TestProblem(_Box):
     """One of FlapIR's single-objective analytic test problems (``test_problem_names``: sphere,
     ellipsoid, Rosenbrock, Rastrigin... and their rotated forms), the very functions FlapIR's
     optimiser comparison uses, for benchmarking another optimiser on them. Minimum 0.
@@ -298,14 +302,6 @@ class TestProblem:
         self.name = name
         self.lower = np.array(self._core.lower)
         self.upper = np.array(self._core.upper)
-
-    @property
-    def dimension(self):
-        return len(self.lower)
-
-    @property
-    def bounds(self):
-        return list(zip(self.lower.tolist(), self.upper.tolist()))
 
     def __call__(self, x):
         x = np.asarray(x, dtype=float)
