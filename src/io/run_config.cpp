@@ -89,6 +89,11 @@ std::vector<Section> items(const Section& top, const std::string& key, const std
 
 }  // namespace
 
+study::FlappingProblem make_problem(const RunConfig& config) {
+  return study::FlappingProblem(config.base, config.variables, config.objectives, config.constraints,
+                                config.max_out_of_polar_fraction);
+}
+
 std::string algorithm_name(opt::Algorithm algorithm) { return name_of(algorithm, kAlgorithms); }
 std::string strategy_name(opt::Strategy strategy) { return name_of(strategy, kStrategies); }
 std::string crossover_name(opt::Crossover crossover) { return name_of(crossover, kCrossovers); }

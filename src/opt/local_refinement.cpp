@@ -67,7 +67,7 @@ struct Context {
   std::vector<double> cached_z;
   Evaluation cached;  // as NLopt sees it (scalarised with an epsilon constraint)
   std::vector<double> best_x;
-  Evaluation best, best_seen;  // the problem's own evaluation, and as NLopt sees it
+  Evaluation best;  // the problem's own evaluation
 
   Evaluation seen(const Evaluation& e) const { return epsilon ? scalarised(e, *epsilon) : e; }
 
@@ -87,9 +87,8 @@ struct Context {
     cached = seen(e);
     trace.seconds.push_back(seconds);
     trace.x.push_back(x);
-    if (better(cached, best_seen)) {
+    if (better(cached, seen(best))) {
       best = e;
-      best_seen = cached;
       best_x = x;
     }
     trace.evaluations.push_back(std::move(e));
@@ -142,14 +141,14 @@ RefinementResult refine(const Problem& problem, const std::vector<double>& x,
   for (std::size_t i = 0; i < x.size(); ++i)
     if (!integer[i]) c.free.push_back(i);
   c.best = start;
-  c.best_seen = c.seen(start);
   c.best_x = x;
-  const double f0 = start.ok ? c.best_seen.objectives[0] : 0.0;
+  const Evaluation start_seen = c.seen(start);
+  const double f0 = start.ok ? start_seen.objectives[0] : 0.0;
   c.failed_objective = f0 + kPenalty * (1.0 + std::abs(f0));
 
   const std::size_t constraint_count = problem.constraints() + (epsilon ? m - 1 : 0);
   for (std::size_t j = 0; j < constraint_count; ++j)
-    c.margin.push_back(kConstraintMargin * std::max(1.0, c.best_seen.ok ? std::abs(c.best_seen.constraints[j]) : 0.0));
+    c.margin.push_back(kConstraintMargin * std::max(1.0, start_seen.ok ? std::abs(start_seen.constraints[j]) : 0.0));
   const bool constrained = constraint_count > 0;
   const bool cobyla = settings.algorithm == LocalAlgorithm::kCobyla || epsilon ||
                       (settings.algorithm == LocalAlgorithm::kAuto && constrained);
@@ -197,7 +196,7 @@ RefinementResult refine(const Problem& problem, const std::vector<double>& x,
   out.best = c.best;
   out.evaluations = static_cast<int>(c.trace.x.size());
   out.trace = std::move(c.trace);
-  out.improved = better(c.best_seen, c.seen(start));
+  out.improved = better(c.seen(c.best), start_seen);
   return out;
 }
 

@@ -151,9 +151,7 @@ class PyProblem {
  public:
   PyProblem(const std::string& run_file, int threads)
       : config_(io::load_run_config(run_file)),
-        problem_(std::make_unique<study::FlappingProblem>(
-            config_.base, config_.variables, config_.objectives, config_.constraints,
-            config_.max_out_of_polar_fraction)) {
+        problem_(std::make_unique<study::FlappingProblem>(io::make_problem(config_))) {
     if (threads <= 0) threads = config_.threads;
     if (threads <= 0) threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
     evaluator_ = std::make_unique<opt::BatchEvaluator>(*problem_, threads);

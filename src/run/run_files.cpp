@@ -115,8 +115,7 @@ std::string hash_run_files(const fs::path& dir) {
 RunFiles::RunFiles(const fs::path& dir)
     : dir_(dir),
       config_(io::load_run_config((dir / "run.yaml").string())),
-      problem_(config_.base, config_.variables, config_.objectives, config_.constraints,
-               config_.max_out_of_polar_fraction),
+      problem_(io::make_problem(config_)),
       config_hash_(hash_run_files(dir)) {}
 
 opt::DeSettings RunFiles::settings(const Checkpoint& c) const {

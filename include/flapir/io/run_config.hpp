@@ -36,6 +36,10 @@ struct RunConfig {
 // whose path does not exist or that makes the design invalid.
 RunConfig load_run_config(const std::string& path);
 
+// The design problem `config` describes (its base design, variables, objectives, constraints
+// and out-of-polar limit): the one every evaluator of a run builds.
+study::FlappingProblem make_problem(const RunConfig& config);
+
 // The run-file name of an optimiser ("lshade", "jso", "classic").
 std::string algorithm_name(opt::Algorithm algorithm);
 // The run-file names of a DE strategy ("rand/1", "best/1", "current-to-best/1", "rand/2") and
