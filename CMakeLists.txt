@@ -19,12 +19,23 @@ option(FLAPIR_SANITIZE "Build with address and undefined-behaviour sanitizers" O
 option(FLAPIR_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(FLAPIR_BUILD_BENCHMARKS "Build the Google Benchmark targets" ON)
 option(FLAPIR_BUILD_PYTHON "Build the Python module flapir (pybind11, Debian's python3 and NumPy)" ON)
+option(FLAPIR_MPI "Spread optimisation runs over the ranks of an MPI job when MPI is found (libopenmpi-dev)" ON)
 
 # Dependencies: Debian packages only (scripts/deps.sh names them).
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(yaml-cpp REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(NLopt REQUIRED CONFIG)
+set(FLAPIR_WITH_MPI OFF)
+if(FLAPIR_MPI)
+  set(MPI_CXX_SKIP_MPICXX ON)  # the C interface from C++, without the deprecated C++ bindings
+  find_package(MPI COMPONENTS CXX)
+  if(MPI_CXX_FOUND)
+    set(FLAPIR_WITH_MPI ON)
+  else()
+    message(STATUS "MPI not found: flapir runs on one machine's threads (install libopenmpi-dev for cluster runs)")
+  endif()
+endif()
 
 # Position-independent code, so that the Python module can link the same static libraries;
 # no semantic interposition keeps the calls between the solver's functions inlinable.
@@ -108,11 +119,19 @@ add_dependencies(flapir_io flapir_version_source)
 add_library(flapir_run STATIC
   src/run/checkpoint.cpp
   src/run/run_files.cpp
+  src/run/cluster.cpp
   src/run/optimization_run.cpp
   src/run/report.cpp)
 target_include_directories(flapir_run PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(flapir_run PUBLIC flapir_io PRIVATE yaml-cpp $<BUILD_INTERFACE:flapir_warnings>)
+# MPI (src/run/cluster.cpp): the C interface, from the main thread of each rank only.
+if(FLAPIR_WITH_MPI)
+  target_link_libraries(flapir_run PRIVATE MPI::MPI_CXX)
+  set_source_files_properties(src/run/cluster.cpp PROPERTIES COMPILE_DEFINITIONS FLAPIR_WITH_MPI=1)
+else()
+  set_source_files_properties(src/run/cluster.cpp PROPERTIES COMPILE_DEFINITIONS FLAPIR_WITH_MPI=0)
+endif()
 # flapir report draws its pictures with plot_report.py: installed, from DATADIR/flapir/scripts
 # beside the executable's BINDIR; in the build tree, from the source tree's scripts/.
 target_compile_definitions(flapir_run PRIVATE FLAPIR_SOURCE_SCRIPTS_DIR="${PROJECT_SOURCE_DIR}/scripts"

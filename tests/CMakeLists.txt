@@ -1,4 +1,5 @@
-# One test executable per unit; CTest labels: unit, validation, cli.
+# One test executable per unit; CTest labels: unit, validation, cli, mpi (built with MPI),
+# python, package.
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
@@ -35,6 +36,14 @@ flapir_test(optimize_cli_test cli)
 flapir_test(run_faults_test cli)
 flapir_test(report_test cli)
 flapir_test(trailing_wake_test validation)
+# Runs on the ranks of an MPI job (mpirun --oversubscribe).
+if(FLAPIR_WITH_MPI AND MPIEXEC_EXECUTABLE)
+  add_executable(cluster_test cluster_test.cpp)
+  target_link_libraries(cluster_test PRIVATE flapir_run GTest::gtest_main flapir_warnings)
+  target_compile_definitions(cluster_test PRIVATE FLAPIR_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    FLAPIR_BINARY="$<TARGET_FILE:flapir>" FLAPIR_MPIEXEC="${MPIEXEC_EXECUTABLE}")
+  gtest_discover_tests(cluster_test DISCOVERY_TIMEOUT 60 PROPERTIES LABELS mpi)
+endif()
 
 # The Python module's tests (pytest), against the package assembled in the build tree.
 if(FLAPIR_BUILD_PYTHON)

@@ -127,6 +127,26 @@ inline std::string without_column(const std::filesystem::path& file, const std::
   return out;
 }
 
+// The checkpoint's optimiser state: the population and archive lines.
+inline std::string checkpoint_state(const std::filesystem::path& run) {
+  std::istringstream in(slurp(run / "checkpoint"));
+  std::string line, out;
+  while (std::getline(in, line))
+    if (line.rfind("ind ", 0) == 0 || line.rfind("generation ", 0) == 0 ||
+        line.rfind("evaluations ", 0) == 0)
+      out += line + "\n";
+  return out;
+}
+
+// Whether two run directories hold the same results (everything but the timings).
+inline void expect_same_results(const std::filesystem::path& a, const std::filesystem::path& b) {
+  EXPECT_EQ(without_column(a / "evaluations.csv", "time_s"), without_column(b / "evaluations.csv", "time_s"));
+  EXPECT_EQ(without_column(a / "fitness.csv", "wall_time_s"), without_column(b / "fitness.csv", "wall_time_s"));
+  EXPECT_EQ(slurp(a / "pareto.csv"), slurp(b / "pareto.csv"));
+  EXPECT_EQ(slurp(a / "best.yaml"), slurp(b / "best.yaml"));
+  EXPECT_EQ(checkpoint_state(a), checkpoint_state(b));
+}
+
 // Number of lines of `file`.
 inline int count_lines(const std::filesystem::path& file) {
   std::ifstream in(file);
@@ -135,32 +155,52 @@ inline int count_lines(const std::filesystem::path& file) {
   return n;
 }
 
-// Starts `flapir optimize RUN_FILE -o RUN_DIR` in the background, waits until its fitness.csv
-// has `generations` rows (or 60 s pass) and `delay` more, calls `while_running` (if any), sends
-// it `signal`, and returns its wait status.
-inline int optimize_then_signal(const std::string& run_file, const std::filesystem::path& run_dir,
-                                int generations, int signal,
-                                std::chrono::microseconds delay = std::chrono::microseconds(0),
-                                const std::function<void()>& while_running = {}) {
+// Starts `command` (argv[0] the executable) in the background, waits until RUN_DIR's
+// fitness.csv has `generations` rows (or 60 s pass) and `delay` more, calls `while_running`
+// (if any, with the command's pid), sends the command `signal`, and returns its wait status.
+inline int run_then_signal(std::vector<std::string> command, const std::filesystem::path& run_dir,
+                           int generations, int signal,
+                           std::chrono::microseconds delay = std::chrono::microseconds(0),
+                           const std::function<void(pid_t)>& while_running = {}) {
   const pid_t pid = fork();
   if (pid == 0) {
-    std::string binary = FLAPIR_BINARY, command = "optimize", file = run_file, flag = "-o",
-                dir = run_dir.string();
-    char* argv[] = {binary.data(), command.data(), file.data(), flag.data(), dir.data(), nullptr};
+    std::vector<char*> argv;
+    for (std::string& a : command) argv.push_back(a.data());
+    argv.push_back(nullptr);
     freopen("/dev/null", "w", stdout);
     freopen("/dev/null", "w", stderr);
-    execv(FLAPIR_BINARY, argv);
+    execv(argv[0], argv.data());
     _exit(127);
   }
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
   while (count_lines(run_dir / "fitness.csv") < 1 + generations && std::chrono::steady_clock::now() < deadline)
     std::this_thread::sleep_for(std::chrono::milliseconds(2));
   std::this_thread::sleep_for(delay);
-  if (while_running) while_running();
+  if (while_running) while_running(pid);
   EXPECT_EQ(kill(pid, signal), 0);
   int status = 0;
   waitpid(pid, &status, 0);
   return status;
+}
+
+// run_then_signal() of `flapir optimize RUN_FILE -o RUN_DIR`.
+inline int optimize_then_signal(const std::string& run_file, const std::filesystem::path& run_dir,
+                                int generations, int signal,
+                                std::chrono::microseconds delay = std::chrono::microseconds(0),
+                                const std::function<void()>& while_running = {}) {
+  return run_then_signal({FLAPIR_BINARY, "optimize", run_file, "-o", run_dir.string()}, run_dir, generations,
+                         signal, delay, [&](pid_t) { if (while_running) while_running(); });
+}
+
+// A run file of the default design (about 0.6 ms per evaluation, 7 ms per generation of 12
+// here), so that signals land inside work; `refinement` replaces "max_evaluations: 30".
+inline std::string default_run(int generations, const std::string& refinement = "max_evaluations: 30",
+                               const std::string& algorithm = "") {
+  const std::filesystem::path file = scratch_directory() / "run_file.yaml";
+  std::string text = run_text(kSource + "/configs/default_design.yaml", generations, 12, "", algorithm);
+  text.replace(text.find("max_evaluations: 30"), 19, refinement);
+  std::ofstream(file) << text;
+  return file.string();
 }
 
 }  // namespace flapir::test

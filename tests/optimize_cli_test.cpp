@@ -19,26 +19,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// The checkpoint's optimiser state: the population and archive lines.
-std::string checkpoint_state(const fs::path& run) {
-  std::istringstream in(slurp(run / "checkpoint"));
-  std::string line, out;
-  while (std::getline(in, line))
-    if (line.rfind("ind ", 0) == 0 || line.rfind("generation ", 0) == 0 ||
-        line.rfind("evaluations ", 0) == 0)
-      out += line + "\n";
-  return out;
-}
-
-void expect_same_results(const fs::path& a, const fs::path& b) {
-  EXPECT_EQ(without_column(a / "evaluations.csv", "time_s"), without_column(b / "evaluations.csv", "time_s"));
-  EXPECT_EQ(without_column(a / "fitness.csv", "wall_time_s"), without_column(b / "fitness.csv", "wall_time_s"));
-  EXPECT_EQ(slurp(a / "pareto.csv"), slurp(b / "pareto.csv"));
-  EXPECT_EQ(slurp(a / "best.yaml"), slurp(b / "best.yaml"));
-  EXPECT_EQ(checkpoint_state(a), checkpoint_state(b));
-}
-
-
 TEST(Optimize, WritesARunDirectoryWhoseBestDesignSimulates) {
   const fs::path run = scratch_directory() / "run";
   const CommandResult r = flapir("optimize " + small_run() + " -o " + run.string());
@@ -97,14 +77,6 @@ TEST(Optimize, ResultsAreIdenticalForOneAndTwoThreads) {
   ASSERT_EQ(flapir("optimize " + file + " -o " + one.string() + " --threads 1").code, 0);
   ASSERT_EQ(flapir("optimize " + file + " -o " + two.string() + " --threads 2").code, 0);
   expect_same_results(one, two);
-}
-
-// The default design (about 0.6 ms per evaluation, 7 ms per generation here), so that a
-// kill lands inside a generation.
-std::string default_run(int generations) {
-  const fs::path file = scratch_directory() / "run_file.yaml";
-  std::ofstream(file) << run_text(kSource + "/configs/default_design.yaml", generations, 12);
-  return file.string();
 }
 
 TEST(Optimize, ARunKilledMidGenerationResumesToTheUninterruptedResult) {

@@ -18,16 +18,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// The default design (about 0.6 ms per evaluation), so that signals land inside work.
-std::string default_run(int generations, const std::string& refinement = "max_evaluations: 30",
-                        const std::string& algorithm = "") {
-  const fs::path file = scratch_directory() / "run_file.yaml";
-  std::string text = run_text(kSource + "/configs/default_design.yaml", generations, 12, "", algorithm);
-  text.replace(text.find("max_evaluations: 30"), 19, refinement);
-  std::ofstream(file) << text;
-  return file.string();
-}
-
 std::string logs(const fs::path& run) {
   return without_column(run / "evaluations.csv", "time_s") +
          without_column(run / "fitness.csv", "wall_time_s");

@@ -1,6 +1,8 @@
 // flapir: the command line. Exit codes: 0 success, 1 run failure (non-finite result, cannot
 // write output), 2 bad input (usage, design, run, polar or checkpoint file), 128 + signal
-// number for an optimisation stopped by SIGINT or SIGTERM (checkpointed, resumable).
+// number for an optimisation stopped by SIGINT, SIGTERM, SIGUSR1 or SIGUSR2 (checkpointed,
+// resumable). Under an MPI launcher, rank 0 runs the command and every rank of an optimize or
+// resume exits with its code (see flapir/run/cluster.hpp).
 #include <CLI/CLI.hpp>
 #include <unistd.h>
 
@@ -10,12 +12,14 @@
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
+#include <memory>
 #include <new>
 
 #include "flapir/physics/flapping_mav.hpp"
 #include "flapir/io/atomic_file.hpp"
 #include "flapir/io/config_loader.hpp"
 #include "flapir/io/input_error.hpp"
+#include "flapir/run/cluster.hpp"
 #include "flapir/run/optimization_run.hpp"
 #include "flapir/run/report.hpp"
 #include "flapir/io/results_writer.hpp"
@@ -68,12 +72,13 @@ static_assert(std::atomic<int>::is_always_lock_free);
 
 extern "C" void on_stop_signal(int signal_number) { g_stop_signal.store(signal_number); }
 
+// SIGINT and SIGTERM, and SIGUSR1 and SIGUSR2, which Open MPI's mpirun forwards to every rank
+// without killing them (it answers SIGINT and SIGTERM by terminating the job within a second).
 void install_stop_handlers() {
   struct sigaction action {};
   action.sa_handler = on_stop_signal;
   sigemptyset(&action.sa_mask);
-  sigaction(SIGINT, &action, nullptr);
-  sigaction(SIGTERM, &action, nullptr);
+  for (int s : {SIGINT, SIGTERM, SIGUSR1, SIGUSR2}) sigaction(s, &action, nullptr);
 }
 
 std::string clock_text(double seconds) {
@@ -118,12 +123,14 @@ void print_progress(const flapir::run::RunProgress& p) {
                clock_text(p.seconds_left).c_str(), live ? "" : "\n");
 }
 
-// Runs `launch` or `resume` with the stop handlers, progress and messages of the terminal.
+// Runs `launch` or `resume` with the stop handlers, progress and messages of the terminal,
+// its batches spread over `cluster`.
 template <typename Start>
-int run_optimization(const std::string& run_dir, int threads, Start start) {
+int run_optimization(const std::string& run_dir, int threads, flapir::run::Cluster& cluster, Start start) {
   install_stop_handlers();
   flapir::run::RunOptions options;
   options.threads = threads;
+  options.cluster = &cluster;
   options.stop_requested = &g_stop_signal;
   options.on_generation = print_progress;
   options.on_message = [](const std::string& m) {
@@ -137,9 +144,50 @@ int run_optimization(const std::string& run_dir, int threads, Start start) {
   return 0;
 }
 
+// Runs `command`, turning its exceptions into the exit codes of the header (with a message).
+template <typename Command>
+int exit_code_of(Command command) {
+  try {
+    return command();
+  } catch (const flapir::io::InputError& e) {
+    std::fprintf(stderr, "flapir: %s\n", e.what());
+    return kExitBadInput;
+  } catch (const std::invalid_argument& e) {
+    std::fprintf(stderr, "flapir: invalid design: %s\n", e.what());
+    return kExitBadInput;
+  } catch (const std::bad_alloc&) {
+    std::fprintf(stderr, "flapir: out of memory\n");
+    return kExitRunFailure;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "flapir: %s\n", e.what());
+    return kExitRunFailure;
+  }
+}
+
+// What rank 0 of an MPI job sent and received, on stderr.
+void print_cluster_statistics(const flapir::run::Cluster& cluster) {
+  const flapir::run::ClusterStatistics& s = cluster.statistics();
+  if (s.designs == 0) return;
+  const double bytes = static_cast<double>(s.bytes_sent + s.bytes_received);
+  std::fprintf(stderr,
+               "cluster: %lld designs in %lld batches over %d ranks (%lld by the workers, in %lld chunks); "
+               "rank 0 sent %lld and received %lld bytes (%.0f per design, %.0f per batch)\n",
+               s.designs, s.batches, cluster.size(), s.designs_remote, s.chunks, s.bytes_sent,
+               s.bytes_received, bytes / static_cast<double>(s.designs), bytes / static_cast<double>(s.batches));
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
+  // Under an MPI launcher every rank parses the same command line; rank 0 alone speaks.
+  std::unique_ptr<flapir::run::Cluster> cluster;
+  try {
+    cluster = std::make_unique<flapir::run::Cluster>(&argc, &argv, &g_stop_signal);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "flapir: %s\n", e.what());
+    return kExitBadInput;
+  }
+  const bool worker = cluster->is_worker();
   CLI::App app{"FlapIR: indicial-response blade-element aerodynamics of flapping wings"};
   app.set_version_flag("--version", "flapir " + flapir::io::version_text());
   app.require_subcommand(1);
@@ -159,14 +207,14 @@ int main(int argc, char** argv) {
   CLI::App* optimize = app.add_subcommand("optimize", "launch an optimisation run from a YAML run file");
   optimize->add_option("config", run_file, "run file (YAML)")->required();
   optimize->add_option("-o,--output", run_dir, "run directory (default results/<run file name>)");
-  optimize->add_option("--threads", threads, "evaluation threads (default: the run file's, else all)")
+  optimize->add_option("--threads", threads, "evaluation threads per process (default: the run file's, else the CPUs it may use)")
       ->check(CLI::Range(1, 1024));
   optimize->add_flag("--overwrite", overwrite, "replace an existing run directory");
   CLI::App* resume = app.add_subcommand("resume", "continue a stopped, killed or finished run");
   resume->add_option("run_dir", run_dir, "run directory")->required();
   resume->add_option("--generations", extra_generations, "run this many more generations")
       ->check(CLI::Range(1, 1000000));
-  resume->add_option("--threads", threads, "evaluation threads (default: the run file's, else all)")
+  resume->add_option("--threads", threads, "evaluation threads per process (default: the run file's, else the CPUs it may use)")
       ->check(CLI::Range(1, 1024));
   resume->add_flag("--use-previous-checkpoint", use_previous,
                    "resume from checkpoint.prev (when the latest checkpoint is damaged)");
@@ -180,23 +228,28 @@ int main(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
-    return app.exit(e);
+    return worker ? 0 : app.exit(e);
   } catch (const CLI::CallForVersion& e) {
-    return app.exit(e);
+    return worker ? 0 : app.exit(e);
   } catch (const CLI::ParseError& e) {
-    app.exit(e);
+    if (!worker) app.exit(e);
     return kExitBadInput;
   }
-  try {
+  if (worker) {  // the workers evaluate rank 0's run; the other commands run on rank 0 alone
+    if (!*optimize && !*resume) return 0;
+    install_stop_handlers();
+    return cluster->serve();
+  }
+  const int code = exit_code_of([&]() -> int {
     if (*simulate) return run_simulate(config, out_dir, max_memory_mib, max_output_mib);
     if (*optimize) {
       if (run_dir.empty()) run_dir = (fs::path("results") / fs::path(run_file).stem()).string();
-      return run_optimization(run_dir, threads, [&](const flapir::run::RunOptions& options) {
+      return run_optimization(run_dir, threads, *cluster, [&](const flapir::run::RunOptions& options) {
         return flapir::run::launch_optimization(run_file, run_dir, overwrite, options);
       });
     }
     if (*resume)
-      return run_optimization(run_dir, threads, [&](const flapir::run::RunOptions& options) {
+      return run_optimization(run_dir, threads, *cluster, [&](const flapir::run::RunOptions& options) {
         return flapir::run::resume_optimization(run_dir, options, extra_generations, use_previous);
       });
     if (*report) {
@@ -207,20 +260,12 @@ int main(int argc, char** argv) {
       if (!r.missing.empty())
         std::fprintf(stderr, "warning: %zu pictures not drawn: %s\n", r.missing.size(), r.plot_error.c_str());
       std::printf("wrote %s/report.html and report.md (%zu pictures)\n", r.directory.c_str(), r.pictures.size());
-      return 0;
     }
-  } catch (const flapir::io::InputError& e) {
-    std::fprintf(stderr, "flapir: %s\n", e.what());
-    return kExitBadInput;
-  } catch (const std::invalid_argument& e) {
-    std::fprintf(stderr, "flapir: invalid design: %s\n", e.what());
-    return kExitBadInput;
-  } catch (const std::bad_alloc&) {
-    std::fprintf(stderr, "flapir: out of memory\n");
-    return kExitRunFailure;
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "flapir: %s\n", e.what());
-    return kExitRunFailure;
+    return 0;
+  });
+  if (*optimize || *resume) {
+    cluster->release_workers(code);
+    if (cluster->size() > 1) print_cluster_statistics(*cluster);
   }
-  return 0;
+  return code;
 }

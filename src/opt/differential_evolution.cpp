@@ -109,7 +109,7 @@ void DifferentialEvolution::round_integers(std::vector<double>& x) const {
     if (integer_[j]) x[j] = std::clamp(std::round(x[j]), std::ceil(lo_[j]), std::floor(hi_[j]));
 }
 
-DeState DifferentialEvolution::initialise(const BatchEvaluator& evaluator,
+DeState DifferentialEvolution::initialise(const Evaluator& evaluator,
                                           GenerationRecord* record) const {
   DeState state;
   std::vector<std::vector<double>> xs(population_);
@@ -193,14 +193,14 @@ std::size_t DifferentialEvolution::best_index(const DeState& state) const {
   return best;
 }
 
-void DifferentialEvolution::step(DeState& state, const BatchEvaluator& evaluator,
+void DifferentialEvolution::step(DeState& state, const Evaluator& evaluator,
                                  GenerationRecord* record) const {
   if (shrinks()) step_success_history(state, evaluator, record);
   else step_classic(state, evaluator, record);
   state.stop_reason = stop_reason(state);
 }
 
-void DifferentialEvolution::step_classic(DeState& state, const BatchEvaluator& evaluator,
+void DifferentialEvolution::step_classic(DeState& state, const Evaluator& evaluator,
                                          GenerationRecord* record) const {
   const int g = state.generation + 1;
   const std::size_t n = state.population.size();
@@ -326,7 +326,7 @@ std::string DifferentialEvolution::stop_reason(const DeState& state) const {
   return "";
 }
 
-DeState DifferentialEvolution::run(const BatchEvaluator& evaluator) const {
+DeState DifferentialEvolution::run(const Evaluator& evaluator) const {
   DeState state = initialise(evaluator);
   while (state.stop_reason.empty()) step(state, evaluator);
   return state;

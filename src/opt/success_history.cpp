@@ -137,7 +137,7 @@ std::string DifferentialEvolution::check_state(const DeState& state) const {
   return "";
 }
 
-void DifferentialEvolution::step_success_history(DeState& state, const BatchEvaluator& evaluator,
+void DifferentialEvolution::step_success_history(DeState& state, const Evaluator& evaluator,
                                                  GenerationRecord* record) const {
   const SuccessHistoryParameters& p = parameters(s_.algorithm);
   const int g = state.generation + 1;

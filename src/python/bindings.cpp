@@ -26,6 +26,7 @@
 #include "flapir/opt/batch_evaluator.hpp"
 #include "flapir/opt/test_problems.hpp"
 #include "flapir/physics/flapping_mav.hpp"
+#include "flapir/run/cluster.hpp"
 #include "flapir/run/optimization_run.hpp"
 #include "flapir/run/report.hpp"
 #include "flapir/study/flapping_problem.hpp"
@@ -152,9 +153,7 @@ class PyProblem {
   PyProblem(const std::string& run_file, int threads)
       : config_(io::load_run_config(run_file)),
         problem_(std::make_unique<study::FlappingProblem>(io::make_problem(config_))) {
-    if (threads <= 0) threads = config_.threads;
-    if (threads <= 0) threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-    evaluator_ = std::make_unique<opt::BatchEvaluator>(*problem_, threads);
+    evaluator_ = std::make_unique<opt::BatchEvaluator>(*problem_, run::evaluation_threads(threads, config_.threads));
   }
 
   // Evaluates the rows of `xs` (n x dimension): a dict of arrays.

@@ -356,10 +356,14 @@ class Session {
   void open_logs_and_optimizer() {
     const io::RunConfig& cfg = files_.config();
     de_ = std::make_unique<opt::DifferentialEvolution>(files_.problem(), files_.settings(ck_));
-    const int threads = options_.threads > 0 ? options_.threads
-                        : cfg.threads > 0    ? cfg.threads
-                                             : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-    evaluator_ = std::make_unique<opt::BatchEvaluator>(files_.problem(), threads);
+    const int threads = evaluation_threads(options_.threads, cfg.threads);
+    if (options_.cluster) {
+      evaluator_ = options_.cluster->evaluator(files_.problem(), threads, options_.threads, dir_.string(),
+                                               files_.config_hash());
+      if (!options_.cluster->layout().empty()) say("evaluating on " + options_.cluster->layout());
+    } else {
+      evaluator_ = std::make_unique<opt::BatchEvaluator>(files_.problem(), threads);
+    }
     fitness_ = std::make_unique<AppendLog>(dir_ / "fitness.csv");
     evaluations_ = std::make_unique<AppendLog>(dir_ / "evaluations.csv");
     wall_before_ = ck_.wall_time_s;
@@ -505,7 +509,7 @@ class Session {
   RunFiles files_;
   Checkpoint ck_;
   std::unique_ptr<opt::DifferentialEvolution> de_;
-  std::unique_ptr<opt::BatchEvaluator> evaluator_;
+  std::unique_ptr<opt::Evaluator> evaluator_;
   std::unique_ptr<AppendLog> fitness_, evaluations_;
   std::chrono::steady_clock::time_point started_;
   double wall_before_ = 0.0, last_durable_ = -1e300;

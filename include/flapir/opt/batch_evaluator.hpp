@@ -12,11 +12,12 @@
 #include <thread>
 #include <vector>
 
+#include "flapir/opt/evaluator.hpp"
 #include "flapir/opt/problem.hpp"
 
 namespace flapir::opt {
 
-class BatchEvaluator {
+class BatchEvaluator final : public Evaluator {
  public:
   static constexpr double kHandOverSeconds = 100e-6;
 
@@ -27,12 +28,10 @@ class BatchEvaluator {
   BatchEvaluator(const BatchEvaluator&) = delete;
   BatchEvaluator& operator=(const BatchEvaluator&) = delete;
 
-  // Evaluates every x with evaluate_safely() and returns the results in the same order, with
-  // the wall time of each evaluation in seconds in `seconds` (resized). Batches from several
-  // threads at once run one after the other.
+  // As Evaluator::evaluate.
   std::vector<Evaluation> evaluate(const std::vector<std::vector<double>>& xs,
-                                   std::vector<double>* seconds = nullptr) const;
-  const Problem& problem() const { return problem_; }
+                                   std::vector<double>* seconds = nullptr) const override;
+  const Problem& problem() const override { return problem_; }
   int threads() const { return threads_; }
 
  private:

@@ -31,6 +31,7 @@
 #include <vector>
 
 #include "flapir/opt/batch_evaluator.hpp"
+#include "flapir/opt/evaluator.hpp"
 #include "flapir/opt/problem.hpp"
 #include "flapir/opt/random.hpp"
 
@@ -134,13 +135,13 @@ class DifferentialEvolution {
   DifferentialEvolution(const Problem& problem, DeSettings settings);
 
   // Random initial population (generation 0), evaluated.
-  DeState initialise(const BatchEvaluator& evaluator, GenerationRecord* record = nullptr) const;
+  DeState initialise(const Evaluator& evaluator, GenerationRecord* record = nullptr) const;
   // One generation: trials from the state, evaluated as a batch, then selection. Sets
   // stop_reason when a stopping rule is met afterwards.
-  void step(DeState& state, const BatchEvaluator& evaluator,
+  void step(DeState& state, const Evaluator& evaluator,
             GenerationRecord* record = nullptr) const;
   // Runs generations until a stopping rule holds.
-  DeState run(const BatchEvaluator& evaluator) const;
+  DeState run(const Evaluator& evaluator) const;
 
   // Index of the best member by the feasibility rules (single objective), or of a member of
   // the first front (several objectives).
@@ -172,8 +173,8 @@ class DifferentialEvolution {
   static constexpr double kEvaluationsPerMember = 300.0;
 
  private:
-  void step_classic(DeState& state, const BatchEvaluator& evaluator, GenerationRecord* record) const;
-  void step_success_history(DeState& state, const BatchEvaluator& evaluator,
+  void step_classic(DeState& state, const Evaluator& evaluator, GenerationRecord* record) const;
+  void step_success_history(DeState& state, const Evaluator& evaluator,
                             GenerationRecord* record) const;
   void init_success_history(DeState& state) const;
   std::vector<double> trial(const DeState& state, std::size_t i, std::size_t best, double f,

@@ -21,6 +21,7 @@
 #include <vector>
 
 #include "flapir/run/checkpoint.hpp"
+#include "flapir/run/cluster.hpp"
 #include "flapir/io/run_config.hpp"
 #include "flapir/study/flapping_problem.hpp"
 
@@ -41,7 +42,10 @@ struct RunProgress {
 };
 
 struct RunOptions {
-  int threads = 0;  // > 0 overrides the run file's evaluation.threads
+  int threads = 0;  // > 0 overrides the run file's evaluation.threads (see evaluation_threads())
+  // The MPI job whose ranks evaluate the batches (rank 0 runs the run); null: this process's
+  // threads alone.
+  Cluster* cluster = nullptr;
   // Checked after every generation: non-zero stops the run there, checkpointed.
   const std::atomic<int>* stop_requested = nullptr;
   std::function<void(const RunProgress&)> on_generation;  // may be empty

@@ -1,0 +1,546 @@
+// The cluster of an MPI job (see cluster.hpp): joining it, the workers' serve loop and rank
+// 0's evaluator that spreads each batch over the ranks. Only the main thread of a process
+// calls MPI (MPI_THREAD_FUNNELED); rank 0 evaluates its own chunks on a runner thread of its
+// own meanwhile. Waiting polls (MPI_Iprobe) with sleeps of at most kMaxPollSleep, since Open
+// MPI's blocking receive spins a core that rank 0's evaluation threads need.
+//
+// Built without MPI (FLAPIR_WITH_MPI 0), the cluster is always this process alone.
+#include "flapir/run/cluster.hpp"
+
+#include <sched.h>
+
+#include <algorithm>
+#include <chrono>
+#include <condition_variable>
+#include <cstdint>
+#include <cstdlib>
+#include <cstring>
+#include <filesystem>
+#include <mutex>
+#include <set>
+#include <stdexcept>
+#include <thread>
+#include <vector>
+
+#include "flapir/opt/batch_evaluator.hpp"
+
+#if FLAPIR_WITH_MPI
+#include <mpi.h>
+
+#include "run_files.hpp"
+#endif
+
+namespace flapir::run {
+
+int evaluation_threads(int requested, int run_file_threads) {
+  if (requested > 0) return requested;
+  if (run_file_threads > 0) return run_file_threads;
+  cpu_set_t cpus;
+  CPU_ZERO(&cpus);
+  if (sched_getaffinity(0, sizeof cpus, &cpus) == 0) return std::max(1, CPU_COUNT(&cpus));
+  return static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+}
+
+namespace {
+
+// The value of the first of `names` set in the environment as a number; -1 when none is.
+int environment_number(std::initializer_list<const char*> names) {
+  for (const char* name : names)
+    if (const char* value = std::getenv(name)) return std::atoi(value);
+  return -1;
+}
+
+// Whether an MPI launcher started this process: Open MPI's mpirun, a PMIx launcher (srun
+// --mpi=pmix, prterun) or a PMI one (MPICH's hydra, srun --mpi=pmi2).
+bool launched_by_mpi() {
+  return environment_number({"OMPI_COMM_WORLD_SIZE", "PMIX_RANK", "PMI_RANK", "PMI_SIZE"}) >= 0;
+}
+
+}  // namespace
+
+#if FLAPIR_WITH_MPI
+
+namespace {
+
+constexpr auto kMaxPollSleep = std::chrono::microseconds(200);
+
+enum Tag : int { kStart = 1, kReady, kFailed, kWork, kResult, kStopRequest, kEnd };
+
+// A message's bytes, written field by field (the ranks run the same binary on the same
+// architecture: values travel as their bytes, doubles bit for bit).
+class Packer {
+ public:
+  template <typename T>
+  void put(const T& value) {
+    static_assert(std::is_trivially_copyable_v<T>);
+    const auto* p = reinterpret_cast<const char*>(&value);
+    bytes_.insert(bytes_.end(), p, p + sizeof(T));
+  }
+  void put_doubles(const std::vector<double>& values) {
+    put(static_cast<std::uint32_t>(values.size()));
+    const auto* p = reinterpret_cast<const char*>(values.data());
+    bytes_.insert(bytes_.end(), p, p + values.size() * sizeof(double));
+  }
+  void put_text(const std::string& text) {
+    put(static_cast<std::uint32_t>(text.size()));
+    bytes_.insert(bytes_.end(), text.begin(), text.end());
+  }
+  const std::vector<char>& bytes() const { return bytes_; }
+
+ private:
+  std::vector<char> bytes_;
+};
+
+// Reads what a Packer wrote, in the same order. Throws std::runtime_error past the end.
+class Unpacker {
+ public:
+  explicit Unpacker(const std::vector<char>& bytes) : bytes_(bytes) {}
+  template <typename T>
+  T get() {
+    T value;
+    std::memcpy(&value, take(sizeof(T)), sizeof(T));
+    return value;
+  }
+  std::vector<double> get_doubles() {
+    std::vector<double> values(get<std::uint32_t>());
+    if (!values.empty()) std::memcpy(values.data(), take(values.size() * sizeof(double)), values.size() * sizeof(double));
+    return values;
+  }
+  std::string get_text() {
+    const std::size_t n = get<std::uint32_t>();
+    const char* p = take(n);
+    return std::string(p, p + n);
+  }
+
+ private:
+  const char* take(std::size_t n) {
+    if (bytes_.size() - at_ < n) throw std::runtime_error("a malformed message between MPI ranks");
+    const char* p = bytes_.data() + at_;
+    at_ += n;
+    return p;
+  }
+  const std::vector<char>& bytes_;
+  std::size_t at_ = 0;
+};
+
+struct Message {
+  int tag = 0, source = -1;
+  std::vector<char> bytes;
+};
+
+void send(int destination, Tag tag, const Packer& packer, long long* bytes_sent = nullptr) {
+  const std::vector<char>& b = packer.bytes();
+  MPI_Send(b.data(), static_cast<int>(b.size()), MPI_BYTE, destination, tag, MPI_COMM_WORLD);
+  if (bytes_sent) *bytes_sent += static_cast<long long>(b.size());
+}
+
+// Receives a message from `source` (MPI_ANY_SOURCE: any) if one has arrived.
+bool receive_if_any(int source, Message* m) {
+  int arrived = 0;
+  MPI_Status status;
+  MPI_Iprobe(source, MPI_ANY_TAG, MPI_COMM_WORLD, &arrived, &status);
+  if (!arrived) return false;
+  int count = 0;
+  MPI_Get_count(&status, MPI_BYTE, &count);
+  m->bytes.resize(static_cast<std::size_t>(count));
+  m->tag = status.MPI_TAG;
+  m->source = status.MPI_SOURCE;
+  MPI_Recv(m->bytes.data(), count, MPI_BYTE, m->source, m->tag, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
+  return true;
+}
+
+// Sleeps between polls: 5 us, doubling up to kMaxPollSleep; reset when a message arrives.
+class PollSleep {
+ public:
+  void reset() { sleep_ = std::chrono::microseconds(5); }
+  void sleep() {
+    std::this_thread::sleep_for(sleep_);
+    sleep_ = std::min(sleep_ * 2, std::chrono::duration_cast<std::chrono::microseconds>(kMaxPollSleep));
+  }
+
+ private:
+  std::chrono::microseconds sleep_{5};
+};
+
+std::string host_name() {
+  char name[MPI_MAX_PROCESSOR_NAME];
+  int length = 0;
+  MPI_Get_processor_name(name, &length);
+  return std::string(name, static_cast<std::size_t>(length));
+}
+
+// The results of designs [first, first + n) of a chunk, as a result message.
+Packer result_message(std::uint64_t first, const std::vector<opt::Evaluation>& results,
+                      const std::vector<double>& seconds) {
+  Packer p;
+  p.put(first);
+  p.put(static_cast<std::uint64_t>(results.size()));
+  for (std::size_t i = 0; i < results.size(); ++i) {
+    p.put(static_cast<std::uint8_t>(results[i].ok));
+    p.put(seconds[i]);
+    p.put_doubles(results[i].objectives);
+    p.put_doubles(results[i].constraints);
+    p.put_text(results[i].failure);
+  }
+  return p;
+}
+
+}  // namespace
+
+// Rank 0's evaluator: each batch is cut into chunks taken by the idle ranks (the workers by
+// message, rank 0 by its runner thread) until none is left.
+class ClusterEvaluator final : public opt::Evaluator {
+ public:
+  ClusterEvaluator(Cluster& cluster, const opt::Problem& problem, int threads, int requested_threads,
+                   const std::string& run_dir, const std::string& config_hash)
+      : cluster_(cluster), problem_(problem), local_(problem, threads),
+        threads_(static_cast<std::size_t>(cluster.size()), 0) {
+    threads_[0] = threads;
+    start_workers(requested_threads, run_dir, config_hash);
+    for (int t : threads_) total_threads_ += t;
+    runner_ = std::thread([this] { run_local_chunks(); });
+  }
+
+  ~ClusterEvaluator() override {
+    {
+      const std::lock_guard<std::mutex> lock(mutex_);
+      stopping_ = true;
+    }
+    wake_.notify_all();
+    runner_.join();
+  }
+
+  const opt::Problem& problem() const override { return problem_; }
+
+  std::vector<opt::Evaluation> evaluate(const std::vector<std::vector<double>>& xs,
+                                        std::vector<double>* seconds) const override {
+    const std::lock_guard<std::mutex> one_batch(serial_);
+    const auto started = std::chrono::steady_clock::now();
+    std::vector<opt::Evaluation> out(xs.size());
+    std::vector<double> times(xs.size(), 0.0);
+    {
+      const std::lock_guard<std::mutex> lock(mutex_);
+      xs_ = &xs;
+      out_ = &out;
+      times_ = &times;
+      next_ = 0;
+    }
+    ClusterStatistics& stats = cluster_.statistics_;
+    std::string failure;
+    int outstanding = 0;
+    try {
+      for (int w = 1; w < cluster_.size(); ++w) outstanding += send_chunk(w) ? 1 : 0;
+    } catch (const std::exception& e) {
+      failure = e.what();
+    }
+    {
+      const std::lock_guard<std::mutex> lock(mutex_);
+      local_busy_ = true;
+      ++batch_number_;
+    }
+    wake_.notify_all();
+    PollSleep poll;
+    Message m;
+    while (outstanding > 0 && failure.empty()) {
+      if (!receive_if_any(MPI_ANY_SOURCE, &m)) {
+        poll.sleep();
+        continue;
+      }
+      poll.reset();
+      stats.bytes_received += static_cast<long long>(m.bytes.size());
+      try {
+        if (m.tag == kResult) {
+          --outstanding;
+          stats.designs_remote += static_cast<long long>(store_results(m, out, times));
+          outstanding += send_chunk(m.source) ? 1 : 0;
+        } else if (m.tag == kStopRequest) {
+          note_stop_request(m);
+        } else {
+          throw std::runtime_error("rank " + std::to_string(m.source) + " sent an unexpected message (tag " +
+                                   std::to_string(m.tag) + ") during a batch");
+        }
+      } catch (const std::exception& e) {
+        failure = e.what();
+      }
+    }
+    {  // the runner holds pointers into this batch until it has left it
+      std::unique_lock<std::mutex> lock(mutex_);
+      done_.wait(lock, [&] { return !local_busy_; });
+      xs_ = nullptr;
+    }
+    if (!failure.empty()) throw std::runtime_error(failure);
+    while (receive_if_any(MPI_ANY_SOURCE, &m)) {  // stop requests sent since the last result
+      stats.bytes_received += static_cast<long long>(m.bytes.size());
+      if (m.tag != kStopRequest)
+        throw std::runtime_error("rank " + std::to_string(m.source) + " sent an unexpected message between batches");
+      note_stop_request(m);
+    }
+    ++stats.batches;
+    stats.designs += static_cast<long long>(xs.size());
+    stats.batch_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+    if (seconds) *seconds = std::move(times);
+    return out;
+  }
+
+ private:
+  // Sends `start` to every worker and waits for all their answers.
+  void start_workers(int requested_threads, const std::string& run_dir, const std::string& config_hash) {
+    Packer start;
+    start.put_text(std::filesystem::absolute(run_dir).string());
+    start.put_text(config_hash);
+    start.put(static_cast<std::int32_t>(requested_threads));
+    ClusterStatistics& stats = cluster_.statistics_;
+    for (int w = 1; w < cluster_.size(); ++w) send(w, kStart, start, &stats.bytes_sent);
+    std::string failures;
+    std::set<std::string> hosts = {host_name()};
+    int answers = 0;
+    PollSleep poll;
+    Message m;
+    while (answers < cluster_.size() - 1) {
+      if (!receive_if_any(MPI_ANY_SOURCE, &m)) {
+        poll.sleep();
+        continue;
+      }
+      poll.reset();
+      stats.bytes_received += static_cast<long long>(m.bytes.size());
+      Unpacker in(m.bytes);
+      if (m.tag == kReady) {
+        threads_[static_cast<std::size_t>(m.source)] = in.get<std::int32_t>();
+        hosts.insert(in.get_text());
+        ++answers;
+      } else if (m.tag == kFailed) {
+        const std::string host = in.get_text();
+        failures += "\n  rank " + std::to_string(m.source) + " on " + host + ": " + in.get_text();
+        ++answers;
+      } else if (m.tag == kStopRequest) {
+        note_stop_request(m);
+      }
+    }
+    if (!failures.empty())
+      throw std::runtime_error("workers could not join the run (the run directory must be on a filesystem "
+                               "every node sees):" + failures);
+    std::string per_rank;
+    int total = 0;
+    for (std::size_t r = 0; r < threads_.size(); ++r) {
+      if (r > 0) per_rank += ", ";
+      per_rank += std::to_string(threads_[r]);
+      total += threads_[r];
+    }
+    cluster_.layout_ = std::to_string(cluster_.size()) + " MPI ranks on " + std::to_string(hosts.size()) +
+                       (hosts.size() == 1 ? " host, " : " hosts, ") + std::to_string(total) +
+                       " evaluation threads (per rank: " + per_rank + ")";
+  }
+
+  // The next chunk for a rank with `threads` threads: [first, first + count), count 0 when
+  // the batch is taken. Called with mutex_ held.
+  std::pair<std::size_t, std::size_t> take_chunk(int threads) const {
+    const std::size_t remaining = xs_->size() - next_;
+    if (remaining == 0) return {next_, 0};
+    const std::size_t share = (remaining * static_cast<std::size_t>(threads) +
+                               2 * static_cast<std::size_t>(total_threads_) - 1) /
+                              (2 * static_cast<std::size_t>(total_threads_));
+    const std::size_t count = std::min(remaining, std::max<std::size_t>(1, share));
+    const std::size_t first = next_;
+    next_ += count;
+    return {first, count};
+  }
+
+  // Sends worker `w` its next chunk; false when the batch is taken.
+  bool send_chunk(int w) const {
+    std::pair<std::size_t, std::size_t> chunk;
+    {
+      const std::lock_guard<std::mutex> lock(mutex_);
+      chunk = take_chunk(threads_[static_cast<std::size_t>(w)]);
+    }
+    if (chunk.second == 0) return false;
+    Packer work;
+    work.put(static_cast<std::uint64_t>(chunk.first));
+    work.put(static_cast<std::uint64_t>(chunk.second));
+    for (std::size_t i = chunk.first; i < chunk.first + chunk.second; ++i) work.put_doubles((*xs_)[i]);
+    send(w, kWork, work, &cluster_.statistics_.bytes_sent);
+    ++cluster_.statistics_.chunks;
+    return true;
+  }
+
+  // Places a result message's evaluations at their indices; returns how many.
+  std::size_t store_results(const Message& m, std::vector<opt::Evaluation>& out,
+                            std::vector<double>& times) const {
+    Unpacker in(m.bytes);
+    const auto first = in.get<std::uint64_t>(), count = in.get<std::uint64_t>();
+    if (first + count > out.size()) throw std::runtime_error("a result message beyond its batch");
+    for (std::uint64_t i = first; i < first + count; ++i) {
+      opt::Evaluation& e = out[i];
+      e.ok = in.get<std::uint8_t>() != 0;
+      times[i] = in.get<double>();
+      e.objectives = in.get_doubles();
+      e.constraints = in.get_doubles();
+      e.failure = in.get_text();
+    }
+    return count;
+  }
+
+  void note_stop_request(const Message& m) const {
+    Unpacker in(m.bytes);
+    int expected = 0;
+    cluster_.stop_signal_->compare_exchange_strong(expected, in.get<std::int32_t>());
+  }
+
+  // Rank 0's share of each batch, on its own thread (it calls no MPI).
+  void run_local_chunks() {
+    std::uint64_t seen = 0;
+    for (;;) {
+      {
+        std::unique_lock<std::mutex> lock(mutex_);
+        wake_.wait(lock, [&] { return stopping_ || batch_number_ != seen; });
+        if (stopping_) return;
+        seen = batch_number_;
+      }
+      for (;;) {
+        std::pair<std::size_t, std::size_t> chunk;
+        {
+          const std::lock_guard<std::mutex> lock(mutex_);
+          chunk = take_chunk(threads_[0]);
+        }
+        if (chunk.second == 0) break;
+        const auto begin = xs_->begin() + static_cast<std::ptrdiff_t>(chunk.first);
+        const std::vector<std::vector<double>> xs(begin, begin + static_cast<std::ptrdiff_t>(chunk.second));
+        std::vector<double> seconds;
+        std::vector<opt::Evaluation> results = local_.evaluate(xs, &seconds);
+        for (std::size_t i = 0; i < chunk.second; ++i) {
+          (*out_)[chunk.first + i] = std::move(results[i]);
+          (*times_)[chunk.first + i] = seconds[i];
+        }
+      }
+      const std::lock_guard<std::mutex> lock(mutex_);
+      local_busy_ = false;
+      done_.notify_one();
+    }
+  }
+
+  Cluster& cluster_;
+  const opt::Problem& problem_;
+  opt::BatchEvaluator local_;
+  std::vector<int> threads_;  // per rank
+  int total_threads_ = 0;
+  mutable std::mutex serial_;  // one batch at a time
+  mutable std::mutex mutex_;   // guards the batch in flight and the runner's state below
+  mutable std::condition_variable wake_, done_;
+  mutable const std::vector<std::vector<double>>* xs_ = nullptr;
+  mutable std::vector<opt::Evaluation>* out_ = nullptr;
+  mutable std::vector<double>* times_ = nullptr;
+  mutable std::size_t next_ = 0;           // the first design not yet taken
+  mutable std::uint64_t batch_number_ = 0; // incremented per batch; the runner waits for a change
+  mutable bool local_busy_ = false;
+  bool stopping_ = false;
+  std::thread runner_;
+};
+
+Cluster::Cluster(int* argc, char*** argv, std::atomic<int>* stop_signal) : stop_signal_(stop_signal) {
+  if (!launched_by_mpi()) return;
+  int provided = 0;
+  MPI_Init_thread(argc, argv, MPI_THREAD_FUNNELED, &provided);
+  joined_ = true;
+  MPI_Comm_rank(MPI_COMM_WORLD, &rank_);
+  MPI_Comm_size(MPI_COMM_WORLD, &size_);
+  if (provided < MPI_THREAD_FUNNELED && size_ > 1 && rank_ == 0)
+    throw std::runtime_error("the MPI library does not allow threads (MPI_THREAD_FUNNELED)");
+}
+
+Cluster::~Cluster() {
+  if (joined_) MPI_Finalize();
+}
+
+bool Cluster::built_with_mpi() { return true; }
+
+std::unique_ptr<opt::Evaluator> Cluster::evaluator(const opt::Problem& problem, int threads,
+                                                   int requested_threads, const std::string& run_dir,
+                                                   const std::string& config_hash) {
+  if (size_ == 1) return std::make_unique<opt::BatchEvaluator>(problem, threads);
+  return std::make_unique<ClusterEvaluator>(*this, problem, threads, requested_threads, run_dir, config_hash);
+}
+
+int Cluster::serve() {
+  std::unique_ptr<detail::RunFiles> files;
+  std::unique_ptr<opt::BatchEvaluator> evaluator;  // over files->problem(); destroyed first
+  bool forwarded = false;
+  PollSleep poll;
+  Message m;
+  for (;;) {
+    if (!forwarded && stop_signal_->load() != 0) {
+      Packer stop;
+      stop.put(static_cast<std::int32_t>(stop_signal_->load()));
+      send(0, kStopRequest, stop);
+      forwarded = true;
+    }
+    if (!receive_if_any(0, &m)) {
+      poll.sleep();
+      continue;
+    }
+    poll.reset();
+    Unpacker in(m.bytes);
+    if (m.tag == kEnd) return in.get<std::int32_t>();
+    if (m.tag == kStart) {
+      const std::string dir = in.get_text(), hash = in.get_text();
+      const int requested = in.get<std::int32_t>();
+      try {
+        evaluator.reset();
+        files = std::make_unique<detail::RunFiles>(dir);
+        if (files->config_hash() != hash)
+          throw std::runtime_error(dir + "/run.yaml and base_design.yaml differ from rank 0's");
+        const int threads = evaluation_threads(requested, files->config().threads);
+        evaluator = std::make_unique<opt::BatchEvaluator>(files->problem(), threads);
+        Packer ready;
+        ready.put(static_cast<std::int32_t>(threads));
+        ready.put_text(host_name());
+        send(0, kReady, ready);
+      } catch (const std::exception& e) {
+        Packer failed;
+        failed.put_text(host_name());
+        failed.put_text(e.what());
+        send(0, kFailed, failed);
+      }
+    } else if (m.tag == kWork && evaluator) {
+      const auto first = in.get<std::uint64_t>(), count = in.get<std::uint64_t>();
+      std::vector<std::vector<double>> xs(count);
+      for (auto& x : xs) x = in.get_doubles();
+      std::vector<double> seconds;
+      const std::vector<opt::Evaluation> results = evaluator->evaluate(xs, &seconds);
+      send(0, kResult, result_message(first, results, seconds));
+    }
+  }
+}
+
+void Cluster::release_workers(int exit_code) {
+  if (!joined_ || rank_ != 0 || released_) return;
+  released_ = true;
+  Packer end;
+  end.put(static_cast<std::int32_t>(exit_code));
+  for (int w = 1; w < size_; ++w) send(w, kEnd, end, &statistics_.bytes_sent);
+}
+
+#else  // built without MPI: a cluster of one
+
+Cluster::Cluster(int*, char***, std::atomic<int>* stop_signal) : stop_signal_(stop_signal) {
+  const int size = environment_number({"OMPI_COMM_WORLD_SIZE", "PMI_SIZE"});
+  if (launched_by_mpi() && size > 1)
+    throw std::runtime_error("this flapir was built without MPI and cannot share a run with the rest of this "
+                             "MPI job of " + std::to_string(size) +
+                             " processes: rebuild it with libopenmpi-dev installed, or run one process");
+}
+
+Cluster::~Cluster() = default;
+
+bool Cluster::built_with_mpi() { return false; }
+
+std::unique_ptr<opt::Evaluator> Cluster::evaluator(const opt::Problem& problem, int threads, int,
+                                                   const std::string&, const std::string&) {
+  return std::make_unique<opt::BatchEvaluator>(problem, threads);
+}
+
+int Cluster::serve() { return 0; }
+
+void Cluster::release_workers(int) {}
+
+#endif
+
+}  // namespace flapir::run

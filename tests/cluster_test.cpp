@@ -1,0 +1,201 @@
+// flapir optimize and resume on the ranks of an MPI job, as a cluster user runs them (Open
+// MPI's mpirun --oversubscribe, several ranks on this machine): results bit for bit those of
+// one process for any number of ranks and threads, a stop forwarded by mpirun, resumes on
+// other rank counts and without MPI, a lost rank, bad input answered once with exit 2 from
+// every rank, and the commands that run on rank 0 alone.
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+#include <regex>
+#include <string>
+#include <vector>
+
+#include "cli_support.hpp"
+
+namespace flapir::test {
+namespace {
+
+namespace fs = std::filesystem;
+
+// The ranks' command line up to the arguments: mpirun with `ranks` processes of `program`
+// (allowed as root, as CI runs).
+std::vector<std::string> mpirun(int ranks, const std::string& program = FLAPIR_BINARY) {
+  std::vector<std::string> command = {FLAPIR_MPIEXEC, "--oversubscribe", "-np", std::to_string(ranks)};
+  if (geteuid() == 0) command.push_back("--allow-run-as-root");
+  command.push_back(program);
+  return command;
+}
+
+// Runs `mpirun -np RANKS PROGRAM ARGS` through the shell, as flapir() does.
+CommandResult flapir_on_ranks(int ranks, const std::string& args, const std::string& program = FLAPIR_BINARY) {
+  const fs::path dir = scratch_directory();
+  std::string cmd;
+  for (const std::string& word : mpirun(ranks, program)) cmd += word + " ";
+  cmd += args + " > " + (dir / "out").string() + " 2> " + (dir / "err").string();
+  const int status = std::system(cmd.c_str());
+  const int code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+  return {code, slurp(dir / "out"), slurp(dir / "err")};
+}
+
+// Occurrences of `what` in `text`.
+int occurrences(const std::string& text, const std::string& what) {
+  int n = 0;
+  for (auto at = text.find(what); at != std::string::npos; at = text.find(what, at + what.size())) ++n;
+  return n;
+}
+
+// The number of designs the workers evaluated, from rank 0's statistics line (-1: no line).
+long long designs_by_workers(const std::string& err) {
+  std::smatch m;
+  if (!std::regex_search(err, m, std::regex("over \\d+ ranks \\((\\d+) by the workers"))) return -1;
+  return std::stoll(m[1]);
+}
+
+// The pid of the process of rank `rank` among `mpirun_pid`'s children (-1: none found).
+pid_t rank_pid(pid_t mpirun_pid, int rank) {
+  const std::string wanted = "OMPI_COMM_WORLD_RANK=" + std::to_string(rank);
+  for (const auto& entry : fs::directory_iterator("/proc")) {
+    const std::string name = entry.path().filename();
+    if (name.find_first_not_of("0123456789") != std::string::npos) continue;
+    std::istringstream stat(slurp(entry.path() / "stat"));
+    std::string pid, comm, state;
+    long parent = 0;
+    stat >> pid >> comm >> state >> parent;
+    if (parent != mpirun_pid) continue;
+    std::string environ = slurp(entry.path() / "environ");
+    for (std::size_t at = 0; at < environ.size();) {
+      const std::size_t end = environ.find('\0', at);
+      if (environ.compare(at, end - at, wanted) == 0) return static_cast<pid_t>(std::stol(name));
+      if (end == std::string::npos) break;
+      at = end + 1;
+    }
+  }
+  return -1;
+}
+
+TEST(Cluster, ThreeRanksGiveTheResultsOfOneProcess) {
+  const std::string file = small_run(8, 12);
+  const fs::path one = scratch_directory() / "one", ranks = scratch_directory() / "ranks";
+  ASSERT_EQ(flapir("optimize " + file + " -o " + one.string() + " --threads 1").code, 0);
+  const CommandResult r = flapir_on_ranks(3, "optimize " + file + " -o " + ranks.string() + " --threads 2");
+  ASSERT_EQ(r.code, 0) << r.err;
+  expect_same_results(one, ranks);
+  EXPECT_NE(r.err.find("evaluating on 3 MPI ranks on 1 host, 6 evaluation threads (per rank: 2, 2, 2)"),
+            std::string::npos) << r.err;
+  EXPECT_GT(designs_by_workers(r.err), 0) << r.err;
+  EXPECT_EQ(occurrences(r.out, "wrote "), 1) << r.out;  // rank 0 alone speaks
+}
+
+TEST(Cluster, AParetoRunOnTwoRanksGivesTheResultsOfOneProcess) {
+  const fs::path dir = scratch_directory();
+  std::ofstream(dir / "design.yaml") << kSmallDesign;
+  std::string text = run_text("design.yaml", 6, 16);
+  text.replace(text.find("constraints:"), 0, "  - {output: mean.power_W, goal: minimize}\n");
+  std::ofstream(dir / "front.yaml") << text;
+  const std::string file = (dir / "front.yaml").string();
+  ASSERT_EQ(flapir("optimize " + file + " -o " + (dir / "one").string() + " --threads 2").code, 0);
+  const CommandResult r = flapir_on_ranks(2, "optimize " + file + " -o " + (dir / "ranks").string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  expect_same_results(dir / "one", dir / "ranks");
+}
+
+// SIGUSR1, which mpirun forwards to every rank (SIGINT and SIGTERM it answers by ending the
+// job), stops the run after the generation in flight with exit 128 + 10; the run resumes on
+// two ranks, is stopped again, and finishes in one process without MPI, with the results of
+// an uninterrupted run.
+TEST(Cluster, AStoppedRunResumesOnOtherRankCountsAndWithoutMpi) {
+  const std::string file = default_run(40);
+  const fs::path whole = scratch_directory() / "whole", run = scratch_directory() / "run";
+  ASSERT_EQ(flapir("optimize " + file + " -o " + whole.string()).code, 0);
+
+  std::vector<std::string> launch = mpirun(3);
+  launch.insert(launch.end(), {"optimize", file, "-o", run.string()});
+  int status = run_then_signal(launch, run, 5, SIGUSR1);
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 128 + SIGUSR1);
+  EXPECT_NE(slurp(run / "status.yaml").find("state: interrupted"), std::string::npos);
+  const int first_stop = count_lines(run / "fitness.csv") - 1;
+
+  std::vector<std::string> resume = mpirun(2);
+  resume.insert(resume.end(), {"resume", run.string()});
+  status = run_then_signal(resume, run, first_stop + 8, SIGUSR1);
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 128 + SIGUSR1);
+  EXPECT_GT(count_lines(run / "fitness.csv") - 1, first_stop);
+
+  const CommandResult r = flapir("resume " + run.string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  expect_same_results(whole, run);
+  EXPECT_NE(slurp(run / "status.yaml").find("sessions: 3"), std::string::npos);
+}
+
+// mpirun answers SIGTERM by terminating every rank (SIGTERM, then SIGKILL a second later):
+// whichever came first, the run resumes to the uninterrupted result.
+TEST(Cluster, SigtermToMpirunEndsTheJobAndTheRunResumes) {
+  const std::string file = default_run(40);
+  const fs::path whole = scratch_directory() / "whole", run = scratch_directory() / "run";
+  ASSERT_EQ(flapir("optimize " + file + " -o " + whole.string()).code, 0);
+  std::vector<std::string> launch = mpirun(3);
+  launch.insert(launch.end(), {"optimize", file, "-o", run.string()});
+  const int status = run_then_signal(launch, run, 5, SIGTERM);
+  EXPECT_FALSE(WIFEXITED(status) && WEXITSTATUS(status) == 0);
+  const CommandResult r = flapir_on_ranks(2, "resume " + run.string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  expect_same_results(whole, run);
+}
+
+// A worker killed mid-run: Open MPI ends the job (it has no fault tolerance); the last
+// checkpoint resumes, here in one process, to the uninterrupted result.
+TEST(Cluster, ALostRankEndsTheJobAndTheRunResumes) {
+  const std::string file = default_run(40);
+  const fs::path whole = scratch_directory() / "whole", run = scratch_directory() / "run";
+  ASSERT_EQ(flapir("optimize " + file + " -o " + whole.string()).code, 0);
+  std::vector<std::string> launch = mpirun(3);
+  launch.insert(launch.end(), {"optimize", file, "-o", run.string()});
+  bool killed = false;
+  const int status = run_then_signal(launch, run, 6, 0, std::chrono::microseconds(2000), [&](pid_t mpirun_pid) {
+    const pid_t worker = rank_pid(mpirun_pid, 2);
+    ASSERT_GT(worker, 0) << "no rank 2 among mpirun's children";
+    killed = kill(worker, SIGKILL) == 0;
+  });
+  ASSERT_TRUE(killed);
+  EXPECT_FALSE(WIFEXITED(status) && WEXITSTATUS(status) == 0);
+  EXPECT_LT(count_lines(run / "fitness.csv") - 1, 41);
+  const CommandResult r = flapir("resume " + run.string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.err.find("resuming at generation"), std::string::npos) << r.err;
+  expect_same_results(whole, run);
+}
+
+// Every rank's exit code, through a shell that reports it.
+TEST(Cluster, ABadRunFileGivesOneMessageAndExitTwoFromEveryRank) {
+  const fs::path dir = scratch_directory();
+  std::ofstream(dir / "bad.yaml") << "design: design.yaml\nvariables: [\n";
+  const CommandResult r = flapir_on_ranks(
+      3, "-c '\"$0\" optimize " + (dir / "bad.yaml").string() + " -o " + (dir / "run").string() +
+             "; echo \"rank $OMPI_COMM_WORLD_RANK exit $?\"' " + FLAPIR_BINARY, "sh");
+  EXPECT_EQ(occurrences(r.err, "bad.yaml:"), 1) << r.err;
+  for (int rank = 0; rank < 3; ++rank)
+    EXPECT_NE(r.out.find("rank " + std::to_string(rank) + " exit 2"), std::string::npos) << r.out;
+  EXPECT_FALSE(fs::exists(dir / "run" / "checkpoint"));
+}
+
+TEST(Cluster, OtherCommandsRunOnRankZeroAlone) {
+  const fs::path dir = scratch_directory();
+  std::ofstream(dir / "design.yaml") << kSmallDesign;
+  const CommandResult r = flapir_on_ranks(2, "simulate " + (dir / "design.yaml").string() + " -o " +
+                                                 (dir / "sim").string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(occurrences(r.out, "wrote "), 1) << r.out;
+  EXPECT_TRUE(fs::exists(dir / "sim" / "summary.yaml"));
+  const CommandResult help = flapir_on_ranks(2, "--help");
+  EXPECT_EQ(help.code, 0);
+  EXPECT_EQ(occurrences(help.out, "Usage:"), 1) << help.out;
+}
+
+}  // namespace
+}  // namespace flapir::test
