@@ -1,5 +1,5 @@
-# One test executable per unit; CTest labels: unit, validation, cli, mpi (built with MPI),
-# python, package.
+# One test executable per unit; CTest labels: unit, validation, cli, mpi and slurm (built
+# with MPI), python, package.
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
@@ -43,6 +43,12 @@ if(FLAPIR_WITH_MPI AND MPIEXEC_EXECUTABLE)
   target_compile_definitions(cluster_test PRIVATE FLAPIR_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     FLAPIR_BINARY="$<TARGET_FILE:flapir>" FLAPIR_MPIEXEC="${MPIEXEC_EXECUTABLE}")
   gtest_discover_tests(cluster_test DISCOVERY_TIMEOUT 60 PROPERTIES LABELS mpi)
+  # scripts/flapir.sbatch through a one-node Slurm started by the test (root, slurm-wlm, munge;
+  # skipped without them).
+  add_test(NAME slurm.example
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/slurm/check_slurm_example.sh $<TARGET_FILE:flapir>
+                   ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/slurm_example)
+  set_tests_properties(slurm.example PROPERTIES LABELS slurm SKIP_RETURN_CODE 77 TIMEOUT 600)
 endif()
 
 # The Python module's tests (pytest), against the package assembled in the build tree.
