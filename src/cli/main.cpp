@@ -171,9 +171,12 @@ void print_cluster_statistics(const flapir::run::Cluster& cluster) {
   const double bytes = static_cast<double>(s.bytes_sent + s.bytes_received);
   std::fprintf(stderr,
                "cluster: %lld designs in %lld batches over %d ranks (%lld by the workers, in %lld chunks); "
-               "rank 0 sent %lld and received %lld bytes (%.0f per design, %.0f per batch)\n",
+               "rank 0 sent %lld and received %lld bytes (%.0f per design, %.0f per batch); batches %.3f s, "
+               "of which dispatching %.4f s; %.1f us per chunk's round trip beyond its evaluations\n",
                s.designs, s.batches, cluster.size(), s.designs_remote, s.chunks, s.bytes_sent,
-               s.bytes_received, bytes / static_cast<double>(s.designs), bytes / static_cast<double>(s.batches));
+               s.bytes_received, bytes / static_cast<double>(s.designs), bytes / static_cast<double>(s.batches),
+               s.batch_seconds, s.dispatch_seconds,
+               s.chunks > 0 ? 1e6 * s.round_trip_seconds / static_cast<double>(s.chunks) : 0.0);
 }
 
 }  // namespace

@@ -194,7 +194,7 @@ class ClusterEvaluator final : public opt::Evaluator {
   ClusterEvaluator(Cluster& cluster, const opt::Problem& problem, int threads, int requested_threads,
                    const std::string& run_dir, const std::string& config_hash)
       : cluster_(cluster), problem_(problem), local_(problem, threads),
-        threads_(static_cast<std::size_t>(cluster.size()), 0) {
+        threads_(static_cast<std::size_t>(cluster.size()), 0), sent_at_(threads_.size()) {
     threads_[0] = threads;
     start_workers(requested_threads, run_dir, config_hash);
     for (int t : threads_) total_threads_ += t;
@@ -226,6 +226,9 @@ class ClusterEvaluator final : public opt::Evaluator {
       next_ = 0;
     }
     ClusterStatistics& stats = cluster_.statistics_;
+    const auto seconds_since = [](std::chrono::steady_clock::time_point t) {
+      return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
+    };
     std::string failure;
     int outstanding = 0;
     try {
@@ -233,6 +236,7 @@ class ClusterEvaluator final : public opt::Evaluator {
     } catch (const std::exception& e) {
       failure = e.what();
     }
+    stats.dispatch_seconds += seconds_since(started);
     {
       const std::lock_guard<std::mutex> lock(mutex_);
       local_busy_ = true;
@@ -242,16 +246,26 @@ class ClusterEvaluator final : public opt::Evaluator {
     PollSleep poll;
     Message m;
     while (outstanding > 0 && failure.empty()) {
+      const auto polled = std::chrono::steady_clock::now();
       if (!receive_if_any(MPI_ANY_SOURCE, &m)) {
         poll.sleep();
         continue;
       }
       poll.reset();
+      const struct CountDispatch {  // the receive, the results' unpacking and the next send
+        double& total;
+        std::chrono::steady_clock::time_point since;
+        ~CountDispatch() { total += std::chrono::duration<double>(std::chrono::steady_clock::now() - since).count(); }
+      } count_dispatch{stats.dispatch_seconds, polled};
       stats.bytes_received += static_cast<long long>(m.bytes.size());
       try {
         if (m.tag == kResult) {
           --outstanding;
-          stats.designs_remote += static_cast<long long>(store_results(m, out, times));
+          const auto [first, count] = store_results(m, out, times);
+          stats.designs_remote += static_cast<long long>(count);
+          double evaluating = 0.0;
+          for (std::size_t i = first; i < first + count; ++i) evaluating += times[i];
+          stats.round_trip_seconds += seconds_since(sent_at_[static_cast<std::size_t>(m.source)]) - evaluating;
           outstanding += send_chunk(m.source) ? 1 : 0;
         } else if (m.tag == kStopRequest) {
           note_stop_request(m);
@@ -277,7 +291,7 @@ class ClusterEvaluator final : public opt::Evaluator {
     }
     ++stats.batches;
     stats.designs += static_cast<long long>(xs.size());
-    stats.batch_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+    stats.batch_seconds += seconds_since(started);
     if (seconds) *seconds = std::move(times);
     return out;
   }
@@ -358,12 +372,13 @@ class ClusterEvaluator final : public opt::Evaluator {
     work.put(static_cast<std::uint64_t>(chunk.second));
     for (std::size_t i = chunk.first; i < chunk.first + chunk.second; ++i) work.put_doubles((*xs_)[i]);
     send(w, kWork, work, &cluster_.statistics_.bytes_sent);
+    sent_at_[static_cast<std::size_t>(w)] = std::chrono::steady_clock::now();
     ++cluster_.statistics_.chunks;
     return true;
   }
 
-  // Places a result message's evaluations at their indices; returns how many.
-  std::size_t store_results(const Message& m, std::vector<opt::Evaluation>& out,
+  // Places a result message's evaluations at their indices; returns the first and how many.
+  std::pair<std::size_t, std::size_t> store_results(const Message& m, std::vector<opt::Evaluation>& out,
                             std::vector<double>& times) const {
     Unpacker in(m.bytes);
     const auto first = in.get<std::uint64_t>(), count = in.get<std::uint64_t>();
@@ -376,7 +391,7 @@ class ClusterEvaluator final : public opt::Evaluator {
       e.constraints = in.get_doubles();
       e.failure = in.get_text();
     }
-    return count;
+    return {first, count};
   }
 
   void note_stop_request(const Message& m) const {
@@ -422,6 +437,7 @@ class ClusterEvaluator final : public opt::Evaluator {
   opt::BatchEvaluator local_;
   std::vector<int> threads_;  // per rank
   int total_threads_ = 0;
+  mutable std::vector<std::chrono::steady_clock::time_point> sent_at_;  // per rank: its chunk's sending
   mutable std::mutex serial_;  // one batch at a time
   mutable std::mutex mutex_;   // guards the batch in flight and the runner's state below
   mutable std::condition_variable wake_, done_;

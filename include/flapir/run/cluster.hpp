@@ -43,6 +43,10 @@ struct ClusterStatistics {
   long long bytes_sent = 0;       // by rank 0: start, work and end messages
   long long bytes_received = 0;   // by rank 0: ready, result and stop messages
   double batch_seconds = 0.0;     // wall time inside batches
+  double dispatch_seconds = 0.0;  // of which rank 0's main thread spent sending chunks and
+                                  // receiving and unpacking results (not waiting)
+  double round_trip_seconds = 0.0;  // over the workers' chunks: from sending to receiving the
+                                    // results, less the evaluations' own time
 };
 
 class Cluster {
