@@ -48,7 +48,8 @@ if(FLAPIR_WITH_MPI AND MPIEXEC_EXECUTABLE)
   add_test(NAME slurm.example
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/slurm/check_slurm_example.sh $<TARGET_FILE:flapir>
                    ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/slurm_example)
-  set_tests_properties(slurm.example PROPERTIES LABELS slurm SKIP_RETURN_CODE 77 TIMEOUT 600)
+  # COST: started first, since it mostly waits (Slurm's two-minute requeue delay).
+  set_tests_properties(slurm.example PROPERTIES LABELS slurm SKIP_RETURN_CODE 77 TIMEOUT 600 COST 10000)
 endif()
 
 # The Python module's tests (pytest), against the package assembled in the build tree.
