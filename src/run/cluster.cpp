@@ -252,11 +252,6 @@ class ClusterEvaluator final : public opt::Evaluator {
         continue;
       }
       poll.reset();
-      const struct CountDispatch {  // the receive, the results' unpacking and the next send
-        double& total;
-        std::chrono::steady_clock::time_point since;
-        ~CountDispatch() { total += std::chrono::duration<double>(std::chrono::steady_clock::now() - since).count(); }
-      } count_dispatch{stats.dispatch_seconds, polled};
       stats.bytes_received += static_cast<long long>(m.bytes.size());
       try {
         if (m.tag == kResult) {
@@ -276,6 +271,7 @@ class ClusterEvaluator final : public opt::Evaluator {
       } catch (const std::exception& e) {
         failure = e.what();
       }
+      stats.dispatch_seconds += seconds_since(polled);  // the receive, the unpacking, the next send
     }
     {  // the runner holds pointers into this batch until it has left it
       std::unique_lock<std::mutex> lock(mutex_);
@@ -466,8 +462,6 @@ Cluster::~Cluster() {
   if (joined_) MPI_Finalize();
 }
 
-bool Cluster::built_with_mpi() { return true; }
-
 std::unique_ptr<opt::Evaluator> Cluster::evaluator(const opt::Problem& problem, int threads,
                                                    int requested_threads, const std::string& run_dir,
                                                    const std::string& config_hash) {
@@ -545,8 +539,6 @@ Cluster::Cluster(int*, char***, std::atomic<int>* stop_signal) : stop_signal_(st
 }
 
 Cluster::~Cluster() = default;
-
-bool Cluster::built_with_mpi() { return false; }
 
 std::unique_ptr<opt::Evaluator> Cluster::evaluator(const opt::Problem& problem, int threads, int,
                                                    const std::string&, const std::string&) {

@@ -66,8 +66,6 @@ class Cluster {
   int rank() const { return rank_; }
   int size() const { return size_; }
   bool is_worker() const { return rank_ > 0; }
-  // Whether this build can join MPI jobs.
-  static bool built_with_mpi();
 
   // Rank 0: the evaluator of a run's batches. In a cluster of one, a BatchEvaluator with
   // `threads`; otherwise the workers are started on `run_dir` (their replies awaited) and
