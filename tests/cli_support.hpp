@@ -32,8 +32,6 @@ inline std::string slurp(const std::filesystem::path& p) {
   return io::read_file(p.string()).value_or("");
 }
 
-// Runs `flapir ARGS` through the shell, capturing stdout and stderr in the test's scratch
-// directory.
 // A value of status.yaml ("key: value", first match).
 inline double status_value(const std::filesystem::path& run, const std::string& key) {
   std::istringstream in(slurp(run / "status.yaml"));
@@ -45,14 +43,16 @@ inline double status_value(const std::filesystem::path& run, const std::string& 
   return 0.0;
 }
 
-inline CommandResult flapir(const std::string& args) {
+// Runs `command` through the shell, capturing stdout and stderr in the test's scratch directory.
+inline CommandResult run_shell(const std::string& command) {
   const std::filesystem::path dir = scratch_directory();
-  const std::string cmd = std::string(FLAPIR_BINARY) + " " + args + " > " + (dir / "out").string() +
-                          " 2> " + (dir / "err").string();
+  const std::string cmd = command + " > " + (dir / "out").string() + " 2> " + (dir / "err").string();
   const int status = std::system(cmd.c_str());
   const int code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
   return {code, slurp(dir / "out"), slurp(dir / "err")};
 }
+
+inline CommandResult flapir(const std::string& args) { return run_shell(std::string(FLAPIR_BINARY) + " " + args); }
 
 // Fixtures of optimisation runs.
 

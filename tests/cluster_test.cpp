@@ -21,24 +21,21 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// The ranks' command line up to the arguments: mpirun with `ranks` processes of `program`
-// (allowed as root, as CI runs).
-std::vector<std::string> mpirun(int ranks, const std::string& program = FLAPIR_BINARY) {
+// mpirun with `ranks` processes of `program` followed by `args` (allowed as root, as CI runs).
+std::vector<std::string> mpirun(int ranks, const std::vector<std::string>& args,
+                                const std::string& program = FLAPIR_BINARY) {
   std::vector<std::string> command = {FLAPIR_MPIEXEC, "--oversubscribe", "-np", std::to_string(ranks)};
   if (geteuid() == 0) command.push_back("--allow-run-as-root");
   command.push_back(program);
+  command.insert(command.end(), args.begin(), args.end());
   return command;
 }
 
 // Runs `mpirun -np RANKS PROGRAM ARGS` through the shell, as flapir() does.
 CommandResult flapir_on_ranks(int ranks, const std::string& args, const std::string& program = FLAPIR_BINARY) {
-  const fs::path dir = scratch_directory();
-  std::string cmd;
-  for (const std::string& word : mpirun(ranks, program)) cmd += word + " ";
-  cmd += args + " > " + (dir / "out").string() + " 2> " + (dir / "err").string();
-  const int status = std::system(cmd.c_str());
-  const int code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-  return {code, slurp(dir / "out"), slurp(dir / "err")};
+  std::string command;
+  for (const std::string& word : mpirun(ranks, {args}, program)) command += word + " ";
+  return run_shell(command);
 }
 
 // Occurrences of `what` in `text`.
@@ -112,17 +109,13 @@ TEST(Cluster, AStoppedRunResumesOnOtherRankCountsAndWithoutMpi) {
   const fs::path whole = scratch_directory() / "whole", run = scratch_directory() / "run";
   ASSERT_EQ(flapir("optimize " + file + " -o " + whole.string()).code, 0);
 
-  std::vector<std::string> launch = mpirun(3);
-  launch.insert(launch.end(), {"optimize", file, "-o", run.string()});
-  int status = run_then_signal(launch, run, 5, SIGUSR1);
+  int status = run_then_signal(mpirun(3, {"optimize", file, "-o", run.string()}), run, 5, SIGUSR1);
   ASSERT_TRUE(WIFEXITED(status));
   EXPECT_EQ(WEXITSTATUS(status), 128 + SIGUSR1);
   EXPECT_NE(slurp(run / "status.yaml").find("state: interrupted"), std::string::npos);
   const int first_stop = count_lines(run / "fitness.csv") - 1;
 
-  std::vector<std::string> resume = mpirun(2);
-  resume.insert(resume.end(), {"resume", run.string()});
-  status = run_then_signal(resume, run, first_stop + 8, SIGUSR1);
+  status = run_then_signal(mpirun(2, {"resume", run.string()}), run, first_stop + 8, SIGUSR1);
   ASSERT_TRUE(WIFEXITED(status));
   EXPECT_EQ(WEXITSTATUS(status), 128 + SIGUSR1);
   EXPECT_GT(count_lines(run / "fitness.csv") - 1, first_stop);
@@ -139,9 +132,7 @@ TEST(Cluster, SigtermToMpirunEndsTheJobAndTheRunResumes) {
   const std::string file = default_run(40);
   const fs::path whole = scratch_directory() / "whole", run = scratch_directory() / "run";
   ASSERT_EQ(flapir("optimize " + file + " -o " + whole.string()).code, 0);
-  std::vector<std::string> launch = mpirun(3);
-  launch.insert(launch.end(), {"optimize", file, "-o", run.string()});
-  const int status = run_then_signal(launch, run, 5, SIGTERM);
+  const int status = run_then_signal(mpirun(3, {"optimize", file, "-o", run.string()}), run, 5, SIGTERM);
   EXPECT_FALSE(WIFEXITED(status) && WEXITSTATUS(status) == 0);
   const CommandResult r = flapir_on_ranks(2, "resume " + run.string());
   ASSERT_EQ(r.code, 0) << r.err;
@@ -154,10 +145,8 @@ TEST(Cluster, ALostRankEndsTheJobAndTheRunResumes) {
   const std::string file = default_run(40);
   const fs::path whole = scratch_directory() / "whole", run = scratch_directory() / "run";
   ASSERT_EQ(flapir("optimize " + file + " -o " + whole.string()).code, 0);
-  std::vector<std::string> launch = mpirun(3);
-  launch.insert(launch.end(), {"optimize", file, "-o", run.string()});
   bool killed = false;
-  const int status = run_then_signal(launch, run, 6, 0, std::chrono::microseconds(2000), [&](pid_t mpirun_pid) {
+  const int status = run_then_signal(mpirun(3, {"optimize", file, "-o", run.string()}), run, 6, 0, std::chrono::microseconds(2000), [&](pid_t mpirun_pid) {
     const pid_t worker = rank_pid(mpirun_pid, 2);
     ASSERT_GT(worker, 0) << "no rank 2 among mpirun's children";
     killed = kill(worker, SIGKILL) == 0;
