@@ -2,12 +2,15 @@
 // 0's evaluator that spreads each batch over the ranks. Only the main thread of a process
 // calls MPI (MPI_THREAD_FUNNELED); rank 0 evaluates its own chunks on a runner thread of its
 // own meanwhile. Waiting polls (MPI_Iprobe) with sleeps of at most kMaxPollSleep, since Open
-// MPI's blocking receive spins a core that rank 0's evaluation threads need.
+// MPI's blocking receive spins a core that rank 0's evaluation threads need. Each worker has
+// up to kChunksInFlight chunks sent to it at a time, so that its next chunk is there when it
+// finishes one: the polls' delays then fall at a batch's start and end only.
 //
 // Built without MPI (FLAPIR_WITH_MPI 0), the cluster is always this process alone.
 #include "flapir/run/cluster.hpp"
 
 #include <sched.h>
+#include <time.h>
 
 #include <algorithm>
 #include <chrono>
@@ -63,6 +66,7 @@ bool launched_by_mpi() {
 namespace {
 
 constexpr auto kMaxPollSleep = std::chrono::microseconds(200);
+constexpr int kChunksInFlight = 2;
 
 enum Tag : int { kStart = 1, kReady, kFailed, kWork, kResult, kStopRequest, kEnd };
 
@@ -162,6 +166,13 @@ class PollSleep {
   std::chrono::microseconds sleep_{5};
 };
 
+// The CPU time this thread has used, in seconds.
+double thread_cpu_seconds() {
+  timespec t{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+}
+
 std::string host_name() {
   char name[MPI_MAX_PROCESSOR_NAME];
   int length = 0;
@@ -169,10 +180,12 @@ std::string host_name() {
   return std::string(name, static_cast<std::size_t>(length));
 }
 
-// The results of designs [first, first + n) of a chunk, as a result message.
+// The results of designs [first, first + n) of a chunk, as a result message, with how long
+// the worker had waited for the chunk since it sent its previous results.
 Packer result_message(std::uint64_t first, const std::vector<opt::Evaluation>& results,
-                      const std::vector<double>& seconds) {
+                      const std::vector<double>& seconds, double waited_seconds) {
   Packer p;
+  p.put(waited_seconds);
   p.put(first);
   p.put(static_cast<std::uint64_t>(results.size()));
   for (std::size_t i = 0; i < results.size(); ++i) {
@@ -194,7 +207,8 @@ class ClusterEvaluator final : public opt::Evaluator {
   ClusterEvaluator(Cluster& cluster, const opt::Problem& problem, int threads, int requested_threads,
                    const std::string& run_dir, const std::string& config_hash)
       : cluster_(cluster), problem_(problem), local_(problem, threads),
-        threads_(static_cast<std::size_t>(cluster.size()), 0), sent_at_(threads_.size()) {
+        threads_(static_cast<std::size_t>(cluster.size()), 0), awaiting_first_(threads_.size(), false),
+        sent_at_(threads_.size()) {
     threads_[0] = threads;
     start_workers(requested_threads, run_dir, config_hash);
     for (int t : threads_) total_threads_ += t;
@@ -231,12 +245,19 @@ class ClusterEvaluator final : public opt::Evaluator {
     };
     std::string failure;
     int outstanding = 0;
+    const double cpu_started = thread_cpu_seconds();
     try {
-      for (int w = 1; w < cluster_.size(); ++w) outstanding += send_chunk(w) ? 1 : 0;
+      std::fill(awaiting_first_.begin(), awaiting_first_.end(), true);
+      for (int round = 0; round < kChunksInFlight; ++round)
+        for (int w = 1; w < cluster_.size(); ++w) {
+          if (round == 0) sent_at_[static_cast<std::size_t>(w)] = std::chrono::steady_clock::now();
+          outstanding += send_chunk(w) ? 1 : 0;
+        }
     } catch (const std::exception& e) {
       failure = e.what();
     }
     stats.dispatch_seconds += seconds_since(started);
+    stats.dispatch_cpu_seconds += thread_cpu_seconds() - cpu_started;
     {
       const std::lock_guard<std::mutex> lock(mutex_);
       local_busy_ = true;
@@ -251,16 +272,23 @@ class ClusterEvaluator final : public opt::Evaluator {
         poll.sleep();
         continue;
       }
+      const double cpu_polled = thread_cpu_seconds();
       poll.reset();
       stats.bytes_received += static_cast<long long>(m.bytes.size());
       try {
         if (m.tag == kResult) {
           --outstanding;
-          const auto [first, count] = store_results(m, out, times);
-          stats.designs_remote += static_cast<long long>(count);
-          double evaluating = 0.0;
-          for (std::size_t i = first; i < first + count; ++i) evaluating += times[i];
-          stats.round_trip_seconds += seconds_since(sent_at_[static_cast<std::size_t>(m.source)]) - evaluating;
+          const StoredChunk chunk = store_results(m, out, times);
+          const auto source = static_cast<std::size_t>(m.source);
+          if (awaiting_first_[source]) {
+            double evaluating = 0.0;
+            for (std::size_t i = chunk.first; i < chunk.first + chunk.count; ++i) evaluating += times[i];
+            stats.first_round_trip_seconds += seconds_since(sent_at_[source]) - evaluating;
+            ++stats.first_chunks;
+            awaiting_first_[source] = false;
+          } else {
+            stats.worker_wait_seconds += chunk.waited_seconds;
+          }
           outstanding += send_chunk(m.source) ? 1 : 0;
         } else if (m.tag == kStopRequest) {
           note_stop_request(m);
@@ -272,6 +300,7 @@ class ClusterEvaluator final : public opt::Evaluator {
         failure = e.what();
       }
       stats.dispatch_seconds += seconds_since(polled);  // the receive, the unpacking, the next send
+      stats.dispatch_cpu_seconds += thread_cpu_seconds() - cpu_polled;
     }
     {  // the runner holds pointers into this batch until it has left it
       std::unique_lock<std::mutex> lock(mutex_);
@@ -368,15 +397,20 @@ class ClusterEvaluator final : public opt::Evaluator {
     work.put(static_cast<std::uint64_t>(chunk.second));
     for (std::size_t i = chunk.first; i < chunk.first + chunk.second; ++i) work.put_doubles((*xs_)[i]);
     send(w, kWork, work, &cluster_.statistics_.bytes_sent);
-    sent_at_[static_cast<std::size_t>(w)] = std::chrono::steady_clock::now();
     ++cluster_.statistics_.chunks;
+    cluster_.statistics_.designs_remote += static_cast<long long>(chunk.second);
     return true;
   }
 
-  // Places a result message's evaluations at their indices; returns the first and how many.
-  std::pair<std::size_t, std::size_t> store_results(const Message& m, std::vector<opt::Evaluation>& out,
-                            std::vector<double>& times) const {
+  struct StoredChunk {
+    std::size_t first = 0, count = 0;
+    double waited_seconds = 0.0;  // by the worker, for the chunk
+  };
+
+  // Places a result message's evaluations at their indices.
+  StoredChunk store_results(const Message& m, std::vector<opt::Evaluation>& out, std::vector<double>& times) const {
     Unpacker in(m.bytes);
+    const auto waited = in.get<double>();
     const auto first = in.get<std::uint64_t>(), count = in.get<std::uint64_t>();
     if (first + count > out.size()) throw std::runtime_error("a result message beyond its batch");
     for (std::uint64_t i = first; i < first + count; ++i) {
@@ -387,7 +421,7 @@ class ClusterEvaluator final : public opt::Evaluator {
       e.constraints = in.get_doubles();
       e.failure = in.get_text();
     }
-    return {first, count};
+    return {first, count, waited};
   }
 
   void note_stop_request(const Message& m) const {
@@ -433,7 +467,8 @@ class ClusterEvaluator final : public opt::Evaluator {
   opt::BatchEvaluator local_;
   std::vector<int> threads_;  // per rank
   int total_threads_ = 0;
-  mutable std::vector<std::chrono::steady_clock::time_point> sent_at_;  // per rank: its chunk's sending
+  mutable std::vector<bool> awaiting_first_;  // per rank: no result of this batch has come yet
+  mutable std::vector<std::chrono::steady_clock::time_point> sent_at_;  // per rank: its first chunk's sending
   mutable std::mutex serial_;  // one batch at a time
   mutable std::mutex mutex_;   // guards the batch in flight and the runner's state below
   mutable std::condition_variable wake_, done_;
@@ -475,6 +510,7 @@ int Cluster::serve() {
   bool forwarded = false;
   PollSleep poll;
   Message m;
+  auto idle_since = std::chrono::steady_clock::now();  // when this worker last sent rank 0 anything
   for (;;) {
     if (!forwarded && stop_signal_->load() != 0) {
       Packer stop;
@@ -503,6 +539,7 @@ int Cluster::serve() {
         ready.put(static_cast<std::int32_t>(threads));
         ready.put_text(host_name());
         send(0, kReady, ready);
+        idle_since = std::chrono::steady_clock::now();
       } catch (const std::exception& e) {
         Packer failed;
         failed.put_text(host_name());
@@ -510,12 +547,14 @@ int Cluster::serve() {
         send(0, kFailed, failed);
       }
     } else if (m.tag == kWork && evaluator) {
+      const double waited = std::chrono::duration<double>(std::chrono::steady_clock::now() - idle_since).count();
       const auto first = in.get<std::uint64_t>(), count = in.get<std::uint64_t>();
       std::vector<std::vector<double>> xs(count);
       for (auto& x : xs) x = in.get_doubles();
       std::vector<double> seconds;
       const std::vector<opt::Evaluation> results = evaluator->evaluate(xs, &seconds);
-      send(0, kResult, result_message(first, results, seconds));
+      send(0, kResult, result_message(first, results, seconds, waited));
+      idle_since = std::chrono::steady_clock::now();
     }
   }
 }

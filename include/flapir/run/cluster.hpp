@@ -10,7 +10,10 @@
 //          and host) or failed (why).
 //   work   a chunk of a batch: its first index and its design vectors. The worker evaluates
 //          it with its BatchEvaluator and sends back the results, bit for bit (results are
-//          placed by index, so they do not depend on which rank evaluated which design).
+//          placed by index, so they do not depend on which rank evaluated which design), with
+//          how long it waited for the chunk. A worker has up to two chunks sent to it at a
+//          time: the next one is there when it finishes one, and rank 0 sends another on each
+//          result.
 //   end    the exit code every rank exits with.
 // A worker that receives SIGINT, SIGTERM, SIGUSR1 or SIGUSR2 forwards it to rank 0 as a stop
 // request; rank 0 stops the run after the generation in flight, as for its own signals.
@@ -45,8 +48,14 @@ struct ClusterStatistics {
   double batch_seconds = 0.0;     // wall time inside batches
   double dispatch_seconds = 0.0;  // of which rank 0's main thread spent sending chunks and
                                   // receiving and unpacking results (not waiting)
-  double round_trip_seconds = 0.0;  // over the workers' chunks: from sending to receiving the
-                                    // results, less the evaluations' own time
+  double dispatch_cpu_seconds = 0.0;  // the CPU time of that (less than dispatch_seconds when
+                                      // the thread was preempted meanwhile)
+  long long first_chunks = 0;              // each worker's first chunk of each batch
+  double first_round_trip_seconds = 0.0;   // over them: from sending to receiving the results,
+                                           // less the evaluations' own time (the polls' delays)
+  double worker_wait_seconds = 0.0;  // over the other chunks: their workers' idle time before
+                                     // them, from sending the previous results to receiving
+                                     // the chunk (zero when it had already arrived)
 };
 
 class Cluster {
