@@ -119,6 +119,7 @@ add_dependencies(flapir_io flapir_version_source)
 add_library(flapir_run STATIC
   src/run/checkpoint.cpp
   src/run/run_files.cpp
+  src/run/background_task.cpp
   src/run/cluster.cpp
   src/run/optimization_run.cpp
   src/run/report.cpp)

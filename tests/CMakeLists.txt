@@ -34,6 +34,8 @@ flapir_test(checkpoint_test unit)
 flapir_test(cli_test cli)
 flapir_test(optimize_cli_test cli)
 flapir_test(run_faults_test cli)
+flapir_test(background_task_test unit)
+target_include_directories(background_task_test PRIVATE ${PROJECT_SOURCE_DIR}/src/run)
 flapir_test(report_test cli)
 flapir_test(trailing_wake_test validation)
 # Runs on the ranks of an MPI job (mpirun --oversubscribe).

@@ -8,6 +8,13 @@
 // the end and on SIGINT/SIGTERM, logs and checkpoint are also fsynced, so the loss of the
 // machine costs at most the last second of generations; pareto.csv, best.yaml and status.yaml
 // are rewritten then too. (Syncing every generation cost 13 % of the default run's time.)
+//
+// A generation's files are written on a thread of their own (BackgroundTask) while the next
+// generation evaluates, from a copy of the checkpoint taken when the generation ended: one
+// generation in flight, its writing waited for before the next one's starts, before the
+// refinement, at a stop and at the end. A writing that fails ends the run when it is waited
+// for, with the checkpoint of the generation before it on disk. (Written in line, a
+// generation's files cost rank 0 of a cluster run 12 us per design while every rank waited.)
 #include "flapir/run/optimization_run.hpp"
 
 #include <yaml-cpp/yaml.h>
@@ -29,12 +36,14 @@
 #include "flapir/io/input_error.hpp"
 #include "flapir/io/number_text.hpp"
 #include "flapir/io/version.hpp"
+#include "background_task.hpp"
 #include "run_files.hpp"
 
 namespace flapir::run {
 
 namespace fs = std::filesystem;
 using detail::AppendLog;
+using detail::BackgroundTask;
 using detail::DirectoryLock;
 using detail::GenerationStats;
 using detail::RunFiles;
@@ -366,6 +375,8 @@ class Session {
     }
     fitness_ = std::make_unique<AppendLog>(dir_ / "fitness.csv");
     evaluations_ = std::make_unique<AppendLog>(dir_ / "evaluations.csv");
+    written_fitness_log_bytes_ = ck_.fitness_log_bytes;
+    written_evaluations_log_bytes_ = ck_.evaluations_log_bytes;
     wall_before_ = ck_.wall_time_s;
   }
 
@@ -373,6 +384,7 @@ class Session {
   bool evolve() {
     while (ck_.state.stop_reason.empty()) {
       if (stop_requested()) {
+        settle_files();
         stop_here(nullptr);
         say("stopped at generation " + std::to_string(ck_.state.generation) +
             "; continue with: flapir resume " + dir_.string());
@@ -380,55 +392,74 @@ class Session {
       }
       opt::GenerationRecord record;
       de_->step(ck_.state, *evaluator_, &record);
-      commit_generation(record);
+      commit_generation(std::move(record));
     }
+    settle_files();
     return true;
   }
 
-  // Logs, checkpoint and (at durable points) results after a generation.
-  void commit_generation(const opt::GenerationRecord& record) {
+  // Hands a generation's logs, checkpoint and (at durable points) results to the writer.
+  void commit_generation(opt::GenerationRecord record) {
     const double now = elapsed();
     ck_.wall_time_s = wall_before_ + now;
     files_.fix_reference(ck_);
-    const std::size_t best = de_->best_index(ck_.state);
     const bool durable = now - last_durable_ >= kDurableInterval || !ck_.state.stop_reason.empty();
-    evaluations_->write(files_.evaluation_rows(ck_.state.generation, "de", record));
-    const GenerationStats stats = files_.statistics(ck_, best);
-    fitness_->write(files_.fitness_row(ck_, stats));
-    ck_.evaluations_log_bytes = evaluations_->sync(durable);
-    ck_.fitness_log_bytes = fitness_->sync(durable);
-    write_checkpoint(ck_, checkpoint_link().string(),
-                     durable ? io::Durability::kSynced : io::Durability::kUnsynced);
-    if (durable) {
-      files_.write_results(ck_, best, "running");
-      last_durable_ = now;
-    }
+    if (durable) last_durable_ = now;
     session_evaluations_ += static_cast<long long>(record.x.size());
-    report_progress(stats);
+    const double rate = static_cast<double>(session_evaluations_) / std::max(now, 1e-9);
+    settle_files();
+    // std::function needs a copyable callable: the copies are shared, not copied again.
+    auto generation = std::make_shared<Checkpoint>(ck_);
+    auto rows = std::make_shared<opt::GenerationRecord>(std::move(record));
+    writer_.start([this, generation, rows, durable, rate] { write_generation(*generation, *rows, durable, rate); });
   }
 
-  void report_progress(const GenerationStats& stats) const {
+  // On the writer: the files of generation `c` (its log sizes set here), `rate` evaluations
+  // per second for the progress report.
+  void write_generation(Checkpoint& c, const opt::GenerationRecord& record, bool durable, double rate) {
+    const std::size_t best = de_->best_index(c.state);
+    evaluations_->write(files_.evaluation_rows(c.state.generation, "de", record));
+    const GenerationStats stats = files_.statistics(c, best);
+    fitness_->write(files_.fitness_row(c, stats));
+    c.evaluations_log_bytes = evaluations_->sync(durable);
+    c.fitness_log_bytes = fitness_->sync(durable);
+    write_checkpoint(c, checkpoint_link().string(), durable ? io::Durability::kSynced : io::Durability::kUnsynced);
+    if (durable) files_.write_results(c, best, "running");
+    written_evaluations_log_bytes_ = c.evaluations_log_bytes;
+    written_fitness_log_bytes_ = c.fitness_log_bytes;
+    report_progress(c, stats, rate);
+  }
+
+  // Waits for the writer (rethrowing its failure); the checkpoint in memory then records the
+  // logs' sizes as written.
+  void settle_files() {
+    writer_.wait();
+    ck_.evaluations_log_bytes = written_evaluations_log_bytes_;
+    ck_.fitness_log_bytes = written_fitness_log_bytes_;
+  }
+
+  void report_progress(const Checkpoint& c, const GenerationStats& stats, double rate) const {
     if (!options_.on_generation) return;
     RunProgress p;
-    p.generation = ck_.state.generation;
+    p.generation = c.state.generation;
     // jSO and L-SHADE have no generation limit: their budget is in evaluations.
-    p.max_generations = de_->shrinks() ? 0 : ck_.max_generations;
-    p.evaluations = ck_.state.evaluations;
+    p.max_generations = de_->shrinks() ? 0 : c.max_generations;
+    p.evaluations = c.state.evaluations;
     p.max_evaluations = de_->budget();
     for (const auto& o : files_.config().objectives) p.objectives.push_back(o.output);
     p.best = stats.best;
     p.feasible_fraction = stats.feasible;
     p.hypervolume = stats.hypervolume;
-    p.evaluations_per_second = static_cast<double>(session_evaluations_) / std::max(elapsed(), 1e-9);
-    const double rate = std::max(p.evaluations_per_second, 1e-9);
-    const double per_generation = static_cast<double>(ck_.state.population.size()) / rate;
+    p.evaluations_per_second = rate;
+    rate = std::max(rate, 1e-9);
+    const double per_generation = static_cast<double>(c.state.population.size()) / rate;
     // The nearer of the limits set (NaN when none is: a tolerance stop cannot be foreseen).
     p.seconds_left = kNaN;
     if (p.max_generations > 0)
-      p.seconds_left = (p.max_generations - ck_.state.generation) * per_generation;
+      p.seconds_left = (p.max_generations - c.state.generation) * per_generation;
     if (p.max_evaluations > 0)
       p.seconds_left = std::fmin(p.seconds_left,
-                                 static_cast<double>(p.max_evaluations - ck_.state.evaluations) / rate);
+                                 static_cast<double>(p.max_evaluations - c.state.evaluations) / rate);
     options_.on_generation(p);
   }
 
@@ -498,6 +529,10 @@ class Session {
   void record_failure(const std::string& why) noexcept {
     if (!de_ || ck_.state.population.empty()) return;
     try {
+      settle_files();
+    } catch (const std::exception&) {  // the writer's own failure: `why` is the run's
+    }
+    try {
       files_.write_results(ck_, de_->best_index(ck_.state), "failed", why);
     } catch (const std::exception&) {
     }
@@ -511,6 +546,9 @@ class Session {
   std::unique_ptr<opt::DifferentialEvolution> de_;
   std::unique_ptr<opt::Evaluator> evaluator_;
   std::unique_ptr<AppendLog> fitness_, evaluations_;
+  std::uint64_t written_fitness_log_bytes_ = 0, written_evaluations_log_bytes_ = 0;  // the logs' sizes
+                                                                                     // once written
+  BackgroundTask writer_;  // after what it writes with: it ends first
   std::chrono::steady_clock::time_point started_;
   double wall_before_ = 0.0, last_durable_ = -1e300;
   long long session_evaluations_ = 0;

@@ -1,0 +1,58 @@
+// The run layer's background task (see background_task.hpp).
+#include "background_task.hpp"
+
+#include <utility>
+
+namespace flapir::run::detail {
+
+BackgroundTask::BackgroundTask() : thread_([this] { loop(); }) {}
+
+BackgroundTask::~BackgroundTask() {
+  {
+    const std::lock_guard<std::mutex> lock(mutex_);
+    stopping_ = true;
+  }
+  wake_.notify_all();
+  thread_.join();
+}
+
+void BackgroundTask::start(std::function<void()> task) {
+  wait();
+  {
+    const std::lock_guard<std::mutex> lock(mutex_);
+    task_ = std::move(task);
+  }
+  wake_.notify_all();
+}
+
+void BackgroundTask::wait() {
+  std::unique_lock<std::mutex> lock(mutex_);
+  done_.wait(lock, [&] { return !task_; });
+  if (failure_) std::rethrow_exception(std::exchange(failure_, nullptr));
+}
+
+void BackgroundTask::loop() {
+  for (;;) {
+    std::function<void()> task;
+    {
+      std::unique_lock<std::mutex> lock(mutex_);
+      wake_.wait(lock, [&] { return stopping_ || task_; });
+      if (!task_) return;  // stopping, nothing in hand
+      task = task_;
+    }
+    std::exception_ptr failure;
+    try {
+      task();
+    } catch (...) {
+      failure = std::current_exception();
+    }
+    {
+      const std::lock_guard<std::mutex> lock(mutex_);
+      failure_ = failure;
+      task_ = nullptr;
+    }
+    done_.notify_all();
+  }
+}
+
+}  // namespace flapir::run::detail

@@ -1,0 +1,39 @@
+// One task at a time on a thread of its own (internal to the run layer): the run writes a
+// generation's logs, checkpoint and results on it while the next generation evaluates.
+#pragma once
+
+#include <condition_variable>
+#include <exception>
+#include <functional>
+#include <mutex>
+#include <thread>
+
+namespace flapir::run::detail {
+
+class BackgroundTask {
+ public:
+  // Starts the thread, idle.
+  BackgroundTask();
+  // Lets the task in hand end, then ends the thread; an exception it threw is dropped.
+  ~BackgroundTask();
+  BackgroundTask(const BackgroundTask&) = delete;
+  BackgroundTask& operator=(const BackgroundTask&) = delete;
+
+  // Waits for the task given before, then gives `task` to the thread and returns. When the
+  // task before threw, rethrows that (as wait()) and `task` is not started.
+  void start(std::function<void()> task);
+  // Returns once the last task given has ended; rethrows the exception it ended with (once).
+  void wait();
+
+ private:
+  void loop();
+
+  std::mutex mutex_;
+  std::condition_variable wake_, done_;
+  std::function<void()> task_;  // set from start() until the task has ended
+  std::exception_ptr failure_;
+  bool stopping_ = false;
+  std::thread thread_;  // last: started once the members above exist
+};
+
+}  // namespace flapir::run::detail

@@ -1,0 +1,64 @@
+// The run layer's background task: tasks in order, one at a time, failures rethrown once.
+#include "background_task.hpp"
+
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <chrono>
+#include <stdexcept>
+#include <thread>
+#include <vector>
+
+using flapir::run::detail::BackgroundTask;
+
+TEST(BackgroundTask, RunsTasksInOrderOneAtATimeOffTheCallingThread) {
+  std::vector<int> order;
+  std::atomic<int> running{0};
+  bool overlapped = false, on_caller = false;
+  const std::thread::id caller = std::this_thread::get_id();
+  {
+    BackgroundTask task;
+    for (int i = 0; i < 5; ++i)
+      task.start([&, i] {
+        overlapped = overlapped || running.fetch_add(1) != 0;
+        on_caller = on_caller || std::this_thread::get_id() == caller;
+        std::this_thread::sleep_for(std::chrono::milliseconds(2));
+        order.push_back(i);
+        running.fetch_sub(1);
+      });
+    task.wait();
+    EXPECT_EQ(order.size(), 5u);  // wait() returned after the last task
+  }
+  EXPECT_EQ(order, (std::vector<int>{0, 1, 2, 3, 4}));
+  EXPECT_FALSE(overlapped);
+  EXPECT_FALSE(on_caller);
+}
+
+TEST(BackgroundTask, AFailureIsRethrownOnceAndTheNextTaskIsNotStartedOnIt) {
+  BackgroundTask task;
+  task.start([] { throw std::runtime_error("cannot write fitness.csv: No space left on device"); });
+  bool ran = false;
+  try {
+    task.start([&] { ran = true; });
+    FAIL() << "start() did not rethrow the failure of the task before";
+  } catch (const std::runtime_error& e) {
+    EXPECT_STREQ(e.what(), "cannot write fitness.csv: No space left on device");
+  }
+  task.wait();  // rethrown once only
+  EXPECT_FALSE(ran);
+  task.start([&] { ran = true; });
+  task.wait();
+  EXPECT_TRUE(ran);
+}
+
+TEST(BackgroundTask, TheDestructorLetsTheTaskInHandEnd) {
+  bool ended = false;
+  {
+    BackgroundTask task;
+    task.start([&] {
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+      ended = true;
+    });
+  }
+  EXPECT_TRUE(ended);
+}
