@@ -10,13 +10,15 @@ a model of the efficiency at 64, 256 and 1024 ranks from the measured costs.
 
     scripts/cluster_scaling.py [--evaluations 2000] [--flapir build/flapir]
 
-The model of one generation of N designs on R ranks of T threads (guided self-scheduling as
-src/run/cluster.cpp does it, every rank equally fast, two chunks in flight per worker):
-    T_gen = sigma + t * ceil(N / (R T)) + (lambda + L_net) + (c_rank - 1) * w + 2 C tau
+The model of one generation of N designs on R ranks of T threads, every design taking t:
+    T_gen = sigma(N) + M + (lambda + L_net) + 2 C tau
     E     = (N t / (R T)) / T_gen
-sigma: rank 0's own work per generation outside the batch (DE step, logs, checkpoint), t: the
-evaluation time of one design, C: chunks per batch and c_rank: the most chunks one rank takes
-(from the scheduling rule), tau: rank 0's CPU time per message (send, or receive and unpack),
+M: the batch's makespan, simulated as src/run/cluster.cpp spreads it (schedule() below: the
+chunk rule, two chunks in flight per worker, a chunk taking ceil(size / T) t plus w), C: the
+chunks sent to workers.
+sigma(N): rank 0's own work per generation outside the batch (DE step, logs, checkpoint;
+measured at the default study's batch sizes and at a fixed population of 256), t: the
+evaluation time of one design, tau: rank 0's CPU time per message (send, or receive and unpack),
 lambda: a batch's first chunk's round trip beyond its evaluation (the polls' delays at the
 batch's start and end), w: a worker's wait for each further chunk (which was sent while it
 evaluated the one before: the network round trip is hidden while a chunk lasts longer than it).
@@ -24,6 +26,7 @@ sigma, t, tau, lambda and w are measured here (one host: shared memory); for a c
 network round trip L_net per batch is added (assumed below).
 """
 import argparse
+import heapq
 import math
 import os
 import re
@@ -35,14 +38,24 @@ from pathlib import Path
 
 ROOT = Path(__file__).resolve().parent.parent
 NETWORK_ROUND_TRIP_S = 20e-6  # assumed inter-node round trip of a small message (Ethernet/IB: 2-50 us)
+LARGE_POPULATION = 256  # the second study's batch size, for sigma's growth with N
+# (ranks, threads per rank) of the model: one thread per rank, and nodes of 32 cores
+LAYOUTS = ((64, 1), (256, 1), (1024, 1), (8, 32), (32, 32))
 
 
-def run_file(path, evaluations):
+def run_file(path, evaluations, population=0, generations=0):
+    """The default study with `evaluations` and no refinement; with `population`, classic DE
+    with that fixed population for `generations` instead (every batch `population` designs)."""
     text = (ROOT / "configs/default.yaml").read_text()
     text = text.replace("design: default_design.yaml", f"design: {ROOT / 'configs/default_design.yaml'}")
     text = re.sub(r"max_evaluations: 10050", f"max_evaluations: {evaluations}", text)
     text = re.sub(r"(refinement:.*\n\s+enabled:) true", r"\1 false", text)
     assert f"max_evaluations: {evaluations}" in text and "enabled: false" in text
+    if population:
+        text = re.sub(r"algorithm: lshade ", f"algorithm: classic\n  population: {population}\n"
+                      f"  generations: {generations}\n ", text)
+        text = text.replace(f"max_evaluations: {evaluations}", "max_evaluations: 0")
+        assert "algorithm: classic" in text
     path.write_text(text)
 
 
@@ -57,7 +70,8 @@ def measure(label, command, run_dir, cores):
     status = (run_dir / "status.yaml").read_text()
     evaluations = int(re.search(r"\bevaluations: (\d+)", status).group(1))
     stats = re.search(r"cluster: (\d+) designs in (\d+) batches over (\d+) ranks \((\d+) by the workers, in (\d+) "
-                      r"chunks\); rank 0 sent (\d+) and received (\d+) bytes .*batches ([\d.]+) s, of which "
+                      r"chunks\); rank 0 sent (\d+) and received (\d+) bytes .*; ([\d.]+) s between batches; "
+                      r"batches ([\d.]+) s, of which "
                       r"dispatching ([\d.]+) s \(([\d.]+) s of CPU\); ([\d.]+) us per first chunk's round trip "
                       r"beyond its evaluations, then ([\d.]+) us of waiting per chunk", done.stderr)
     fitness = (run_dir / "fitness.csv").read_text().splitlines()
@@ -67,23 +81,61 @@ def measure(label, command, run_dir, cores):
     if stats:
         keys = ["designs", "batches", "ranks", "remote", "chunks", "sent", "received"]
         row.update({k: int(v) for k, v in zip(keys, stats.groups()[:7])})
-        row["batch_s"], row["dispatch_s"], row["dispatch_cpu_s"] = (float(stats.group(i)) for i in (8, 9, 10))
-        row["first_round_trip_s"], row["wait_s"] = 1e-6 * float(stats.group(11)), 1e-6 * float(stats.group(12))
+        row["between_s"], row["batch_s"], row["dispatch_s"], row["dispatch_cpu_s"] = (
+            float(stats.group(i)) for i in (8, 9, 10, 11))
+        row["first_round_trip_s"], row["wait_s"] = 1e-6 * float(stats.group(12)), 1e-6 * float(stats.group(13))
     return row
 
 
-def guided_chunks(n, ranks, threads=1):
-    """Chunks per batch and the most one rank takes, by cluster.cpp's rule, ranks taking in turn."""
-    total = ranks * threads
-    remaining, chunks, per_rank, r = n, 0, [0] * ranks, 0
-    while remaining > 0:
+def schedule(n, ranks, threads, cost, wait):
+    """One batch of n designs of `cost` seconds on `ranks` ranks of `threads` threads as
+    src/run/cluster.cpp spreads it: the chunk rule, a second chunk in flight per worker while
+    designs remain for every thread (each further chunk started `wait` after the one before),
+    rank 0 taking its own as its runner frees. Returns the chunks sent to workers and the time
+    the last rank ends."""
+    total, remaining, messages = ranks * threads, n, 0
+
+    def take(worker):
+        nonlocal remaining, messages
+        if remaining == 0:
+            return 0
         share = -(-remaining * threads // (2 * total))
-        count = min(remaining, max(1, share))
+        count = min(remaining, -(-share // threads) * threads)
         remaining -= count
-        chunks += 1
-        per_rank[r] += 1
-        r = (r + 1) % ranks
-    return chunks, max(per_rank)
+        messages += 1 if worker else 0
+        return count
+
+    queued = {r: [] for r in range(1, ranks)}  # a worker's chunks sent, the one in hand first
+    for r in range(1, ranks):
+        count = take(True)
+        if count:
+            queued[r].append(count)
+    for r in range(1, ranks):  # a second chunk in flight while designs remain for every thread
+        if queued[r] and remaining >= total:
+            queued[r].append(take(True))
+    busy, last = [], 0.0  # (end of the chunk in hand, rank)
+    first = take(False)
+    if first:
+        heapq.heappush(busy, (math.ceil(first / threads) * cost, 0))
+    for r in range(1, ranks):
+        if queued[r]:
+            heapq.heappush(busy, (math.ceil(queued[r][0] / threads) * cost, r))
+    while busy:
+        now, r = heapq.heappop(busy)
+        last = max(last, now)
+        if r == 0:
+            count = take(False)
+            if count:
+                heapq.heappush(busy, (now + math.ceil(count / threads) * cost, 0))
+            continue
+        queued[r].pop(0)
+        if not queued[r] or remaining >= total:
+            count = take(True)
+            if count:
+                queued[r].append(count)
+        if queued[r]:
+            heapq.heappush(busy, (now + wait + math.ceil(queued[r][0] / threads) * cost, r))
+    return messages, last
 
 
 def main():
@@ -99,13 +151,17 @@ def main():
     shutil.copy(args.flapir, binary)
     rf = work / "run.yaml"
     run_file(rf, args.evaluations)
+    large = work / "run_population.yaml"  # sigma's growth with the population
+    run_file(large, 0, LARGE_POPULATION, 6)
     mpirun = ["mpirun", "--oversubscribe"]
     cases = [("1 process, 1 thread", [str(binary), "optimize", str(rf), "--threads", "1"], 1),
              ("1 process, 2 threads", [str(binary), "optimize", str(rf), "--threads", "2"], 2),
              ("mpirun -np 1, 1 thread", mpirun + ["-np", "1", str(binary), "optimize", str(rf), "--threads", "1"], 1),
              ("mpirun -np 2, 1 thread each", mpirun + ["-np", "2", str(binary), "optimize", str(rf), "--threads", "1"], 2),
              ("mpirun -np 4, 1 thread each (oversubscribed)",
-              mpirun + ["-np", "4", str(binary), "optimize", str(rf), "--threads", "1"], 2)]
+              mpirun + ["-np", "4", str(binary), "optimize", str(rf), "--threads", "1"], 2),
+             (f"mpirun -np 2, 1 thread each, classic DE, population {LARGE_POPULATION}, 6 generations",
+              mpirun + ["-np", "2", str(binary), "optimize", str(large), "--threads", "1"], 2)]
     rows = []
     for i, (label, command, cores) in enumerate(cases):
         run_dir = work / f"run{i}"
@@ -114,11 +170,17 @@ def main():
         rows.append(repeats[len(repeats) // 2])
         rows[-1]["range"] = (repeats[0]["wall"], repeats[-1]["wall"])
         print(f"{label}: {rows[-1]['wall']:.2f} s", file=sys.stderr)
-    identical = all(r["pareto"] == rows[0]["pareto"] for r in rows)
+    identical = all(r["pareto"] == rows[0]["pareto"] for r in rows[:5])
     base = rows[0]["wall"]
     t = base / rows[0]["evaluations"]  # one design, one thread (with the serial part: an upper bound)
     two = rows[3]
-    sigma = (two["run_wall"] - two["batch_s"]) / two["batches"]  # the run's own clock: no start-up
+    sigma = two["between_s"] / (two["batches"] - 1)
+    big = rows[5]
+    sigma_big = big["between_s"] / (big["batches"] - 1)
+    # sigma(N) = sigma_0 + sigma_1 N through the two runs' mean batch sizes
+    n_small, n_big = two["designs"] / two["batches"], big["designs"] / big["batches"]
+    sigma_1 = max(0.0, (sigma_big - sigma) / (n_big - n_small))
+    sigma_0 = max(0.0, sigma - sigma_1 * n_small)
     tau = two["dispatch_cpu_s"] / (2 * two["chunks"])
     latency, wait = two["first_round_trip_s"], two["wait_s"]
     out = ["# Cluster runs: parallel efficiency, measured and modelled", "",
@@ -130,38 +192,43 @@ def main():
            "| run | wall (s) | speed-up | efficiency per core | the run's own clock (s) | efficiency per core by it "
            "| bytes per design | bytes per generation |",
            "|---|---|---|---|---|---|---|---|"]
-    for r in rows:
-        speedup = base / r["wall"]
+    for i, r in enumerate(rows):
         per_design = per_gen = "-"
         if "sent" in r:
             total = r["sent"] + r["received"]
             per_design, per_gen = f"{total / r['designs']:.0f}", f"{total / r['batches']:.0f}"
-        own = rows[0]["run_wall"] / r["run_wall"] / r["cores"]
-        out.append(f"| {r['label']} | {r['wall']:.2f} ({r['range'][0]:.2f}-{r['range'][1]:.2f}) | {speedup:.2f} | {100 * speedup / r['cores']:.0f} % "
-                   f"| {r['run_wall']:.2f} | {100 * own:.0f} % | {per_design} | {per_gen} |")
+        speedup = efficiency = own = "-"
+        if i < 5:  # the default study's runs
+            speedup = f"{base / r['wall']:.2f}"
+            efficiency = f"{100 * base / r['wall'] / r['cores']:.0f} %"
+            own = f"{100 * rows[0]['run_wall'] / r['run_wall'] / r['cores']:.0f} %"
+        out.append(f"| {r['label']} | {r['wall']:.2f} ({r['range'][0]:.2f}-{r['range'][1]:.2f}) | {speedup} | {efficiency} "
+                   f"| {r['run_wall']:.2f} | {own} | {per_design} | {per_gen} |")
     out += ["", "Efficiency per core: speed-up over one process on one thread, divided by the cores used "
             "(at most 2 here). The run's own clock (fitness.csv's wall_time_s at the last generation) leaves out "
             "the start (mpirun starting the ranks, MPI_Init, reading the run) and the end. Bytes: what rank 0 sent and received (design vectors out; objectives, "
             "constraints, status and timing back).", "",
             "## Model", "",
-            f"Measured (2 ranks): t = {1e3 * t:.2f} ms per design, sigma = {1e3 * sigma:.2f} ms per generation, "
+            f"Measured (2 ranks): t = {1e3 * t:.2f} ms per design; sigma = {1e3 * sigma:.2f} ms per generation "
+            f"at {n_small:.1f} designs per batch and {1e3 * sigma_big:.2f} ms at {n_big:.0f}, so sigma(N) = "
+            f"{1e3 * sigma_0:.2f} ms + {1e6 * sigma_1:.2f} us x N; "
             f"tau = {1e6 * tau:.1f} us of rank 0's CPU time per message "
             f"({1e6 * two['dispatch_s'] / (2 * two['chunks']):.1f} us of wall time, preemption included), "
             f"a batch's first chunk's round trip beyond its evaluation lambda = {1e6 * latency:.0f} us (the polls' "
             f"delays: sleeps of up to 200 us at each end), then w = {1e6 * wait:.0f} us of waiting per further chunk "
             f"(two in flight); assumed network round trip between nodes L_net = {1e6 * NETWORK_ROUND_TRIP_S:.0f} us "
             f"per batch.", "",
-            "| design | ranks (1 thread each) | population N | chunks per batch | efficiency |", "|---|---|---|---|---|"]
+            "| design | ranks x threads | population N | chunks sent per batch | efficiency |", "|---|---|---|---|---|"]
     for name, cost in (("default", t), ("10 ms", 10e-3)):
-        for ranks in (64, 256, 1024):
-            for n in sorted({34, ranks, 4 * ranks}):
-                chunks, per_rank = guided_chunks(n, ranks)
-                t_gen = (sigma + cost * math.ceil(n / ranks) + latency + NETWORK_ROUND_TRIP_S + (per_rank - 1) * wait
-                         + 2 * chunks * tau)
-                e = n * cost / ranks / t_gen
-                busy = (" (N < ranks: idle ranks)" if n < ranks
+        for ranks, threads in LAYOUTS:
+            cores = ranks * threads
+            for n in sorted({34, cores, 4 * cores}):
+                chunks, makespan = schedule(n, ranks, threads, cost, wait)
+                t_gen = sigma_0 + sigma_1 * n + makespan + latency + NETWORK_ROUND_TRIP_S + 2 * chunks * tau
+                e = n * cost / cores / t_gen
+                busy = (" (N < threads: idle threads)" if n < cores
                         else " (goal >= 90 %: met)" if e >= 0.9 else " (goal >= 90 %: not met)")
-                out.append(f"| {name} | {ranks} | {n} | {chunks} | {100 * e:.0f} %{busy} |")
+                out.append(f"| {name} | {ranks} x {threads} | {n} | {chunks} | {100 * e:.0f} %{busy} |")
     Path(args.output).parent.mkdir(parents=True, exist_ok=True)
     Path(args.output).write_text("\n".join(out) + "\n")
     print("\n".join(out))

@@ -1,10 +1,12 @@
 // The cluster of an MPI job (see cluster.hpp): joining it, the workers' serve loop and rank
 // 0's evaluator that spreads each batch over the ranks. Only the main thread of a process
 // calls MPI (MPI_THREAD_FUNNELED); rank 0 evaluates its own chunks on a runner thread of its
-// own meanwhile. Waiting polls (MPI_Iprobe) with sleeps of at most kMaxPollSleep, since Open
-// MPI's blocking receive spins a core that rank 0's evaluation threads need. Each worker has
-// up to kChunksInFlight chunks sent to it at a time, so that its next chunk is there when it
-// finishes one: the polls' delays then fall at a batch's start and end only.
+// own meanwhile. Waiting polls (MPI_Iprobe), since Open MPI's blocking receive spins a core
+// for as long as it waits: rank 0 sleeps between polls (at most kMaxPollSleep) while its
+// runner evaluates and spins once the runner is idle; a worker spins for kWorkerSpin after
+// each message, then sleeps. Each worker has up to kChunksInFlight chunks sent to it at a
+// time, so that its next chunk is there when it finishes one: the polls' delays then fall at
+// a batch's start and end only.
 //
 // Built without MPI (FLAPIR_WITH_MPI 0), the cluster is always this process alone.
 #include "flapir/run/cluster.hpp"
@@ -18,6 +20,7 @@
 #include <cstdint>
 #include <cstdlib>
 #include <cstring>
+#include <deque>
 #include <filesystem>
 #include <mutex>
 #include <set>
@@ -67,6 +70,9 @@ namespace {
 
 constexpr auto kMaxPollSleep = std::chrono::microseconds(200);
 constexpr int kChunksInFlight = 2;
+// A worker spins this long after each message: its threads are idle, and its next chunk or
+// the next batch usually follows within rank 0's work between batches (about 0.5 ms).
+constexpr auto kWorkerSpin = std::chrono::microseconds(2000);
 
 enum Tag : int { kStart = 1, kReady, kFailed, kWork, kResult, kStopRequest, kEnd };
 
@@ -90,6 +96,7 @@ class Packer {
     bytes_.insert(bytes_.end(), text.begin(), text.end());
   }
   const std::vector<char>& bytes() const { return bytes_; }
+  std::vector<char> take() { return std::move(bytes_); }
 
  private:
   std::vector<char> bytes_;
@@ -153,17 +160,29 @@ bool receive_if_any(int source, Message* m) {
   return true;
 }
 
-// Sleeps between polls: 5 us, doubling up to kMaxPollSleep; reset when a message arrives.
+// The pause between polls: a yield of the core (spinning) for `spin` after the last message,
+// or whenever the caller says its core is free; otherwise a sleep of 5 us, doubling up to
+// kMaxPollSleep. reset() when a message arrives.
 class PollSleep {
  public:
-  void reset() { sleep_ = std::chrono::microseconds(5); }
-  void sleep() {
+  explicit PollSleep(std::chrono::microseconds spin = std::chrono::microseconds(0)) : spin_(spin) {}
+  void reset() {
+    sleep_ = std::chrono::microseconds(5);
+    last_ = std::chrono::steady_clock::now();
+  }
+  void sleep(bool spin_now = false) {
+    if (spin_now || (spin_.count() > 0 && std::chrono::steady_clock::now() - last_ < spin_)) {
+      std::this_thread::yield();
+      return;
+    }
     std::this_thread::sleep_for(sleep_);
     sleep_ = std::min(sleep_ * 2, std::chrono::duration_cast<std::chrono::microseconds>(kMaxPollSleep));
   }
 
  private:
   std::chrono::microseconds sleep_{5};
+  std::chrono::microseconds spin_;
+  std::chrono::steady_clock::time_point last_ = std::chrono::steady_clock::now();
 };
 
 // The CPU time this thread has used, in seconds.
@@ -208,7 +227,7 @@ class ClusterEvaluator final : public opt::Evaluator {
                    const std::string& run_dir, const std::string& config_hash)
       : cluster_(cluster), problem_(problem), local_(problem, threads),
         threads_(static_cast<std::size_t>(cluster.size()), 0), awaiting_first_(threads_.size(), false),
-        sent_at_(threads_.size()) {
+        sent_at_(threads_.size()), work_in_flight_(threads_.size()) {
     threads_[0] = threads;
     start_workers(requested_threads, run_dir, config_hash);
     for (int t : threads_) total_threads_ += t;
@@ -230,6 +249,9 @@ class ClusterEvaluator final : public opt::Evaluator {
                                         std::vector<double>* seconds) const override {
     const std::lock_guard<std::mutex> one_batch(serial_);
     const auto started = std::chrono::steady_clock::now();
+    ClusterStatistics& stats = cluster_.statistics_;
+    if (stats.batches > 0)
+      stats.between_batches_seconds += std::chrono::duration<double>(started - last_batch_end_).count();
     std::vector<opt::Evaluation> out(xs.size());
     std::vector<double> times(xs.size(), 0.0);
     {
@@ -239,7 +261,6 @@ class ClusterEvaluator final : public opt::Evaluator {
       times_ = &times;
       next_ = 0;
     }
-    ClusterStatistics& stats = cluster_.statistics_;
     const auto seconds_since = [](std::chrono::steady_clock::time_point t) {
       return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
     };
@@ -269,7 +290,12 @@ class ClusterEvaluator final : public opt::Evaluator {
     while (outstanding > 0 && failure.empty()) {
       const auto polled = std::chrono::steady_clock::now();
       if (!receive_if_any(MPI_ANY_SOURCE, &m)) {
-        poll.sleep();
+        bool runner_idle;  // then its core is free: spin
+        {
+          const std::lock_guard<std::mutex> lock(mutex_);
+          runner_idle = !local_busy_;
+        }
+        poll.sleep(runner_idle);
         continue;
       }
       const double cpu_polled = thread_cpu_seconds();
@@ -280,6 +306,7 @@ class ClusterEvaluator final : public opt::Evaluator {
           --outstanding;
           const StoredChunk chunk = store_results(m, out, times);
           const auto source = static_cast<std::size_t>(m.source);
+          work_in_flight_[source].pop_front();
           if (awaiting_first_[source]) {
             double evaluating = 0.0;
             for (std::size_t i = chunk.first; i < chunk.first + chunk.count; ++i) evaluating += times[i];
@@ -317,6 +344,7 @@ class ClusterEvaluator final : public opt::Evaluator {
     ++stats.batches;
     stats.designs += static_cast<long long>(xs.size());
     stats.batch_seconds += seconds_since(started);
+    last_batch_end_ = std::chrono::steady_clock::now();
     if (seconds) *seconds = std::move(times);
     return out;
   }
@@ -371,24 +399,28 @@ class ClusterEvaluator final : public opt::Evaluator {
   }
 
   // The next chunk for a rank with `threads` threads: [first, first + count), count 0 when
-  // the batch is taken. Called with mutex_ held.
+  // the batch is taken; a multiple of `threads` designs while that many remain (the rank
+  // evaluates a chunk on its threads at once). Called with mutex_ held.
   std::pair<std::size_t, std::size_t> take_chunk(int threads) const {
     const std::size_t remaining = xs_->size() - next_;
     if (remaining == 0) return {next_, 0};
-    const std::size_t share = (remaining * static_cast<std::size_t>(threads) +
-                               2 * static_cast<std::size_t>(total_threads_) - 1) /
-                              (2 * static_cast<std::size_t>(total_threads_));
-    const std::size_t count = std::min(remaining, std::max<std::size_t>(1, share));
+    const auto t = static_cast<std::size_t>(threads), total = static_cast<std::size_t>(total_threads_);
+    const std::size_t share = (remaining * t + 2 * total - 1) / (2 * total);
+    const std::size_t count = std::min(remaining, (share + t - 1) / t * t);  // whole rounds of its threads
     const std::size_t first = next_;
     next_ += count;
     return {first, count};
   }
 
-  // Sends worker `w` its next chunk; false when the batch is taken.
+  // Sends worker `w` its next chunk; false when none was sent: the batch is taken, or `w`
+  // has a chunk in flight and fewer designs remain than the cluster has threads (queued behind
+  // a busy worker they could keep another rank idle).
   bool send_chunk(int w) const {
     std::pair<std::size_t, std::size_t> chunk;
     {
       const std::lock_guard<std::mutex> lock(mutex_);
+      const bool busy = !work_in_flight_[static_cast<std::size_t>(w)].empty();
+      if (busy && xs_->size() - next_ < static_cast<std::size_t>(total_threads_)) return false;
       chunk = take_chunk(threads_[static_cast<std::size_t>(w)]);
     }
     if (chunk.second == 0) return false;
@@ -396,7 +428,16 @@ class ClusterEvaluator final : public opt::Evaluator {
     work.put(static_cast<std::uint64_t>(chunk.first));
     work.put(static_cast<std::uint64_t>(chunk.second));
     for (std::size_t i = chunk.first; i < chunk.first + chunk.second; ++i) work.put_doubles((*xs_)[i]);
-    send(w, kWork, work, &cluster_.statistics_.bytes_sent);
+    // Sent without waiting (a large chunk waits for its worker to finish the one before); the
+    // buffer is kept until the chunk's results arrive, which says the send is complete
+    // (MPI_Request_free, MPI 3.1 section 3.7.3).
+    std::deque<std::vector<char>>& queued = work_in_flight_[static_cast<std::size_t>(w)];
+    queued.push_back(work.take());
+    MPI_Request request;
+    MPI_Isend(queued.back().data(), static_cast<int>(queued.back().size()), MPI_BYTE, w, kWork, MPI_COMM_WORLD,
+              &request);
+    MPI_Request_free(&request);
+    cluster_.statistics_.bytes_sent += static_cast<long long>(queued.back().size());
     ++cluster_.statistics_.chunks;
     cluster_.statistics_.designs_remote += static_cast<long long>(chunk.second);
     return true;
@@ -469,6 +510,8 @@ class ClusterEvaluator final : public opt::Evaluator {
   int total_threads_ = 0;
   mutable std::vector<bool> awaiting_first_;  // per rank: no result of this batch has come yet
   mutable std::vector<std::chrono::steady_clock::time_point> sent_at_;  // per rank: its first chunk's sending
+  mutable std::chrono::steady_clock::time_point last_batch_end_;
+  mutable std::vector<std::deque<std::vector<char>>> work_in_flight_;  // per rank: its chunks' messages
   mutable std::mutex serial_;  // one batch at a time
   mutable std::mutex mutex_;   // guards the batch in flight and the runner's state below
   mutable std::condition_variable wake_, done_;
@@ -508,7 +551,7 @@ int Cluster::serve() {
   std::unique_ptr<detail::RunFiles> files;
   std::unique_ptr<opt::BatchEvaluator> evaluator;  // over files->problem(); destroyed first
   bool forwarded = false;
-  PollSleep poll;
+  PollSleep poll(kWorkerSpin);
   Message m;
   auto idle_since = std::chrono::steady_clock::now();  // when this worker last sent rank 0 anything
   for (;;) {

@@ -11,16 +11,18 @@
 //   work   a chunk of a batch: its first index and its design vectors. The worker evaluates
 //          it with its BatchEvaluator and sends back the results, bit for bit (results are
 //          placed by index, so they do not depend on which rank evaluated which design), with
-//          how long it waited for the chunk. A worker has up to two chunks sent to it at a
-//          time: the next one is there when it finishes one, and rank 0 sends another on each
-//          result.
+//          how long it waited for the chunk. Rank 0 answers each result with the worker's
+//          next chunk (see below: a worker may have two in flight).
 //   end    the exit code every rank exits with.
 // A worker that receives SIGINT, SIGTERM, SIGUSR1 or SIGUSR2 forwards it to rank 0 as a stop
 // request; rank 0 stops the run after the generation in flight, as for its own signals.
 //
 // Load balancing is dynamic (guided self-scheduling): each idle rank takes the next chunk of
-// the batch, sized to its share of the threads of the remaining designs, halved, and at least
-// one design, so chunks shrink as the batch drains and a slow design delays one chunk only.
+// the batch, sized to its share of the threads of the remaining designs, halved, and rounded
+// up to a multiple of the rank's threads (it evaluates a chunk at a time on all of them), so
+// chunks shrink as the batch drains and a slow design delays one chunk only. A worker has a
+// second chunk sent to it while the first is in hand, so that it is there when it finishes
+// the first, as long as designs remain for every thread of the cluster.
 //
 // What MPI allows for a lost rank: Open MPI 4.1 has no fault tolerance (no ULFM), so when a
 // rank dies, mpirun terminates every rank (SIGTERM, then SIGKILL after its
@@ -46,6 +48,8 @@ struct ClusterStatistics {
   long long bytes_sent = 0;       // by rank 0: start, work and end messages
   long long bytes_received = 0;   // by rank 0: ready, result and stop messages
   double batch_seconds = 0.0;     // wall time inside batches
+  double between_batches_seconds = 0.0;  // from the end of each batch to the start of the next
+                                         // (rank 0's own work: the DE step, logs, checkpoint)
   double dispatch_seconds = 0.0;  // of which rank 0's main thread spent sending chunks and
                                   // receiving and unpacking results (not waiting)
   double dispatch_cpu_seconds = 0.0;  // the CPU time of that (less than dispatch_seconds when
