@@ -66,7 +66,8 @@ DifferentialEvolution::DifferentialEvolution(const Problem& problem, DeSettings 
       s_(settings),
       lo_(problem.lower_bounds()),
       hi_(problem.upper_bounds()),
-      integer_(problem.integer_variables()) {
+      integer_(problem.integer_variables()),
+      any_integer_(std::find(integer_.begin(), integer_.end(), true) != integer_.end()) {
   const std::string error = s_.validate();
   if (!error.empty()) throw std::invalid_argument(error);
   const std::size_t d = problem.dimension();
@@ -105,6 +106,7 @@ int DifferentialEvolution::initial_population(const DeSettings& settings, std::s
 }
 
 void DifferentialEvolution::round_integers(std::vector<double>& x) const {
+  if (!any_integer_) return;
   for (std::size_t j = 0; j < x.size(); ++j)
     if (integer_[j]) x[j] = std::clamp(std::round(x[j]), std::ceil(lo_[j]), std::floor(hi_[j]));
 }

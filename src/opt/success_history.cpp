@@ -196,14 +196,19 @@ void DifferentialEvolution::step_success_history(DeState& state, const Evaluator
 
   // Selection, with the successful parameters and their weights.
   std::vector<double> good_f, good_cr, weight;
+  good_f.reserve(n);
+  good_cr.reserve(n);
+  weight.reserve(n);
   bool finite = true;
   for (std::size_t i = 0; i < n; ++i) {
     if (better(state.population[i].evaluation, evals[i])) continue;
-    Individual trial{xs[i], evals[i], fs[i], crs[i]};
-    if (better(evals[i], state.population[i].evaluation)) {
+    // The record keeps the trials: copies then, moves without one.
+    Individual trial = record ? Individual{xs[i], evals[i], fs[i], crs[i]}
+                              : Individual{std::move(xs[i]), std::move(evals[i]), fs[i], crs[i]};
+    if (better(trial.evaluation, state.population[i].evaluation)) {
       good_f.push_back(fs[i]);
       good_cr.push_back(crs[i]);
-      weight.push_back(improvement(state.population[i].evaluation, evals[i]));
+      weight.push_back(improvement(state.population[i].evaluation, trial.evaluation));
       finite = finite && std::isfinite(weight.back()) && weight.back() > 0.0;
       state.archive.push_back(std::move(state.population[i]));
     }
@@ -243,10 +248,17 @@ void DifferentialEvolution::step_success_history(DeState& state, const Evaluator
     state.population = std::move(next);
   }
   const std::size_t capacity = archive_capacity(p, state.population.size());
-  Random cut(s_.seed, static_cast<std::uint64_t>(g), kArchiveStream);
-  while (state.archive.size() > capacity)
-    state.archive.erase(state.archive.begin() +
-                        static_cast<std::ptrdiff_t>(cut.below(state.archive.size())));
+  if (state.archive.size() > capacity) {
+    // Random members go one at a time (each draw over those left), on their indices; the
+    // members left then move up once, in order.
+    Random cut(s_.seed, static_cast<std::uint64_t>(g), kArchiveStream);
+    std::vector<std::size_t> left(state.archive.size());
+    std::iota(left.begin(), left.end(), 0);
+    while (left.size() > capacity) left.erase(left.begin() + static_cast<std::ptrdiff_t>(cut.below(left.size())));
+    for (std::size_t w = 0; w < left.size(); ++w)
+      if (left[w] != w) state.archive[w] = std::move(state.archive[left[w]]);
+    state.archive.erase(state.archive.begin() + static_cast<std::ptrdiff_t>(left.size()), state.archive.end());
+  }
   state.generation = g;
   if (record) *record = {std::move(xs), std::move(evals), std::move(seconds)};
 }

@@ -9,12 +9,13 @@
 // machine costs at most the last second of generations; pareto.csv, best.yaml and status.yaml
 // are rewritten then too. (Syncing every generation cost 13 % of the default run's time.)
 //
-// A generation's files are written on a thread of their own (BackgroundTask) while the next
-// generation evaluates, from a copy of the checkpoint taken when the generation ended: one
-// generation in flight, its writing waited for before the next one's starts, before the
-// refinement, at a stop and at the end. A writing that fails ends the run when it is waited
-// for, with the checkpoint of the generation before it on disk. (Written in line, a
-// generation's files cost rank 0 of a cluster run 12 us per design while every rank waited.)
+// A generation's progress is reported as it ends; its files are written on a thread of their
+// own (BackgroundTask) while the next generation evaluates, from a copy of the checkpoint taken when the generation ended
+// (assigned over the previous one, so its vectors' memory is reused): one generation in
+// flight, its writing waited for before the next one's starts, before the refinement, at a
+// stop and at the end. A writing that fails ends the run when it is waited for, with the
+// checkpoint of the generation before it on disk. (Written in line, a generation's files cost
+// rank 0 of a cluster run 12 us per design while every rank waited.)
 #include "flapir/run/optimization_run.hpp"
 
 #include <yaml-cpp/yaml.h>
@@ -375,8 +376,7 @@ class Session {
     }
     fitness_ = std::make_unique<AppendLog>(dir_ / "fitness.csv");
     evaluations_ = std::make_unique<AppendLog>(dir_ / "evaluations.csv");
-    written_fitness_log_bytes_ = ck_.fitness_log_bytes;
-    written_evaluations_log_bytes_ = ck_.evaluations_log_bytes;
+    written_ = ck_;  // the logs' sizes as opened
     wall_before_ = ck_.wall_time_s;
   }
 
@@ -398,7 +398,15 @@ class Session {
     return true;
   }
 
-  // Hands a generation's logs, checkpoint and (at durable points) results to the writer.
+  // What the writer needs of a generation besides the checkpoint.
+  struct GenerationFiles {
+    opt::GenerationRecord record;
+    GenerationStats stats;
+    std::size_t best = 0;
+  };
+
+  // Reports a generation's progress (here, so that a stop it asks for comes before the next
+  // generation) and hands its logs, checkpoint and (at durable points) results to the writer.
   void commit_generation(opt::GenerationRecord record) {
     const double now = elapsed();
     ck_.wall_time_s = wall_before_ + now;
@@ -406,40 +414,40 @@ class Session {
     const bool durable = now - last_durable_ >= kDurableInterval || !ck_.state.stop_reason.empty();
     if (durable) last_durable_ = now;
     session_evaluations_ += static_cast<long long>(record.x.size());
-    const double rate = static_cast<double>(session_evaluations_) / std::max(now, 1e-9);
+    // std::function needs a copyable callable: this is shared, not copied again.
+    auto generation = std::make_shared<GenerationFiles>();
+    generation->best = de_->best_index(ck_.state);
+    generation->stats = files_.statistics(ck_, generation->best);
+    generation->record = std::move(record);
+    report_progress(generation->stats, static_cast<double>(session_evaluations_) / std::max(now, 1e-9));
     settle_files();
-    // std::function needs a copyable callable: the copies are shared, not copied again.
-    auto generation = std::make_shared<Checkpoint>(ck_);
-    auto rows = std::make_shared<opt::GenerationRecord>(std::move(record));
-    writer_.start([this, generation, rows, durable, rate] { write_generation(*generation, *rows, durable, rate); });
+    written_ = ck_;  // assigned over the last copy, reusing its vectors' memory
+    writer_.start([this, generation, durable] { write_generation(written_, *generation, durable); });
   }
 
-  // On the writer: the files of generation `c` (its log sizes set here), `rate` evaluations
-  // per second for the progress report.
-  void write_generation(Checkpoint& c, const opt::GenerationRecord& record, bool durable, double rate) {
-    const std::size_t best = de_->best_index(c.state);
-    evaluations_->write(files_.evaluation_rows(c.state.generation, "de", record));
-    const GenerationStats stats = files_.statistics(c, best);
-    fitness_->write(files_.fitness_row(c, stats));
+  // On the writer: the files of generation `c` (its log sizes set here, which settle_files()
+  // reads).
+  void write_generation(Checkpoint& c, const GenerationFiles& g, bool durable) {
+    evaluations_->write(files_.evaluation_rows(c.state.generation, "de", g.record));
+    fitness_->write(files_.fitness_row(c, g.stats));
     c.evaluations_log_bytes = evaluations_->sync(durable);
     c.fitness_log_bytes = fitness_->sync(durable);
     write_checkpoint(c, checkpoint_link().string(), durable ? io::Durability::kSynced : io::Durability::kUnsynced);
-    if (durable) files_.write_results(c, best, "running");
-    written_evaluations_log_bytes_ = c.evaluations_log_bytes;
-    written_fitness_log_bytes_ = c.fitness_log_bytes;
-    report_progress(c, stats, rate);
+    if (durable) files_.write_results(c, g.best, "running");
   }
 
   // Waits for the writer (rethrowing its failure); the checkpoint in memory then records the
   // logs' sizes as written.
   void settle_files() {
     writer_.wait();
-    ck_.evaluations_log_bytes = written_evaluations_log_bytes_;
-    ck_.fitness_log_bytes = written_fitness_log_bytes_;
+    ck_.evaluations_log_bytes = written_.evaluations_log_bytes;
+    ck_.fitness_log_bytes = written_.fitness_log_bytes;
   }
 
-  void report_progress(const Checkpoint& c, const GenerationStats& stats, double rate) const {
+  // The progress after the generation in ck_, at `rate` evaluations per second.
+  void report_progress(const GenerationStats& stats, double rate) const {
     if (!options_.on_generation) return;
+    const Checkpoint& c = ck_;
     RunProgress p;
     p.generation = c.state.generation;
     // jSO and L-SHADE have no generation limit: their budget is in evaluations.
@@ -546,8 +554,7 @@ class Session {
   std::unique_ptr<opt::DifferentialEvolution> de_;
   std::unique_ptr<opt::Evaluator> evaluator_;
   std::unique_ptr<AppendLog> fitness_, evaluations_;
-  std::uint64_t written_fitness_log_bytes_ = 0, written_evaluations_log_bytes_ = 0;  // the logs' sizes
-                                                                                     // once written
+  Checkpoint written_;  // the writer's copy of the generation it writes (and the logs' sizes after it)
   BackgroundTask writer_;  // after what it writes with: it ends first
   std::chrono::steady_clock::time_point started_;
   double wall_before_ = 0.0, last_durable_ = -1e300;

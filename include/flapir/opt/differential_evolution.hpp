@@ -193,6 +193,7 @@ class DifferentialEvolution {
   DeSettings s_;
   std::vector<double> lo_, hi_;
   std::vector<bool> integer_;
+  bool any_integer_ = false;  // some variable is an integer
   int population_;
   long long budget_ = 0;
 };
