@@ -10,12 +10,12 @@
 // are rewritten then too. (Syncing every generation cost 13 % of the default run's time.)
 //
 // A generation's progress is reported as it ends; its files are written on a thread of their
-// own (BackgroundTask) while the next generation evaluates, from a copy of the checkpoint taken when the generation ended
-// (assigned over the previous one, so its vectors' memory is reused): one generation in
-// flight, its writing waited for before the next one's starts, before the refinement, at a
-// stop and at the end. A writing that fails ends the run when it is waited for, with the
-// checkpoint of the generation before it on disk. (Written in line, a generation's files cost
-// rank 0 of a cluster run 12 us per design while every rank waited.)
+// own (BackgroundTask) while the next generation evaluates, from a copy of the checkpoint
+// taken when the generation ended (assigned over the previous one, so its vectors' memory is
+// reused): one generation in flight, its writing waited for before the next one's starts,
+// before the refinement, at a stop and at the end. A writing that fails ends the run when it
+// is waited for, with the checkpoint of the generation before it on disk. (Written in line, a
+// generation's files cost rank 0 of a cluster run 12 us per design while every rank waited.)
 #include "flapir/run/optimization_run.hpp"
 
 #include <yaml-cpp/yaml.h>
@@ -444,15 +444,14 @@ class Session {
     ck_.fitness_log_bytes = written_.fitness_log_bytes;
   }
 
-  // The progress after the generation in ck_, at `rate` evaluations per second.
+  // The progress after the generation just ended, at `rate` evaluations per second.
   void report_progress(const GenerationStats& stats, double rate) const {
     if (!options_.on_generation) return;
-    const Checkpoint& c = ck_;
     RunProgress p;
-    p.generation = c.state.generation;
+    p.generation = ck_.state.generation;
     // jSO and L-SHADE have no generation limit: their budget is in evaluations.
-    p.max_generations = de_->shrinks() ? 0 : c.max_generations;
-    p.evaluations = c.state.evaluations;
+    p.max_generations = de_->shrinks() ? 0 : ck_.max_generations;
+    p.evaluations = ck_.state.evaluations;
     p.max_evaluations = de_->budget();
     for (const auto& o : files_.config().objectives) p.objectives.push_back(o.output);
     p.best = stats.best;
@@ -460,14 +459,14 @@ class Session {
     p.hypervolume = stats.hypervolume;
     p.evaluations_per_second = rate;
     rate = std::max(rate, 1e-9);
-    const double per_generation = static_cast<double>(c.state.population.size()) / rate;
+    const double per_generation = static_cast<double>(ck_.state.population.size()) / rate;
     // The nearer of the limits set (NaN when none is: a tolerance stop cannot be foreseen).
     p.seconds_left = kNaN;
     if (p.max_generations > 0)
-      p.seconds_left = (p.max_generations - c.state.generation) * per_generation;
+      p.seconds_left = (p.max_generations - ck_.state.generation) * per_generation;
     if (p.max_evaluations > 0)
       p.seconds_left = std::fmin(p.seconds_left,
-                                 static_cast<double>(p.max_evaluations - c.state.evaluations) / rate);
+                                 static_cast<double>(p.max_evaluations - ck_.state.evaluations) / rate);
     options_.on_generation(p);
   }
 
@@ -538,7 +537,7 @@ class Session {
     if (!de_ || ck_.state.population.empty()) return;
     try {
       settle_files();
-    } catch (const std::exception&) {  // the writer's own failure: `why` is the run's
+    } catch (...) {  // the writer's own failure: `why` is the run's
     }
     try {
       files_.write_results(ck_, de_->best_index(ck_.state), "failed", why);
