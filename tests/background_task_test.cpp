@@ -1,4 +1,5 @@
-// The run layer's background task: tasks in order, one at a time, failures rethrown once.
+// The run layer's background task: tasks in order, one at a time, failures rethrown once,
+// idle() while no task is in hand.
 #include "background_task.hpp"
 
 #include <gtest/gtest.h>
@@ -61,4 +62,17 @@ TEST(BackgroundTask, TheDestructorLetsTheTaskInHandEnd) {
     });
   }
   EXPECT_TRUE(ended);
+}
+
+TEST(BackgroundTask, IsIdleUntilATaskIsGivenAndOnceItHasEnded) {
+  BackgroundTask task;
+  EXPECT_TRUE(task.idle());
+  std::atomic<bool> release{false};
+  task.start([&] {
+    while (!release.load()) std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  });
+  EXPECT_FALSE(task.idle());
+  release.store(true);
+  task.wait();
+  EXPECT_TRUE(task.idle());
 }

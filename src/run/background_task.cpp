@@ -31,18 +31,23 @@ void BackgroundTask::wait() {
   if (failure_) std::rethrow_exception(std::exchange(failure_, nullptr));
 }
 
+bool BackgroundTask::idle() {
+  const std::lock_guard<std::mutex> lock(mutex_);
+  return !task_;
+}
+
 void BackgroundTask::loop() {
   for (;;) {
-    std::function<void()> task;
     {
       std::unique_lock<std::mutex> lock(mutex_);
       wake_.wait(lock, [&] { return stopping_ || task_; });
       if (!task_) return;  // stopping, nothing in hand
-      task = task_;
     }
+    // Called outside the lock: start() waits for it to end before replacing it, and the
+    // other callers only test it under the lock.
     std::exception_ptr failure;
     try {
-      task();
+      task_();
     } catch (...) {
       failure = std::current_exception();
     }

@@ -1,5 +1,6 @@
 // One task at a time on a thread of its own (internal to the run layer): the run writes a
-// generation's logs, checkpoint and results on it while the next generation evaluates.
+// generation's logs, checkpoint and results on it while the next generation evaluates, and
+// rank 0 of a cluster run evaluates its share of each batch on one while it talks MPI.
 #pragma once
 
 #include <condition_variable>
@@ -24,13 +25,15 @@ class BackgroundTask {
   void start(std::function<void()> task);
   // Returns once the last task given has ended; rethrows the exception it ended with (once).
   void wait();
+  // True when no task is in hand (the last one given has ended).
+  bool idle();
 
  private:
   void loop();
 
   std::mutex mutex_;
   std::condition_variable wake_, done_;
-  std::function<void()> task_;  // set from start() until the task has ended
+  std::function<void()> task_;  // set from start() until the task has ended (run in place)
   std::exception_ptr failure_;
   bool stopping_ = false;
   std::thread thread_;  // last: started once the members above exist

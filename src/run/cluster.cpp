@@ -16,7 +16,6 @@
 
 #include <algorithm>
 #include <chrono>
-#include <condition_variable>
 #include <cstdint>
 #include <cstdlib>
 #include <cstring>
@@ -28,6 +27,7 @@
 #include <thread>
 #include <vector>
 
+#include "background_task.hpp"
 #include "flapir/opt/batch_evaluator.hpp"
 
 #if FLAPIR_WITH_MPI
@@ -231,16 +231,6 @@ class ClusterEvaluator final : public opt::Evaluator {
     threads_[0] = threads;
     start_workers(requested_threads, run_dir, config_hash);
     for (int t : threads_) total_threads_ += t;
-    runner_ = std::thread([this] { run_local_chunks(); });
-  }
-
-  ~ClusterEvaluator() override {
-    {
-      const std::lock_guard<std::mutex> lock(mutex_);
-      stopping_ = true;
-    }
-    wake_.notify_all();
-    runner_.join();
   }
 
   const opt::Problem& problem() const override { return problem_; }
@@ -257,8 +247,6 @@ class ClusterEvaluator final : public opt::Evaluator {
     {
       const std::lock_guard<std::mutex> lock(mutex_);
       xs_ = &xs;
-      out_ = &out;
-      times_ = &times;
       next_ = 0;
     }
     const auto seconds_since = [](std::chrono::steady_clock::time_point t) {
@@ -279,23 +267,13 @@ class ClusterEvaluator final : public opt::Evaluator {
     }
     stats.dispatch_seconds += seconds_since(started);
     stats.dispatch_cpu_seconds += thread_cpu_seconds() - cpu_started;
-    {
-      const std::lock_guard<std::mutex> lock(mutex_);
-      local_busy_ = true;
-      ++batch_number_;
-    }
-    wake_.notify_all();
+    runner_.start([this, &out, &times] { evaluate_local_chunks(out, times); });
     PollSleep poll;
     Message m;
     while (outstanding > 0 && failure.empty()) {
       const auto polled = std::chrono::steady_clock::now();
       if (!receive_if_any(MPI_ANY_SOURCE, &m)) {
-        bool runner_idle;  // then its core is free: spin
-        {
-          const std::lock_guard<std::mutex> lock(mutex_);
-          runner_idle = !local_busy_;
-        }
-        poll.sleep(runner_idle);
+        poll.sleep(runner_.idle());  // spinning once the runner's core is free
         continue;
       }
       const double cpu_polled = thread_cpu_seconds();
@@ -329,11 +307,8 @@ class ClusterEvaluator final : public opt::Evaluator {
       stats.dispatch_seconds += seconds_since(polled);  // the receive, the unpacking, the next send
       stats.dispatch_cpu_seconds += thread_cpu_seconds() - cpu_polled;
     }
-    {  // the runner holds pointers into this batch until it has left it
-      std::unique_lock<std::mutex> lock(mutex_);
-      done_.wait(lock, [&] { return !local_busy_; });
-      xs_ = nullptr;
-    }
+    runner_.wait();  // it holds pointers into this batch until it has left it
+    xs_ = nullptr;
     if (!failure.empty()) throw std::runtime_error(failure);
     while (receive_if_any(MPI_ANY_SOURCE, &m)) {  // stop requests sent since the last result
       stats.bytes_received += static_cast<long long>(m.bytes.size());
@@ -471,35 +446,24 @@ class ClusterEvaluator final : public opt::Evaluator {
     cluster_.stop_signal_->compare_exchange_strong(expected, in.get<std::int32_t>());
   }
 
-  // Rank 0's share of each batch, on its own thread (it calls no MPI).
-  void run_local_chunks() {
-    std::uint64_t seen = 0;
+  // Rank 0's share of the batch in flight, on the runner (it calls no MPI): chunks until
+  // none is left, their results placed in `out` and `times`.
+  void evaluate_local_chunks(std::vector<opt::Evaluation>& out, std::vector<double>& times) const {
     for (;;) {
+      std::pair<std::size_t, std::size_t> chunk;
       {
-        std::unique_lock<std::mutex> lock(mutex_);
-        wake_.wait(lock, [&] { return stopping_ || batch_number_ != seen; });
-        if (stopping_) return;
-        seen = batch_number_;
+        const std::lock_guard<std::mutex> lock(mutex_);
+        chunk = take_chunk(threads_[0]);
       }
-      for (;;) {
-        std::pair<std::size_t, std::size_t> chunk;
-        {
-          const std::lock_guard<std::mutex> lock(mutex_);
-          chunk = take_chunk(threads_[0]);
-        }
-        if (chunk.second == 0) break;
-        const auto begin = xs_->begin() + static_cast<std::ptrdiff_t>(chunk.first);
-        const std::vector<std::vector<double>> xs(begin, begin + static_cast<std::ptrdiff_t>(chunk.second));
-        std::vector<double> seconds;
-        std::vector<opt::Evaluation> results = local_.evaluate(xs, &seconds);
-        for (std::size_t i = 0; i < chunk.second; ++i) {
-          (*out_)[chunk.first + i] = std::move(results[i]);
-          (*times_)[chunk.first + i] = seconds[i];
-        }
+      if (chunk.second == 0) return;
+      const auto begin = xs_->begin() + static_cast<std::ptrdiff_t>(chunk.first);
+      const std::vector<std::vector<double>> xs(begin, begin + static_cast<std::ptrdiff_t>(chunk.second));
+      std::vector<double> seconds;
+      std::vector<opt::Evaluation> results = local_.evaluate(xs, &seconds);
+      for (std::size_t i = 0; i < chunk.second; ++i) {
+        out[chunk.first + i] = std::move(results[i]);
+        times[chunk.first + i] = seconds[i];
       }
-      const std::lock_guard<std::mutex> lock(mutex_);
-      local_busy_ = false;
-      done_.notify_one();
     }
   }
 
@@ -513,16 +477,10 @@ class ClusterEvaluator final : public opt::Evaluator {
   mutable std::chrono::steady_clock::time_point last_batch_end_;
   mutable std::vector<std::deque<std::vector<char>>> work_in_flight_;  // per rank: its chunks' messages
   mutable std::mutex serial_;  // one batch at a time
-  mutable std::mutex mutex_;   // guards the batch in flight and the runner's state below
-  mutable std::condition_variable wake_, done_;
+  mutable std::mutex mutex_;   // guards the batch's designs and the next one to take
   mutable const std::vector<std::vector<double>>* xs_ = nullptr;
-  mutable std::vector<opt::Evaluation>* out_ = nullptr;
-  mutable std::vector<double>* times_ = nullptr;
-  mutable std::size_t next_ = 0;           // the first design not yet taken
-  mutable std::uint64_t batch_number_ = 0; // incremented per batch; the runner waits for a change
-  mutable bool local_busy_ = false;
-  bool stopping_ = false;
-  std::thread runner_;
+  mutable std::size_t next_ = 0;  // the first design not yet taken
+  mutable detail::BackgroundTask runner_;  // rank 0's share of each batch; last: it ends first
 };
 
 Cluster::Cluster(int* argc, char*** argv, std::atomic<int>* stop_signal) : stop_signal_(stop_signal) {
