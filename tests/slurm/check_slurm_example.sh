@@ -75,19 +75,12 @@ slurmctld -i
 slurmd
 wait_for 30 sh -c '[ "$(sinfo -h -o %t)" = idle ]' || fail "the Slurm node did not become idle"
 
-cat > run.yaml << EOF
-design: $source_dir/configs/default_design.yaml
-variables:
-  - {path: frequency_hz, min: 3.0, max: 10.0}
-  - {path: "wings[0].kinematics.flap.amplitude_deg", min: 10, max: 45}
-  - {path: "wings[0].kinematics.twist.amplitude_deg", min: 0, max: 40}
-objectives:
-  - {output: mean.thrust_N, goal: maximize}
-constraints:
-  - {output: mean.lift_N, min: 2.0}
-optimizer: {population: 12, generations: 40, seed: 11}
-refinement: {max_evaluations: 30}
-EOF
+# The shipped default study, its budget cut (and the refinement's) so that it runs seconds.
+sed -e "s|^design: default_design.yaml|design: $source_dir/configs/default_design.yaml|" \
+    -e "s/max_evaluations: 10050 /max_evaluations: 1500 /" -e "s/max_evaluations: 300$/max_evaluations: 30/" \
+    "$source_dir/configs/default.yaml" > run.yaml
+[ "$(grep -c -e "design: $source_dir" -e "max_evaluations: 1500 " -e "max_evaluations: 30$" run.yaml)" = 3 ] ||
+  fail "configs/default.yaml no longer has the lines this test cuts"
 "$flapir" optimize run.yaml -o whole --threads 1 > whole.log 2>&1 || fail "the run without MPI failed"
 
 job=$(FLAPIR=$flapir FLAPIR_MPIRUN_ARGS="--allow-run-as-root --oversubscribe" \
