@@ -43,6 +43,79 @@ TEST(TrailingKernel, WithinItsFitOfTheEdgesIndicialResponse) {
   EXPECT_LT(worst, 6.62e-3);
 }
 
+// The wake's recurrence against the Duhamel integral it stands for, in closed form: for edge
+// strengths G_j piecewise linear in time (a jump at the impulsive start, then slopes s_m over
+// the steps), w_i(t) = sum_(j, image) c (G_j(t_0) Phi~(U_j (t - t_0) / |d|) + sum_m s_m int over
+// step m of Phi~(U_j (t - tau) / |d|) dtau), Phi~ = 1 - sum_k A_k exp(-beta_k u) the fitted
+// kernel, whose integral is s_m (dt_m - sum_k A_k |d| / (beta_k U_j) (exp(-beta_k U_j (t -
+// t_m) / |d|) - exp(-beta_k U_j (t - t_m-1) / |d|))). Three strips with the mirror, every edge
+// at its own speed, and a time step that changes twice (the recurrence's factors are
+// recomputed), agreeing to round-off.
+TEST(TrailingWake, DownwashIsTheExactDuhamelIntegralOfItsKernelWhenTheStepChanges) {
+  const std::vector<double> edges{0.0, 0.3, 0.7, 1.0}, points{0.15, 0.5, 0.85};
+  const std::vector<double> speed{10.0, 11.0, 12.5, 13.0};
+  TrailingWake wake(edges, points, true, speed);
+  const std::size_t n = points.size();
+  std::vector<double> dts{0.0};
+  for (int m = 0; m < 6; ++m) dts.push_back(1e-3);
+  for (int m = 0; m < 4; ++m) dts.push_back(4e-3);
+  for (int m = 0; m < 5; ++m) dts.push_back(1e-3);
+  std::vector<double> times;
+  std::vector<Eigen::VectorXd> gammas;
+  double t = 0.0, worst = 0.0, scale = 0.0;
+  wake.reset();
+  for (std::size_t m = 0; m < dts.size(); ++m) {
+    t += dts[m];
+    times.push_back(t);
+    Eigen::VectorXd gamma(static_cast<Eigen::Index>(n));
+    for (std::size_t i = 0; i < n; ++i)
+      gamma[static_cast<Eigen::Index>(i)] = (1.0 + 0.3 * static_cast<double>(i)) *
+                                           std::sin(40.0 * t + 0.5 * static_cast<double>(i)) + 0.2;
+    gammas.push_back(gamma);
+    wake.begin_step(dts[m]);
+    const Eigen::VectorXd w = wake.immediate() * gamma + wake.history();
+    // The closed form over the steps so far.
+    auto strength = [&](std::size_t step, std::size_t j) {
+      const Eigen::VectorXd& g = gammas[step];
+      return (j < n ? g[static_cast<Eigen::Index>(j)] : 0.0) -
+             (j > 0 ? g[static_cast<Eigen::Index>(j - 1)] : 0.0);
+    };
+    for (std::size_t i = 0; i < n; ++i) {
+      double exact = 0.0;
+      for (std::size_t j = 0; j <= n; ++j) {
+        for (int image = 0; image < 2; ++image) {
+          const double d = image == 0 ? points[i] - edges[j] : points[i] + edges[j];
+          const double c = (image == 0 ? 1.0 : -1.0) / (4.0 * kPi * d), dist = std::abs(d);
+          auto kernel = [&](double age) {
+            double phi = 1.0;
+            for (int k = 0; k < kTrailingTerms; ++k)
+              phi -= kTrailingKernel.A[k] * std::exp(-kTrailingKernel.beta[k] * speed[j] * age / dist);
+            return phi;
+          };
+          double integral = strength(0, j) * kernel(t - times[0]);
+          for (std::size_t q = 1; q <= m; ++q) {
+            const double slope = (strength(q, j) - strength(q - 1, j)) / dts[q];
+            double part = dts[q];
+            for (int k = 0; k < kTrailingTerms; ++k) {
+              const double rate = kTrailingKernel.beta[k] * speed[j] / dist;
+              part -= kTrailingKernel.A[k] / rate *
+                      (std::exp(-rate * (t - times[q])) - std::exp(-rate * (t - times[q - 1])));
+            }
+            integral += slope * part;
+          }
+          exact += c * integral;
+        }
+      }
+      worst = std::max(worst, std::abs(w[static_cast<Eigen::Index>(i)] - exact));
+      scale = std::max(scale, std::abs(exact));
+    }
+    wake.end_step(gamma);
+  }
+  std::printf("largest difference %.3e of a largest downwash %.3e\n", worst, scale);
+  EXPECT_GT(scale, 0.1);
+  EXPECT_LT(worst, 1e-12 * scale);
+}
+
 // A rectangular wing pair (mirror), aspect ratio `ar` for the pair, half span 1, n cosine strips.
 struct StraightWing {
   std::vector<double> edges, points, chords;

@@ -62,6 +62,7 @@ double TrailingWake::memory_bytes(int strips, bool mirror) {
 void TrailingWake::reset() {
   for (int k = 0; k < kTrailingTerms; ++k) std::fill(state_[k].begin(), state_[k].end(), 0.0);
   std::fill(last_strength_.begin(), last_strength_.end(), 0.0);
+  pending_ = false;
 }
 
 void TrailingWake::set_step(double dt) {
@@ -97,17 +98,38 @@ void TrailingWake::set_step(double dt) {
 }
 
 void TrailingWake::begin_step(double dt) {
-  if (dt != step_dt_) set_step(dt);
   const auto n = static_cast<std::size_t>(history_.size());
+  if (dt != step_dt_) {
+    // The last step's own term, A_k ((1 - e) / z) G(t - dt), belongs to that step's factors:
+    // it is added with them before the factors change.
+    if (pending_) {
+      for (int k = 0; k < kTrailingTerms; ++k) {
+        for (int j = first_edge_; j < edges_; ++j) {
+          const double g = last_strength_[static_cast<std::size_t>(j)];
+          for (int image = 0; image < images_; ++image) {
+            const std::size_t block = (static_cast<std::size_t>(j - first_edge_) * images_ + image) * n;
+            for (std::size_t i = 0; i < n; ++i) state_[k][block + i] += ramp_[k][block + i] * g;
+          }
+        }
+      }
+      pending_ = false;
+    }
+    set_step(dt);
+  }
   history_.setZero();
-  for (int j = first_edge_; j < edges_; ++j) {
-    const double last = last_strength_[static_cast<std::size_t>(j)];
-    for (int image = 0; image < images_; ++image) {
-      const std::size_t block = (static_cast<std::size_t>(j - first_edge_) * images_ + image) * n;
-      detail::run_vectorised([&]() FLAPIR_INLINE_BODY {
+  // With the same factors for the last step and this one, its two terms in G(t - dt) are
+  // applied together: Z_k' = e (Z_k + ramp_k G(t - dt)) - ramp_k G(t - dt).
+  const bool carried = pending_;
+  pending_ = false;
+  detail::run_vectorised([&]() FLAPIR_INLINE_BODY {
+    static_assert(kTrailingTerms == 3);
+    double* __restrict history = history_.data();
+    for (int j = first_edge_; j < edges_; ++j) {
+      const double last = last_strength_[static_cast<std::size_t>(j)];
+      const double carry = carried ? last : 0.0;
+      for (int image = 0; image < images_; ++image) {
+        const std::size_t block = (static_cast<std::size_t>(j - first_edge_) * images_ + image) * n;
         const double* __restrict c = coefficient_.data() + block;
-        double* __restrict history = history_.data();
-        static_assert(kTrailingTerms == 3);
         const double* __restrict e0 = decay_[0].data() + block;
         const double* __restrict e1 = decay_[1].data() + block;
         const double* __restrict e2 = decay_[2].data() + block;
@@ -121,14 +143,14 @@ void TrailingWake::begin_step(double dt) {
         for (std::size_t i = 0; i < n; ++i) {
           // The part of Z_k(t) known before the solve, Z_k' = e Z_k(t - dt) - ramp_k G(t - dt);
           // then w_i = sum c (G(t) - sum_k Z_k(t)) = sum c ((1 - sum_k ramp_k) G(t) - sum_k Z_k').
-          z0[i] = e0[i] * z0[i] - g0[i] * last;
-          z1[i] = e1[i] * z1[i] - g1[i] * last;
-          z2[i] = e2[i] * z2[i] - g2[i] * last;
+          z0[i] = e0[i] * (z0[i] + g0[i] * carry) - g0[i] * last;
+          z1[i] = e1[i] * (z1[i] + g1[i] * carry) - g1[i] * last;
+          z2[i] = e2[i] * (z2[i] + g2[i] * carry) - g2[i] * last;
           history[i] -= c[i] * (z0[i] + z1[i] + z2[i]);
         }
-      });
+      }
     }
-  }
+  });
 }
 
 void TrailingWake::end_step(const Eigen::VectorXd& gamma) {
@@ -136,19 +158,9 @@ void TrailingWake::end_step(const Eigen::VectorXd& gamma) {
   for (std::size_t j = 0; j <= n; ++j)
     strength_[j] = (j < n ? gamma[static_cast<Eigen::Index>(j)] : 0.0) -
                    (j > 0 ? gamma[static_cast<Eigen::Index>(j - 1)] : 0.0);
-  for (int j = first_edge_; j < edges_; ++j) {
-    const double g = strength_[static_cast<std::size_t>(j)];
-    for (int image = 0; image < images_; ++image) {
-      const std::size_t block = (static_cast<std::size_t>(j - first_edge_) * images_ + image) * n;
-      for (int k = 0; k < kTrailingTerms; ++k) {
-        double* __restrict z = state_[k].data() + block;
-        const double* __restrict a = ramp_[k].data() + block;
-#pragma omp simd
-        for (std::size_t i = 0; i < n; ++i) z[i] += a[i] * g;
-      }
-    }
-  }
   last_strength_.swap(strength_);
+  // Z_k(t) = Z_k' + ramp_k G(t): added by the next begin_step, in the same pass as its decay.
+  pending_ = true;
 }
 
 }  // namespace flapir

@@ -115,6 +115,9 @@ class TrailingWake {
   double step_dt_ = -1.0;                        // the dt of the factors (none yet: -1)
   std::vector<double> last_strength_;            // G_j at the last step (n+1)
   std::vector<double> strength_;                 // work: G_j of the solved step
+  // Whether state_ still lacks the last solved step's term ramp_k G_j (end_step leaves it to
+  // the next begin_step, which applies it in the same pass as the decay).
+  bool pending_ = false;
   Eigen::MatrixXd immediate_;                    // d w / d Gamma for step_dt_, 1/m
   Eigen::VectorXd history_;                      // downwash of the wake's past, m/s
 };
