@@ -82,6 +82,7 @@ LiftingLine::LiftingLine(const std::vector<double>& edges, const std::vector<dou
   slope_.resize(n);
   half_chord_slope_.resize(n);
   lu_.resize(n, n);
+  inverse_diagonal_.resize(n);
   pivots_.assign(static_cast<std::size_t>(n), 0);
   lag_response_.assign(static_cast<std::size_t>(n), WagnerState::Response{});
   if (unsteady_) {
@@ -119,6 +120,7 @@ void LiftingLine::factor(const Eigen::VectorXd& slopes) {
   const auto n = static_cast<int>(lu_.rows());
   double* a = lu_.data();
   int* piv = pivots_.data();
+  double* inverse_diagonal = inverse_diagonal_.data();
   detail::run_vectorised([&]() FLAPIR_INLINE_BODY {
     for (int k = 0; k < n; ++k) {
       int p = k;
@@ -128,6 +130,7 @@ void LiftingLine::factor(const Eigen::VectorXd& slopes) {
       if (p != k)
         for (int j = 0; j < n; ++j) std::swap(a[k + j * n], a[p + j * n]);
       const double inv = 1.0 / a[k + k * n];
+      inverse_diagonal[k] = inv;
       double* __restrict lower = a + k * n;
       for (int i = k + 1; i < n; ++i) lower[i] *= inv;
       for (int j = k + 1; j < n; ++j) {
@@ -142,25 +145,51 @@ void LiftingLine::factor(const Eigen::VectorXd& slopes) {
 void LiftingLine::solve_step() {
   const auto n = static_cast<int>(lu_.rows());
   const double* a = lu_.data();
+  const double* inverse_diagonal = inverse_diagonal_.data();
+  const int* piv = pivots_.data();
   step_ = residual_;
   double* x = step_.data();
-  for (int k = 0; k < n; ++k) std::swap(x[k], x[pivots_[static_cast<std::size_t>(k)]]);
-  for (int j = 0; j < n; ++j) {  // L y = P r, L unit lower, by columns
-    const double y = x[j];
-    for (int i = j + 1; i < n; ++i) x[i] -= a[i + j * n] * y;
-  }
-  for (int j = n - 1; j >= 0; --j) {  // U x = y, by columns
-    x[j] /= a[j + j * n];
-    const double xj = x[j];
-    for (int i = 0; i < j; ++i) x[i] -= a[i + j * n] * xj;
-  }
+  detail::run_vectorised([&]() FLAPIR_INLINE_BODY {
+    for (int k = 0; k < n; ++k) std::swap(x[k], x[piv[k]]);
+    for (int j = 0; j < n; ++j) {  // L y = P r, L unit lower, by columns
+      const double y = x[j];
+      const double* __restrict column = a + j * n;
+      double* __restrict below = x;
+      for (int i = j + 1; i < n; ++i) below[i] -= column[i] * y;
+    }
+    for (int j = n - 1; j >= 0; --j) {  // U x = y, by columns
+      const double xj = x[j] * inverse_diagonal[j];
+      x[j] = xj;
+      const double* __restrict column = a + j * n;
+      double* __restrict above = x;
+      for (int i = 0; i < j; ++i) above[i] -= column[i] * xj;
+    }
+  });
+}
+
+void LiftingLine::compute_downwash() {
+  // downwash_ = kernel() gamma_ by columns (each element summed over the strips in order).
+  const Eigen::MatrixXd& k = kernel();
+  const auto n = static_cast<int>(k.rows());
+  const double* a = k.data();
+  const double* g = gamma_.data();
+  double* w = downwash_.data();
+  detail::run_vectorised([&]() FLAPIR_INLINE_BODY {
+    double* __restrict out = w;
+    for (int i = 0; i < n; ++i) out[i] = 0.0;
+    for (int m = 0; m < n; ++m) {
+      const double gm = g[m];
+      const double* __restrict column = a + m * n;
+      for (int i = 0; i < n; ++i) out[i] += column[i] * gm;
+    }
+  });
+  if (unsteady_) downwash_ += wake_.history();
 }
 
 double LiftingLine::evaluate(const double* speed, const double* alpha_unsteady,
                              const SectionLiftCurves& lift, double* alpha_induced) {
   const Eigen::Index n = gamma_.size();
-  downwash_.noalias() = kernel() * gamma_;
-  if (unsteady_) downwash_ += wake_.history();
+  compute_downwash();
   for (Eigen::Index i = 0; i < n; ++i) {
     // The (lagged) downwash angle; quasi-steady: gain 1, offset 0.
     const double u = std::max(speed[i], kSpeedFloor);

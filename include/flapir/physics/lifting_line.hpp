@@ -118,6 +118,8 @@ class LiftingLine {
   // Newton's iteration from the current circulation (the contract of solve, one start).
   int newton(const double* speed, const double* alpha_unsteady, const SectionLiftCurves& lift,
              double tolerance, int max_iterations, double* alpha_induced);
+  // downwash_ = the downwash of the current Gamma: kernel() Gamma, plus the wake's history.
+  void compute_downwash();
   // Residual F(Gamma) at the current Gamma into residual_, slopes and induced angles; max |F|.
   double evaluate(const double* speed, const double* alpha_unsteady,
                   const SectionLiftCurves& lift, double* alpha_induced);
@@ -139,6 +141,7 @@ class LiftingLine {
   // the row swapped with each row k (a hand-written factorisation: at 20 strips Eigen's
   // PartialPivLU took a quarter of an evaluation with dynamic stall).
   Eigen::MatrixXd lu_;
+  Eigen::VectorXd inverse_diagonal_;  // 1 / U_kk (the substitution multiplies)
   std::vector<int> pivots_;
   bool converged_ = false;
   Eigen::VectorXd last_solution_, solution_before_;  // the last two solutions (predictor)
