@@ -17,6 +17,8 @@ namespace {
 // Jacobian gives quadratic convergence, a stale one linear convergence at about this rate.
 constexpr double kSlowConvergence = 0.05;
 constexpr int kMaxHalvings = 8;
+// The factorisation's columns are padded to a multiple of this many rows (an AVX2 vector).
+constexpr int kVectorRows = 4;
 // A solve that has not reduced its smallest residual by kProgress within kStagnation
 // iterations stops (not converged).
 constexpr double kProgress = 0.99;
@@ -81,7 +83,8 @@ LiftingLine::LiftingLine(const std::vector<double>& edges, const std::vector<dou
   downwash_.resize(n);
   slope_.resize(n);
   half_chord_slope_.resize(n);
-  lu_.resize(n, n);
+  lu_.resize((n + kVectorRows - 1) / kVectorRows * kVectorRows, n);
+  multipliers_.resize(lu_.rows());
   inverse_diagonal_.resize(n);
   pivots_.assign(static_cast<std::size_t>(n), 0);
   lag_response_.assign(static_cast<std::size_t>(n), WagnerState::Response{});
@@ -113,37 +116,52 @@ void LiftingLine::factor(const Eigen::VectorXd& slopes) {
   // strip i's downwash lag, 1 quasi-steady).
   for (Eigen::Index i = 0; i < chord_.size(); ++i)
     half_chord_slope_[i] = 0.5 * (chord_[i] * slopes[i] * lag_response_[static_cast<std::size_t>(i)].gain);
-  lu_.noalias() = half_chord_slope_.asDiagonal() * kernel();
+  const auto n = static_cast<int>(chord_.size());
+  const auto ld = static_cast<int>(lu_.rows());  // n rounded up to whole vectors
+  lu_.topRows(n).noalias() = half_chord_slope_.asDiagonal() * kernel();
+  lu_.bottomRows(ld - n).setZero();
   lu_.diagonal().array() += 1.0;
   // Right-looking LU with partial pivoting, in place (Golub & Van Loan, Alg. 3.4.1); a zero
-  // pivot leaves inf or NaN, which the iteration treats as a failed step.
-  const auto n = static_cast<int>(lu_.rows());
+  // pivot leaves inf or NaN, which the iteration treats as a failed step. The update of
+  // column j by column k runs over whole vectors from the one holding row k + 1 to the padded
+  // end: the multipliers are 0 at and above row k and in the padding, and x - 0 u = x, so
+  // those rows are left exactly as they are (for finite u), with no scalar remainder loops.
   double* a = lu_.data();
+  double* l = multipliers_.data();
   int* piv = pivots_.data();
   double* inverse_diagonal = inverse_diagonal_.data();
   detail::run_vectorised([&]() FLAPIR_INLINE_BODY {
     for (int k = 0; k < n; ++k) {
       int p = k;
       for (int i = k + 1; i < n; ++i)
-        if (std::abs(a[i + k * n]) > std::abs(a[p + k * n])) p = i;
+        if (std::abs(a[i + k * ld]) > std::abs(a[p + k * ld])) p = i;
       piv[k] = p;
       if (p != k)
-        for (int j = 0; j < n; ++j) std::swap(a[k + j * n], a[p + j * n]);
-      const double inv = 1.0 / a[k + k * n];
+        for (int j = 0; j < n; ++j) std::swap(a[k + j * ld], a[p + j * ld]);
+      const double inv = 1.0 / a[k + k * ld];
       inverse_diagonal[k] = inv;
-      double* __restrict lower = a + k * n;
-      for (int i = k + 1; i < n; ++i) lower[i] *= inv;
+      const int first = (k + 1) & ~(kVectorRows - 1);
+      double* __restrict lower = a + k * ld;
+      double* __restrict multiplier = l;
+#pragma omp simd
+      for (int i = first; i < ld; ++i) {
+        const double m = i > k ? lower[i] * inv : 0.0;
+        multiplier[i] = m;
+        lower[i] = i > k ? m : lower[i];
+      }
       for (int j = k + 1; j < n; ++j) {
-        double* __restrict column = a + j * n;
+        double* __restrict column = a + j * ld;
         const double u = column[k];
-        for (int i = k + 1; i < n; ++i) column[i] -= lower[i] * u;
+#pragma omp simd
+        for (int i = first; i < ld; ++i) column[i] -= multiplier[i] * u;
       }
     }
   });
 }
 
 void LiftingLine::solve_step() {
-  const auto n = static_cast<int>(lu_.rows());
+  const auto n = static_cast<int>(chord_.size());
+  const auto ld = static_cast<int>(lu_.rows());
   const double* a = lu_.data();
   const double* inverse_diagonal = inverse_diagonal_.data();
   const int* piv = pivots_.data();
@@ -153,14 +171,14 @@ void LiftingLine::solve_step() {
     for (int k = 0; k < n; ++k) std::swap(x[k], x[piv[k]]);
     for (int j = 0; j < n; ++j) {  // L y = P r, L unit lower, by columns
       const double y = x[j];
-      const double* __restrict column = a + j * n;
+      const double* __restrict column = a + j * ld;
       double* __restrict below = x;
       for (int i = j + 1; i < n; ++i) below[i] -= column[i] * y;
     }
     for (int j = n - 1; j >= 0; --j) {  // U x = y, by columns
       const double xj = x[j] * inverse_diagonal[j];
       x[j] = xj;
-      const double* __restrict column = a + j * n;
+      const double* __restrict column = a + j * ld;
       double* __restrict above = x;
       for (int i = 0; i < j; ++i) above[i] -= column[i] * xj;
     }

@@ -140,8 +140,10 @@ class LiftingLine {
   // The Jacobian's LU factors with partial pivoting (column-major, L unit lower, U upper) and
   // the row swapped with each row k (a hand-written factorisation: at 20 strips Eigen's
   // PartialPivLU took a quarter of an evaluation with dynamic stall).
+  // (Rows padded to whole vectors: the first n hold the factors, the others 0.)
   Eigen::MatrixXd lu_;
   Eigen::VectorXd inverse_diagonal_;  // 1 / U_kk (the substitution multiplies)
+  Eigen::VectorXd multipliers_;       // work: the column of L being applied, 0 elsewhere
   std::vector<int> pivots_;
   bool converged_ = false;
   Eigen::VectorXd last_solution_, solution_before_;  // the last two solutions (predictor)
