@@ -87,19 +87,26 @@ LiftingLine::LiftingLine(const std::vector<double>& edges, const std::vector<dou
   multipliers_.resize(lu_.rows());
   inverse_diagonal_.resize(n);
   pivots_.assign(static_cast<std::size_t>(n), 0);
-  lag_response_.assign(static_cast<std::size_t>(n), WagnerState::Response{});
-  if (unsteady_) {
-    wake_ = TrailingWake(edges, points, mirror, wake_speed);
-    lag_.assign(static_cast<std::size_t>(n), WagnerState{});
+  for (int k = 0; k < kMaxWagnerTerms; ++k) {
+    lag_x_[k].assign(static_cast<std::size_t>(n), 0.0);
+    lag_decay_[k].assign(static_cast<std::size_t>(n), 0.0);
+    lag_ramp_[k].assign(static_cast<std::size_t>(n), 0.0);
   }
+  lag_q_.assign(static_cast<std::size_t>(n), 0.0);
+  start_steps_.assign(static_cast<std::size_t>(n), 0.0);
+  lag_gain_ = Eigen::VectorXd::Ones(n);  // quasi-steady: no lag
+  lag_offset_ = Eigen::VectorXd::Zero(n);
+  if (unsteady_) wake_ = TrailingWake(edges, points, mirror, wake_speed);
   factor(Eigen::VectorXd::Constant(n, 2.0 * std::numbers::pi));
 }
 
 void LiftingLine::start_wake() {
   wake_.reset();
-  std::fill(lag_.begin(), lag_.end(), WagnerState{});
+  for (std::vector<double>& x : lag_x_) std::fill(x.begin(), x.end(), 0.0);
+  std::fill(lag_q_.begin(), lag_q_.end(), 0.0);
   wake_.begin_step(0.0);
-  set_lag_response(nullptr);
+  std::fill(start_steps_.begin(), start_steps_.end(), 0.0);
+  set_lag_response(start_steps_.data());
 }
 
 void LiftingLine::advance_wake(double dt, const double* reduced_time_step) {
@@ -108,14 +115,67 @@ void LiftingLine::advance_wake(double dt, const double* reduced_time_step) {
 }
 
 void LiftingLine::set_lag_response(const double* ds) {
-  for (std::size_t i = 0; i < lag_.size(); ++i) lag_response_[i] = lag_[i].response(wagner_, ds ? ds[i] : 0.0);
+  const std::size_t n = lag_q_.size();
+  detail::run_vectorised([&]() FLAPIR_INLINE_BODY {
+    static_assert(kMaxWagnerTerms == 4);
+    const WagnerFunction wagner = wagner_;
+    const double* __restrict x0 = lag_x_[0].data();
+    const double* __restrict x1 = lag_x_[1].data();
+    const double* __restrict x2 = lag_x_[2].data();
+    const double* __restrict x3 = lag_x_[3].data();
+    const double* __restrict q = lag_q_.data();
+    double* __restrict gain = lag_gain_.data();
+    double* __restrict offset = lag_offset_.data();
+    double* __restrict decay[kMaxWagnerTerms] = {lag_decay_[0].data(), lag_decay_[1].data(),
+                                                 lag_decay_[2].data(), lag_decay_[3].data()};
+    double* __restrict ramp[kMaxWagnerTerms] = {lag_ramp_[0].data(), lag_ramp_[1].data(),
+                                                lag_ramp_[2].data(), lag_ramp_[3].data()};
+#pragma omp simd
+    for (std::size_t i = 0; i < n; ++i) {
+      const WagnerState w{{x0[i], x1[i], x2[i], x3[i]}, q[i]};
+      const WagnerState::Response r = w.response(wagner, ds[i]);
+      gain[i] = r.gain;
+      offset[i] = r.offset;
+      for (int k = 0; k < kMaxWagnerTerms; ++k) {
+        decay[k][i] = r.decay[k];
+        ramp[k][i] = r.ramp[k];
+      }
+    }
+  });
+}
+
+void LiftingLine::commit_lag() {
+  const std::size_t n = lag_q_.size();
+  detail::run_vectorised([&]() FLAPIR_INLINE_BODY {
+    static_assert(kMaxWagnerTerms == 4);
+    const double* __restrict w = downwash_.data();
+    double* __restrict x[kMaxWagnerTerms] = {lag_x_[0].data(), lag_x_[1].data(), lag_x_[2].data(),
+                                             lag_x_[3].data()};
+    const double* __restrict decay[kMaxWagnerTerms] = {lag_decay_[0].data(), lag_decay_[1].data(),
+                                                       lag_decay_[2].data(), lag_decay_[3].data()};
+    const double* __restrict ramp[kMaxWagnerTerms] = {lag_ramp_[0].data(), lag_ramp_[1].data(),
+                                                      lag_ramp_[2].data(), lag_ramp_[3].data()};
+    double* __restrict q = lag_q_.data();
+#pragma omp simd
+    for (std::size_t i = 0; i < n; ++i) {
+      WagnerState state{{x[0][i], x[1][i], x[2][i], x[3][i]}, q[i]};
+      WagnerState::Response r;
+      for (int k = 0; k < kMaxWagnerTerms; ++k) {
+        r.decay[k] = decay[k][i];
+        r.ramp[k] = ramp[k][i];
+      }
+      state.commit(r, w[i]);
+      for (int k = 0; k < kMaxWagnerTerms; ++k) x[k][i] = state.x[k];
+      q[i] = state.q_last;
+    }
+  });
 }
 
 void LiftingLine::factor(const Eigen::VectorXd& slopes) {
   // J = I + diag(c_i a_i g_i / 2) K (the derivative of eq. 3.37 in Gamma; g_i the gain of
   // strip i's downwash lag, 1 quasi-steady).
   for (Eigen::Index i = 0; i < chord_.size(); ++i)
-    half_chord_slope_[i] = 0.5 * (chord_[i] * slopes[i] * lag_response_[static_cast<std::size_t>(i)].gain);
+    half_chord_slope_[i] = 0.5 * (chord_[i] * slopes[i] * lag_gain_[i]);
   const auto n = static_cast<int>(chord_.size());
   const auto ld = static_cast<int>(lu_.rows());  // n rounded up to whole vectors
   lu_.topRows(n).noalias() = half_chord_slope_.asDiagonal() * kernel();
@@ -211,8 +271,7 @@ double LiftingLine::evaluate(const double* speed, const double* alpha_unsteady,
   for (Eigen::Index i = 0; i < n; ++i) {
     // The (lagged) downwash angle; quasi-steady: gain 1, offset 0.
     const double u = std::max(speed[i], kSpeedFloor);
-    const WagnerState::Response& lag = lag_response_[static_cast<std::size_t>(i)];
-    alpha_induced[i] = (lag.gain * downwash_[i] + lag.offset) / u;
+    alpha_induced[i] = (lag_gain_[i] * downwash_[i] + lag_offset_[i]) / u;
     trial_alpha_[i] = alpha_unsteady[i] - alpha_induced[i];  // eq. 3.35
   }
   lift.lift_all(static_cast<std::size_t>(n), trial_alpha_.data(), trial_cl_.data(), slope_.data());
@@ -248,8 +307,7 @@ int LiftingLine::solve(const double* speed, const double* alpha_unsteady,
     // evaluate(), so downwash_ is that of the returned circulation) enters the wake and each
     // strip's lag.
     wake_.end_step(gamma_);
-    for (std::size_t i = 0; i < lag_.size(); ++i)
-      lag_[i].commit(lag_response_[i], downwash_[static_cast<Eigen::Index>(i)]);
+    commit_lag();
   }
   return iterations;
 }

@@ -125,16 +125,23 @@ class LiftingLine {
                   const SectionLiftCurves& lift, double* alpha_induced);
   // The downwash's dependence on the circulation in this step: k_, or the wake's K_0.
   const Eigen::MatrixXd& kernel() const { return unsteady_ ? wake_.immediate() : k_; }
-  // Each strip's lag response for reduced-time steps `ds` (n values; null: 0, the start).
+  // Each strip's lag response for reduced-time steps `ds` (n values; 0 at the start).
   void set_lag_response(const double* ds);
+  // The step's lag, to the downwash of the solution (WagnerState::commit per strip).
+  void commit_lag();
   Eigen::MatrixXd k_;         // downwash influence, 1/m
   // Unsteady wake: the wake, each strip's Wagner lag of its downwash and this step's response
   // of it (W[w] = gain w + offset; quasi-steady: gain 1, offset 0).
   bool unsteady_ = false;
   TrailingWake wake_;
   WagnerFunction wagner_ = kAccurateWagner;
-  std::vector<WagnerState> lag_;
-  std::vector<WagnerState::Response> lag_response_;
+  // Each strip's lag, by Wagner term (arrays over the strips, so that its loops vectorise):
+  // deficiencies and last input; this step's response (decay and ramp per term, and
+  // W[w] = gain w + offset; quasi-steady: gain 1, offset 0).
+  std::vector<double> lag_x_[kMaxWagnerTerms], lag_q_;
+  std::vector<double> start_steps_;  // n zeros: the reduced-time steps of the impulsive start
+  std::vector<double> lag_decay_[kMaxWagnerTerms], lag_ramp_[kMaxWagnerTerms];
+  Eigen::VectorXd lag_gain_, lag_offset_;
   Eigen::VectorXd chord_, gamma_, previous_, best_, residual_, step_, downwash_, slope_;
   Eigen::VectorXd half_chord_slope_, trial_alpha_, trial_cl_;
   // The Jacobian's LU factors with partial pivoting (column-major, L unit lower, U upper) and

@@ -87,7 +87,9 @@ struct WagnerState {
   // per-term decay and ramp computed here, so their exponentials are taken once.
   struct Response {
     double gain = 1.0, offset = 0.0;
-    double decay[kMaxWagnerTerms] = {}, ramp[kMaxWagnerTerms] = {};
+    // Set term by term by response() (no initialiser: GCC would not vectorise a loop over
+    // strips that builds one).
+    double decay[kMaxWagnerTerms], ramp[kMaxWagnerTerms];
   };
   Response response(const WagnerFunction& w, double ds) const {
     const double inv_ds = ds > 0.0 ? 1.0 / ds : 0.0;
