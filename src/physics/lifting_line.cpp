@@ -84,7 +84,8 @@ LiftingLine::LiftingLine(const std::vector<double>& edges, const std::vector<dou
   slope_.resize(n);
   half_chord_slope_.resize(n);
   lu_.resize((n + kVectorRows - 1) / kVectorRows * kVectorRows, n);
-  multipliers_.resize(lu_.rows());
+  lower_ = Eigen::MatrixXd::Zero(lu_.rows(), n);
+  solve_work_.resize(lu_.rows());
   inverse_diagonal_.resize(n);
   pivots_.assign(static_cast<std::size_t>(n), 0);
   for (int k = 0; k < kMaxWagnerTerms; ++k) {
@@ -181,13 +182,15 @@ void LiftingLine::factor(const Eigen::VectorXd& slopes) {
   lu_.topRows(n).noalias() = half_chord_slope_.asDiagonal() * kernel();
   lu_.bottomRows(ld - n).setZero();
   lu_.diagonal().array() += 1.0;
-  // Right-looking LU with partial pivoting, in place (Golub & Van Loan, Alg. 3.4.1); a zero
-  // pivot leaves inf or NaN, which the iteration treats as a failed step. The update of
-  // column j by column k runs over whole vectors from the one holding row k + 1 to the padded
-  // end: the multipliers are 0 at and above row k and in the padding, and x - 0 u = x, so
-  // those rows are left exactly as they are (for finite u), with no scalar remainder loops.
+  // Right-looking LU with partial pivoting (Golub & Van Loan, Alg. 3.4.1); a zero pivot leaves
+  // inf or NaN, which the iteration treats as a failed step. L's multipliers go to lower_ (its
+  // unit diagonal implied) and U stays in lu_ with its diagonal kept as reciprocals, so that
+  // both hold zeros wherever the other factor is. Every column loop then runs over whole
+  // vectors from the one holding its first row to the padded end (or from row 0 up to the
+  // vector holding its last row): the extra rows see x - 0 u = x, left exactly as they are (for
+  // finite u), with no scalar remainder loops.
   double* a = lu_.data();
-  double* l = multipliers_.data();
+  double* l = lower_.data();
   int* piv = pivots_.data();
   double* inverse_diagonal = inverse_diagonal_.data();
   detail::run_vectorised([&]() FLAPIR_INLINE_BODY {
@@ -196,18 +199,19 @@ void LiftingLine::factor(const Eigen::VectorXd& slopes) {
       for (int i = k + 1; i < n; ++i)
         if (std::abs(a[i + k * ld]) > std::abs(a[p + k * ld])) p = i;
       piv[k] = p;
-      if (p != k)
+      if (p != k) {
         for (int j = 0; j < n; ++j) std::swap(a[k + j * ld], a[p + j * ld]);
+        for (int j = 0; j < k; ++j) std::swap(l[k + j * ld], l[p + j * ld]);
+      }
       const double inv = 1.0 / a[k + k * ld];
       inverse_diagonal[k] = inv;
-      const int first = (k + 1) & ~(kVectorRows - 1);
-      double* __restrict lower = a + k * ld;
-      double* __restrict multiplier = l;
+      const int first = k & ~(kVectorRows - 1);  // the vector holding row k
+      double* __restrict pivot_column = a + k * ld;
+      double* __restrict multiplier = l + k * ld;
 #pragma omp simd
       for (int i = first; i < ld; ++i) {
-        const double m = i > k ? lower[i] * inv : 0.0;
-        multiplier[i] = m;
-        lower[i] = i > k ? m : lower[i];
+        multiplier[i] = i > k ? pivot_column[i] * inv : 0.0;
+        pivot_column[i] = i >= k ? 0.0 : pivot_column[i];
       }
       for (int j = k + 1; j < n; ++j) {
         double* __restrict column = a + j * ld;
@@ -222,27 +226,34 @@ void LiftingLine::factor(const Eigen::VectorXd& slopes) {
 void LiftingLine::solve_step() {
   const auto n = static_cast<int>(chord_.size());
   const auto ld = static_cast<int>(lu_.rows());
-  const double* a = lu_.data();
+  const double* u = lu_.data();
+  const double* l = lower_.data();
   const double* inverse_diagonal = inverse_diagonal_.data();
   const int* piv = pivots_.data();
-  step_ = residual_;
-  double* x = step_.data();
+  solve_work_.head(n) = residual_;
+  solve_work_.tail(ld - n).setZero();
+  double* x = solve_work_.data();
   detail::run_vectorised([&]() FLAPIR_INLINE_BODY {
     for (int k = 0; k < n; ++k) std::swap(x[k], x[piv[k]]);
-    for (int j = 0; j < n; ++j) {  // L y = P r, L unit lower, by columns
+    for (int j = 0; j < n; ++j) {  // L y = P r, by columns (L's column j: 0 at and above row j)
       const double y = x[j];
-      const double* __restrict column = a + j * ld;
-      double* __restrict below = x;
-      for (int i = j + 1; i < n; ++i) below[i] -= column[i] * y;
+      const int first = (j + 1) & ~(kVectorRows - 1);
+      const double* __restrict column = l + j * ld;
+      double* __restrict rows = x;
+#pragma omp simd
+      for (int i = first; i < ld; ++i) rows[i] -= column[i] * y;
     }
-    for (int j = n - 1; j >= 0; --j) {  // U x = y, by columns
+    for (int j = n - 1; j >= 0; --j) {  // U x = y, by columns (U's column j: 0 from row j on)
       const double xj = x[j] * inverse_diagonal[j];
       x[j] = xj;
-      const double* __restrict column = a + j * ld;
-      double* __restrict above = x;
-      for (int i = 0; i < j; ++i) above[i] -= column[i] * xj;
+      const int end = (j + kVectorRows - 1) & ~(kVectorRows - 1);
+      const double* __restrict column = u + j * ld;
+      double* __restrict rows = x;
+#pragma omp simd
+      for (int i = 0; i < end; ++i) rows[i] -= column[i] * xj;
     }
   });
+  step_ = solve_work_.head(n);
 }
 
 void LiftingLine::compute_downwash() {

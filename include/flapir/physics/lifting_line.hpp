@@ -144,13 +144,14 @@ class LiftingLine {
   Eigen::VectorXd lag_gain_, lag_offset_;
   Eigen::VectorXd chord_, gamma_, previous_, best_, residual_, step_, downwash_, slope_;
   Eigen::VectorXd half_chord_slope_, trial_alpha_, trial_cl_;
-  // The Jacobian's LU factors with partial pivoting (column-major, L unit lower, U upper) and
-  // the row swapped with each row k (a hand-written factorisation: at 20 strips Eigen's
-  // PartialPivLU took a quarter of an evaluation with dynamic stall).
-  // (Rows padded to whole vectors: the first n hold the factors, the others 0.)
-  Eigen::MatrixXd lu_;
-  Eigen::VectorXd inverse_diagonal_;  // 1 / U_kk (the substitution multiplies)
-  Eigen::VectorXd multipliers_;       // work: the column of L being applied, 0 elsewhere
+  // The Jacobian's LU factors with partial pivoting and the row swapped with each row k (a
+  // hand-written factorisation: at 20 strips Eigen's PartialPivLU took a quarter of an
+  // evaluation with dynamic stall). Column-major, rows padded to whole vectors (the padding
+  // 0): U strictly above its diagonal in lu_ (0 elsewhere) with 1 / U_kk in
+  // inverse_diagonal_; L strictly below its unit diagonal in lower_ (0 elsewhere).
+  Eigen::MatrixXd lu_, lower_;
+  Eigen::VectorXd inverse_diagonal_;
+  Eigen::VectorXd solve_work_;  // the substitutions' padded vector
   std::vector<int> pivots_;
   bool converged_ = false;
   Eigen::VectorXd last_solution_, solution_before_;  // the last two solutions (predictor)
