@@ -83,9 +83,9 @@ LiftingLine::LiftingLine(const std::vector<double>& edges, const std::vector<dou
   downwash_.resize(n);
   slope_.resize(n);
   half_chord_slope_.resize(n);
-  lu_.resize((n + kVectorRows - 1) / kVectorRows * kVectorRows, n);
-  lower_ = Eigen::MatrixXd::Zero(lu_.rows(), n);
-  solve_work_.resize(lu_.rows());
+  upper_.resize((n + kVectorRows - 1) / kVectorRows * kVectorRows, n);
+  lower_ = Eigen::MatrixXd::Zero(upper_.rows(), n);
+  solve_work_.resize(upper_.rows());
   inverse_diagonal_.resize(n);
   pivots_.assign(static_cast<std::size_t>(n), 0);
   for (int k = 0; k < kMaxWagnerTerms; ++k) {
@@ -106,7 +106,6 @@ void LiftingLine::start_wake() {
   for (std::vector<double>& x : lag_x_) std::fill(x.begin(), x.end(), 0.0);
   std::fill(lag_q_.begin(), lag_q_.end(), 0.0);
   wake_.begin_step(0.0);
-  std::fill(start_steps_.begin(), start_steps_.end(), 0.0);
   set_lag_response(start_steps_.data());
 }
 
@@ -178,18 +177,18 @@ void LiftingLine::factor(const Eigen::VectorXd& slopes) {
   for (Eigen::Index i = 0; i < chord_.size(); ++i)
     half_chord_slope_[i] = 0.5 * (chord_[i] * slopes[i] * lag_gain_[i]);
   const auto n = static_cast<int>(chord_.size());
-  const auto ld = static_cast<int>(lu_.rows());  // n rounded up to whole vectors
-  lu_.topRows(n).noalias() = half_chord_slope_.asDiagonal() * kernel();
-  lu_.bottomRows(ld - n).setZero();
-  lu_.diagonal().array() += 1.0;
-  // Right-looking LU with partial pivoting (Golub & Van Loan, Alg. 3.4.1); a zero pivot leaves
-  // inf or NaN, which the iteration treats as a failed step. L's multipliers go to lower_ (its
-  // unit diagonal implied) and U stays in lu_ with its diagonal kept as reciprocals, so that
-  // both hold zeros wherever the other factor is. Every column loop then runs over whole
-  // vectors from the one holding its first row to the padded end (or from row 0 up to the
-  // vector holding its last row): the extra rows see x - 0 u = x, left exactly as they are (for
-  // finite u), with no scalar remainder loops.
-  double* a = lu_.data();
+  const auto ld = static_cast<int>(upper_.rows());  // n rounded up to whole vectors
+  upper_.topRows(n).noalias() = half_chord_slope_.asDiagonal() * kernel();
+  upper_.bottomRows(ld - n).setZero();
+  upper_.diagonal().array() += 1.0;
+  // Right-looking LU with partial pivoting (Golub & Van Loan, Alg. 3.4.1), built in upper_; a
+  // zero pivot leaves inf or NaN, which the iteration treats as a failed step. L's multipliers
+  // go to lower_ (its unit diagonal implied) and U's diagonal to inverse_diagonal_ as
+  // reciprocals, so that each matrix holds zeros wherever the other factor is. Every column loop
+  // then runs over whole vectors from the one holding its first row to the padded end (or from
+  // row 0 up to the vector holding its last row): the extra rows see x - 0 u = x, left exactly
+  // as they are (for finite u), with no scalar remainder loops.
+  double* a = upper_.data();
   double* l = lower_.data();
   int* piv = pivots_.data();
   double* inverse_diagonal = inverse_diagonal_.data();
@@ -225,8 +224,8 @@ void LiftingLine::factor(const Eigen::VectorXd& slopes) {
 
 void LiftingLine::solve_step() {
   const auto n = static_cast<int>(chord_.size());
-  const auto ld = static_cast<int>(lu_.rows());
-  const double* u = lu_.data();
+  const auto ld = static_cast<int>(upper_.rows());
+  const double* u = upper_.data();
   const double* l = lower_.data();
   const double* inverse_diagonal = inverse_diagonal_.data();
   const int* piv = pivots_.data();
@@ -245,33 +244,20 @@ void LiftingLine::solve_step() {
     }
     for (int j = n - 1; j >= 0; --j) {  // U x = y, by columns (U's column j: 0 from row j on)
       const double xj = x[j] * inverse_diagonal[j];
-      x[j] = xj;
       const int end = (j + kVectorRows - 1) & ~(kVectorRows - 1);
       const double* __restrict column = u + j * ld;
       double* __restrict rows = x;
 #pragma omp simd
       for (int i = 0; i < end; ++i) rows[i] -= column[i] * xj;
+      x[j] = xj;  // (after the loop, which leaves row j as it is: a scalar store just before
+                  // the loop's vector loads would stall them)
     }
   });
   step_ = solve_work_.head(n);
 }
 
 void LiftingLine::compute_downwash() {
-  // downwash_ = kernel() gamma_ by columns (each element summed over the strips in order).
-  const Eigen::MatrixXd& k = kernel();
-  const auto n = static_cast<int>(k.rows());
-  const double* a = k.data();
-  const double* g = gamma_.data();
-  double* w = downwash_.data();
-  detail::run_vectorised([&]() FLAPIR_INLINE_BODY {
-    double* __restrict out = w;
-    for (int i = 0; i < n; ++i) out[i] = 0.0;
-    for (int m = 0; m < n; ++m) {
-      const double gm = g[m];
-      const double* __restrict column = a + m * n;
-      for (int i = 0; i < n; ++i) out[i] += column[i] * gm;
-    }
-  });
+  downwash_.noalias() = kernel() * gamma_;
   if (unsteady_) downwash_ += wake_.history();
 }
 

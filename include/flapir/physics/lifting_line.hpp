@@ -111,7 +111,8 @@ class LiftingLine {
   }
 
  private:
-  // The Jacobian at `slopes` (dc_l/dalpha per strip), factored in place into lu_ and pivots_.
+  // The Jacobian at `slopes` (dc_l/dalpha per strip), factored into upper_, lower_,
+  // inverse_diagonal_ and pivots_.
   void factor(const Eigen::VectorXd& slopes);
   // step_ = J^-1 residual_ with the last factor().
   void solve_step();
@@ -147,9 +148,9 @@ class LiftingLine {
   // The Jacobian's LU factors with partial pivoting and the row swapped with each row k (a
   // hand-written factorisation: at 20 strips Eigen's PartialPivLU took a quarter of an
   // evaluation with dynamic stall). Column-major, rows padded to whole vectors (the padding
-  // 0): U strictly above its diagonal in lu_ (0 elsewhere) with 1 / U_kk in
+  // 0): U strictly above its diagonal in upper_ (0 elsewhere) with 1 / U_kk in
   // inverse_diagonal_; L strictly below its unit diagonal in lower_ (0 elsewhere).
-  Eigen::MatrixXd lu_, lower_;
+  Eigen::MatrixXd upper_, lower_;
   Eigen::VectorXd inverse_diagonal_;
   Eigen::VectorXd solve_work_;  // the substitutions' padded vector
   std::vector<int> pivots_;
