@@ -136,9 +136,8 @@ class LiftingLine {
   bool unsteady_ = false;
   TrailingWake wake_;
   WagnerFunction wagner_ = kAccurateWagner;
-  // Each strip's lag, by Wagner term (arrays over the strips, so that its loops vectorise):
-  // deficiencies and last input; this step's response (decay and ramp per term, and
-  // W[w] = gain w + offset; quasi-steady: gain 1, offset 0).
+  // (The lag as arrays over the strips, so that its loops vectorise: deficiencies per Wagner
+  // term and last input; the response's decay and ramp per term, gain and offset.)
   std::vector<double> lag_x_[kMaxWagnerTerms], lag_q_;
   std::vector<double> start_steps_;  // n zeros: the reduced-time steps of the impulsive start
   std::vector<double> lag_decay_[kMaxWagnerTerms], lag_ramp_[kMaxWagnerTerms];
