@@ -119,10 +119,8 @@ void LiftingLine::set_lag_response(const double* ds) {
   detail::run_vectorised([&]() FLAPIR_INLINE_BODY {
     static_assert(kMaxWagnerTerms == 4);
     const WagnerFunction wagner = wagner_;
-    const double* __restrict x0 = lag_x_[0].data();
-    const double* __restrict x1 = lag_x_[1].data();
-    const double* __restrict x2 = lag_x_[2].data();
-    const double* __restrict x3 = lag_x_[3].data();
+    const double* __restrict x[kMaxWagnerTerms] = {lag_x_[0].data(), lag_x_[1].data(), lag_x_[2].data(),
+                                                   lag_x_[3].data()};
     const double* __restrict q = lag_q_.data();
     double* __restrict gain = lag_gain_.data();
     double* __restrict offset = lag_offset_.data();
@@ -132,7 +130,7 @@ void LiftingLine::set_lag_response(const double* ds) {
                                                 lag_ramp_[2].data(), lag_ramp_[3].data()};
 #pragma omp simd
     for (std::size_t i = 0; i < n; ++i) {
-      const WagnerState w{{x0[i], x1[i], x2[i], x3[i]}, q[i]};
+      const WagnerState w{{x[0][i], x[1][i], x[2][i], x[3][i]}, q[i]};
       const WagnerState::Response r = w.response(wagner, ds[i]);
       gain[i] = r.gain;
       offset[i] = r.offset;

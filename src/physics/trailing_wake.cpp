@@ -62,7 +62,6 @@ double TrailingWake::memory_bytes(int strips, bool mirror) {
 void TrailingWake::reset() {
   for (int k = 0; k < kTrailingTerms; ++k) std::fill(state_[k].begin(), state_[k].end(), 0.0);
   std::fill(last_strength_.begin(), last_strength_.end(), 0.0);
-  pending_ = false;
 }
 
 void TrailingWake::set_step(double dt) {
@@ -99,34 +98,30 @@ void TrailingWake::set_step(double dt) {
 
 void TrailingWake::begin_step(double dt) {
   const auto n = static_cast<std::size_t>(history_.size());
-  if (dt != step_dt_) {
-    // The last step's own term, A_k ((1 - e) / z) G(t - dt), belongs to that step's factors:
-    // it is added with them before the factors change.
-    if (pending_) {
-      for (int k = 0; k < kTrailingTerms; ++k) {
-        for (int j = first_edge_; j < edges_; ++j) {
-          const double g = last_strength_[static_cast<std::size_t>(j)];
-          for (int image = 0; image < images_; ++image) {
-            const std::size_t block = (static_cast<std::size_t>(j - first_edge_) * images_ + image) * n;
-            for (std::size_t i = 0; i < n; ++i) state_[k][block + i] += ramp_[k][block + i] * g;
-          }
+  // state_ holds Z_k(t - dt) less the last solved step's own term ramp_k G(t - dt) (end_step
+  // leaves it out; after reset() G is 0). That term belongs to the last step's factors: when
+  // the step changes, it is added with them before they change; otherwise it is added in the
+  // pass below, together with this step's term in G(t - dt).
+  const bool new_factors = dt != step_dt_;
+  if (new_factors) {
+    for (int k = 0; k < kTrailingTerms; ++k) {
+      for (int j = first_edge_; j < edges_; ++j) {
+        const double g = last_strength_[static_cast<std::size_t>(j)];
+        for (int image = 0; image < images_; ++image) {
+          const std::size_t block = (static_cast<std::size_t>(j - first_edge_) * images_ + image) * n;
+          for (std::size_t i = 0; i < n; ++i) state_[k][block + i] += ramp_[k][block + i] * g;
         }
       }
-      pending_ = false;
     }
     set_step(dt);
   }
   history_.setZero();
-  // With the same factors for the last step and this one, its two terms in G(t - dt) are
-  // applied together: Z_k' = e (Z_k + ramp_k G(t - dt)) - ramp_k G(t - dt).
-  const bool carried = pending_;
-  pending_ = false;
   detail::run_vectorised([&]() FLAPIR_INLINE_BODY {
     static_assert(kTrailingTerms == 3);
     double* __restrict history = history_.data();
     for (int j = first_edge_; j < edges_; ++j) {
       const double last = last_strength_[static_cast<std::size_t>(j)];
-      const double carry = carried ? last : 0.0;
+      const double carry = new_factors ? 0.0 : last;  // the last step's term, if not added above
       for (int image = 0; image < images_; ++image) {
         const std::size_t block = (static_cast<std::size_t>(j - first_edge_) * images_ + image) * n;
         const double* __restrict c = coefficient_.data() + block;
@@ -159,8 +154,7 @@ void TrailingWake::end_step(const Eigen::VectorXd& gamma) {
     strength_[j] = (j < n ? gamma[static_cast<Eigen::Index>(j)] : 0.0) -
                    (j > 0 ? gamma[static_cast<Eigen::Index>(j - 1)] : 0.0);
   last_strength_.swap(strength_);
-  // Z_k(t) = Z_k' + ramp_k G(t): added by the next begin_step, in the same pass as its decay.
-  pending_ = true;
+  // Z_k(t) = Z_k' + ramp_k G(t): the term is added by the next begin_step.
 }
 
 }  // namespace flapir

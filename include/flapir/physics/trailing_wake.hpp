@@ -93,7 +93,8 @@ class TrailingWake {
   void begin_step(double dt);
   const Eigen::MatrixXd& immediate() const { return immediate_; }
   const Eigen::VectorXd& history() const { return history_; }
-  // Records the step's solved circulation (n values, m^2/s) into the wake.
+  // Records the step's solved circulation (n values, m^2/s) into the wake (its term enters the
+  // states at the next begin_step).
   void end_step(const Eigen::VectorXd& gamma);
 
   // The memory a wake of `strips` strips holds (bytes; its bound: fixed at construction).
@@ -109,15 +110,12 @@ class TrailingWake {
   std::vector<double> speed_;                    // U_j, m/s
   std::vector<double> coefficient_;              // c = sign / (4 pi d), 1/m
   std::vector<double> distance_;                 // |d|, m
-  std::vector<double> state_[kTrailingTerms];    // Z_k, m^2/s (edge-strength units)
+  std::vector<double> state_[kTrailingTerms];    // Z_k less the last step's ramp_k G_j, m^2/s
   std::vector<double> decay_[kTrailingTerms];    // e^-z, z = beta_k U_j dt / |d|, for step_dt_
   std::vector<double> ramp_[kTrailingTerms];     // A_k (1 - e^-z) / z, for step_dt_
   double step_dt_ = -1.0;                        // the dt of the factors (none yet: -1)
   std::vector<double> last_strength_;            // G_j at the last step (n+1)
   std::vector<double> strength_;                 // work: G_j of the solved step
-  // Whether state_ still lacks the last solved step's term ramp_k G_j (end_step leaves it to
-  // the next begin_step, which applies it in the same pass as the decay).
-  bool pending_ = false;
   Eigen::MatrixXd immediate_;                    // d w / d Gamma for step_dt_, 1/m
   Eigen::VectorXd history_;                      // downwash of the wake's past, m/s
 };
