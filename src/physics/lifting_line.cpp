@@ -157,11 +157,8 @@ void LiftingLine::commit_lag() {
 #pragma omp simd
     for (std::size_t i = 0; i < n; ++i) {
       WagnerState state{{x[0][i], x[1][i], x[2][i], x[3][i]}, q[i]};
-      WagnerState::Response r;
-      for (int k = 0; k < kMaxWagnerTerms; ++k) {
-        r.decay[k] = decay[k][i];
-        r.ramp[k] = ramp[k][i];
-      }
+      const WagnerState::Response r{1.0, 0.0, {decay[0][i], decay[1][i], decay[2][i], decay[3][i]},
+                                    {ramp[0][i], ramp[1][i], ramp[2][i], ramp[3][i]}};
       state.commit(r, w[i]);
       for (int k = 0; k < kMaxWagnerTerms; ++k) x[k][i] = state.x[k];
       q[i] = state.q_last;

@@ -87,22 +87,22 @@ struct WagnerState {
   // per-term decay and ramp computed here, so their exponentials are taken once.
   struct Response {
     double gain = 1.0, offset = 0.0;
-    // Set term by term by response() (no initialiser: GCC would not vectorise a loop over
-    // strips that builds one).
-    double decay[kMaxWagnerTerms], ramp[kMaxWagnerTerms];
+    double decay[kMaxWagnerTerms] = {}, ramp[kMaxWagnerTerms] = {};
   };
   Response response(const WagnerFunction& w, double ds) const {
+    // (Built at its return, not filled in after a default construction: GCC does not
+    // vectorise a loop over strips whose body zero-fills a Response first.)
     const double inv_ds = ds > 0.0 ? 1.0 / ds : 0.0;
-    Response out;
+    double decay[kMaxWagnerTerms], ramp[kMaxWagnerTerms], gain = 1.0, offset = 0.0;
     for (int i = 0; i < kMaxWagnerTerms; ++i) {
-      const double z = w.b[i] * ds, e = detail::exp(-z);
-      const double ramp = w.A[i] * ramp_factor(z, e, inv_ds * w.inv_b[i]);
-      out.decay[i] = e;
-      out.ramp[i] = ramp;
-      out.gain -= ramp;
-      out.offset -= x[i] * e - ramp * q_last;
+      const double z = w.b[i] * ds;
+      decay[i] = detail::exp(-z);
+      ramp[i] = w.A[i] * ramp_factor(z, decay[i], inv_ds * w.inv_b[i]);
+      gain -= ramp[i];
+      offset -= x[i] * decay[i] - ramp[i] * q_last;
     }
-    return out;
+    static_assert(kMaxWagnerTerms == 4);
+    return {gain, offset, {decay[0], decay[1], decay[2], decay[3]}, {ramp[0], ramp[1], ramp[2], ramp[3]}};
   }
   // The step prepared by response(), to input q.
   void commit(const Response& r, double q) {
