@@ -222,23 +222,22 @@ study::LoopComparison run_case(const flapir::test::DynamicStallCase& c, bool sup
   return study::compare_loops(model, flapir::test::measured_cycles(c));
 }
 
-TEST(DynamicStallValidation, Naca0015LoopWithOpenFastsParametersComesCloseToOpenFasts) {
+TEST(DynamicStallValidation, Naca0015LoopWithOpenFastsParametersBeatsOpenFastOnLift) {
   const auto cases = flapir::test::dynamic_stall_cases();
   study::LoopFigures f;
   const study::LoopComparison with_openfast_parameters = run_case(cases[0], true, &f);
-  // Reached: RMS c_l 0.152, c_m 0.047 (OpenFAST: 0.149, 0.038; the static table: 0.563,
-  // 0.054); peak c_l 1.76 at 22.5 deg (OpenFAST 1.87; measured 2.04 at 23.1); loop area 12.1
-  // deg (OpenFAST 12.6; measured 15.3). OpenFAST is closer on every figure. (The default,
-  // accurate Wagner function; Jones's gave 0.152, 0.047, 1.757, 12.23.)
-  EXPECT_LT(with_openfast_parameters.rms_cl, 0.153);
-  EXPECT_LT(with_openfast_parameters.rms_cm, 0.048);
-  EXPECT_NEAR(f.peak_cl, 1.761, 0.005);
-  EXPECT_NEAR(f.loop_area_deg, 12.14, 0.05);
+  // Reached: RMS c_l 0.146, c_m 0.043 (OpenFAST: 0.149, 0.038; the static table: 0.563,
+  // 0.054); peak c_l 1.78 at 22.3 deg (OpenFAST 1.87; measured 2.04 at 23.1); loop area 12.1
+  // deg (OpenFAST 12.6; measured 15.3). OpenFAST is closer on moment, peak and area.
+  EXPECT_LT(with_openfast_parameters.rms_cl, 0.146);
+  EXPECT_LT(with_openfast_parameters.rms_cm, 0.044);
+  EXPECT_NEAR(f.peak_cl, 1.781, 0.005);
+  EXPECT_NEAR(f.loop_area_deg, 12.10, 0.05);
   const study::LoopComparison derived = run_case(cases[0], false, &f);
   // Derived parameters (T_f0 = 3, T_V0 = 6, T_VL = 11 of Leishman & Beddoes): c_l half the
   // static table's error, c_m worse than the table's.
-  EXPECT_LT(derived.rms_cl, 0.274);
-  EXPECT_LT(derived.rms_cm, 0.074);
+  EXPECT_LT(derived.rms_cl, 0.253);
+  EXPECT_LT(derived.rms_cm, 0.070);
 }
 
 TEST(DynamicStallValidation, S809LoopBeatsTheStaticTableOnLiftAndOpenFastOnMoment) {
@@ -246,17 +245,15 @@ TEST(DynamicStallValidation, S809LoopBeatsTheStaticTableOnLiftAndOpenFastOnMomen
   study::LoopFigures f;
   // Static table: RMS c_l 0.364, c_m 0.043; OpenFAST 0.158, 0.061.
   const study::LoopComparison derived = run_case(cases[1], false, &f);
-  // (The default, accurate Wagner function; Jones's gave 0.2135 / 0.0524 derived, 0.1855 /
-  // 0.0577 with OpenFAST's parameters.)
-  EXPECT_LT(derived.rms_cl, 0.215);
-  EXPECT_LT(derived.rms_cm, 0.053);
+  EXPECT_LT(derived.rms_cl, 0.191);
+  EXPECT_LT(derived.rms_cm, 0.045);
   const study::LoopComparison supplied = run_case(cases[1], true, &f);
-  EXPECT_LT(supplied.rms_cl, 0.186);
-  EXPECT_LT(supplied.rms_cm, 0.059);
-  // Peak c_l 1.36 (OpenFAST 1.36; measured 1.66 +- 0.30); loop area 7.5 deg (OpenFAST 7.5;
+  EXPECT_LT(supplied.rms_cl, 0.177);
+  EXPECT_LT(supplied.rms_cm, 0.054);
+  // Peak c_l 1.37 (OpenFAST 1.36; measured 1.66 +- 0.30); loop area 7.9 deg (OpenFAST 7.5;
   // measured 10.9).
-  EXPECT_NEAR(f.peak_cl, 1.361, 0.005);
-  EXPECT_NEAR(f.loop_area_deg, 7.49, 0.05);
+  EXPECT_NEAR(f.peak_cl, 1.371, 0.005);
+  EXPECT_NEAR(f.loop_area_deg, 7.88, 0.05);
 }
 
 TEST(DynamicStallValidation, MeasuredFiguresMatchTheCaseTable) {

@@ -474,7 +474,7 @@ FLAPIR_ALWAYS_INLINE ElementStep element_step(const LeishmanBeddoesParameters& p
   ElementStep s;
   ElementState& n = s.next;
   // The regime of the last step: leading edge separated (C_n' beyond Cn1 or Cn2), trailing-edge
-  // separation growing (f' < f''), attached load rising in magnitude.
+  // separation growing (f'' falling), attached load rising in magnitude.
   const bool le_sep = h.le_separated > 0.5, separating = h.separating > 0.5;
   const bool loading = h.loading > 0.5;
 
@@ -510,16 +510,30 @@ FLAPIR_ALWAYS_INLINE ElementStep element_step(const LeishmanBeddoesParameters& p
   const double d_cn_f = n.cn_pot * (k_dyn - k_st);
   const double d_cc = p.eta_e * n.cn_pot * sin_a * (root_dyn - root_st);
 
-  // 3. Leading-edge vortex (LB eqs. 22-25).
+  // 3. Leading-edge vortex (LB eqs. 22-24, [3] eqs. 1.47-1.53): the vortex source's changes
+  // feed C_n^v, except once the vortex has passed the trailing edge while the attached load
+  // still grows (then it only decays), and it acts while a vortex is tracked (tau_v > 0).
+  // C_n^v does not carry into the next step with the sign opposite to its source's (OpenFAST
+  // clips it at 0); the step's own output is not clipped, so that c_l stays smooth in the
+  // trial angle (a clip there stalled the lifting line on 4 of the default design's 240 steps).
   n.c_v = n.cn_pot * (1.0 - k_dyn);
-  const bool over_chord = h.tau_v <= p.T_VL;
-  const bool fed = le_sep && over_chord;
-  const double ev = eh_v * eh_v;
-  n.cn_v = h.cn_v * (over_chord ? ev : ev * ev) + (fed ? (n.c_v - h.c_v) * eh_v : 0.0);
+  const bool fed = !((h.tau_v > p.T_VL) & loading);
+  const double cn_v = h.cn_v * (eh_v * eh_v) + (fed ? (n.c_v - h.c_v) * eh_v : 0.0);
+  n.cn_v = cn_v * n.c_v < 0.0 ? 0.0 : cn_v;
+  const bool tracked = h.tau_v > 0.0;
+  const double vortex = tracked ? cn_v : 0.0;
+  // Its chordwise force ([3] eq. 1.55, Minnema-Pierce: tan(alpha_e) ~ alpha_e), which turns
+  // negative once the vortex is past the trailing edge, held at its value a chord downstream
+  // (2 T_VL) as the moment below is (unbounded, a vortex tracked long after it left the chord
+  // made c_l so uneven in the trial angle that the lifting line stalled on 441 instead of 113
+  // of the Fejtek & Nehera sweep's 2520 steps).
+  const double reach_travel = h.tau_v / p.T_VL;
+  const double vortex_reach = 1.0 - (reach_travel < 2.0 ? reach_travel : 2.0);
+  const double d_cc_v = vortex * (alpha - p.alpha0) * vortex_reach;
 
-  const double d_cn = d_cn_f + n.cn_v;
+  const double d_cn = d_cn_f + vortex;
   const PolarPoint st = polar.at(at_alpha);
-  const double cl = st.cl + d_cn * cos_a + d_cc * sin_a;  // [3] eqs. 1.2
+  const double cl = st.cl + d_cn * cos_a + (d_cc + d_cc_v) * sin_a;  // [3] eqs. 1.2
   // Beyond UACutout: blend to the static table.
   const double turns = detail::round_to_integer((alpha - p.alpha0) * (0.5 / std::numbers::pi));
   const double off = std::abs(alpha - p.alpha0 - 2.0 * std::numbers::pi * turns);
@@ -534,19 +548,24 @@ FLAPIR_ALWAYS_INLINE ElementStep element_step(const LeishmanBeddoesParameters& p
         f_raw > 0.0 && f_raw < 1.0 ? sep_f.cl_slope * (1.0 - eh_p) * (1.0 - ehf) : 0.0;
     const double dk_dyn = root_dyn > 0.0 ? 0.25 * (1.0 + root_dyn) / root_dyn * df_pp : 0.0;
     const double dk_st = root_st > 0.0 ? 0.25 * (1.0 + root_st) / root_st * sep.cl_slope : 0.0;
-    const double dd_cn = p.C_nalpha * (k_dyn - k_st) + n.cn_pot * (dk_dyn - dk_st) +
-                         (fed ? (p.C_nalpha * (1.0 - k_dyn) - n.cn_pot * dk_dyn) * eh_v : 0.0);
+    const double dvortex =
+        tracked & fed ? (p.C_nalpha * (1.0 - k_dyn) - n.cn_pot * dk_dyn) * eh_v : 0.0;
+    const double dd_cn = p.C_nalpha * (k_dyn - k_st) + n.cn_pot * (dk_dyn - dk_st) + dvortex;
     const double droot_dyn = root_dyn > 0.0 ? 0.5 * df_pp / root_dyn : 0.0;
     const double droot_st = root_st > 0.0 ? 0.5 * sep.cl_slope / root_st : 0.0;
     const double dd_cc = p.eta_e * ((p.C_nalpha * sin_a + n.cn_pot * cos_a) * (root_dyn - root_st) +
-                                    n.cn_pot * sin_a * (droot_dyn - droot_st));
-    const double slope =
-        st.cl_slope + dd_cn * cos_a - d_cn * sin_a + dd_cc * sin_a + d_cc * cos_a;
+                                    n.cn_pot * sin_a * (droot_dyn - droot_st)) +
+                         (dvortex * (alpha - p.alpha0) + vortex) * vortex_reach;
+    const double slope = st.cl_slope + dd_cn * cos_a - d_cn * sin_a + dd_cc * sin_a +
+                         (d_cc + d_cc_v) * cos_a;
     s.out.cl_slope = slope + w * (st.cl_slope - slope);
     return s;
   }
 
-  n.d_alpha_f = h.d_alpha_f * ef + (n.alpha_f - h.alpha_f) * ehf;
+  // The separation angle of the moment lags with 0.1 T_f ([3] eq. 1.43): its half-step
+  // factor is ehf^10.
+  const double eh2 = ehf * ehf, eh5 = eh2 * eh2 * ehf, ehm = eh5 * eh5;
+  n.d_alpha_f = h.d_alpha_f * (ehm * ehm) + (n.alpha_f - h.alpha_f) * ehm;
   const double alpha_ff = n.alpha_f - n.d_alpha_f;
   // (The conditions below use & and |, not && and ||: without short-circuit branches GCC
   // vectorises the element loop.)
@@ -558,16 +577,18 @@ FLAPIR_ALWAYS_INLINE ElementStep element_step(const LeishmanBeddoesParameters& p
   const bool gone = !le_sep & (running > 2.0 * p.T_VL);
   const double tau = reborn | gone ? 0.0 : running;
   n.tau_v = tau;
-  const double travel = tau < p.T_VL ? tau / p.T_VL : 1.0;
+  // The vortex's centre of pressure reaches the trailing edge at tau_v = T_VL; its moment
+  // then fades as [3] eq. 1.57 has it, to 0 a chord downstream (held there beyond 2 T_VL).
+  const double travel = tau < 2.0 * p.T_VL ? tau / p.T_VL : 2.0;
   const double cm_v =
-      -p.x_cp_bar * (1.0 - detail::sincos_reduced(std::numbers::pi * travel).cos) * n.cn_v;
+      -p.x_cp_bar * (1.0 - detail::sincos_reduced(std::numbers::pi * travel).cos) * vortex;
   const double cm = polar.lookup(alpha_ff).cm + cm_v;
-  const double cd = st.cd + d_cn * sin_a - d_cc * cos_a;
+  const double cd = st.cd + d_cn * sin_a - (d_cc + d_cc_v) * cos_a;
   s.out.cd = cd + w * (st.cd - cd);
   s.out.cm = cm + w * (st.cm - cm);
 
   n.le_separated = (cn_prime > p.Cn1) | (cn_prime < p.Cn2) ? 1.0 : 0.0;
-  n.separating = n.f_p < n.f_pp ? 1.0 : 0.0;
+  n.separating = n.f_pp < h.f_pp ? 1.0 : 0.0;  // [3] "TESF"
   n.loading =
       ((n.cn_pot >= 0.0) & (n.cn_pot > h.cn_pot)) | ((n.cn_pot < 0.0) & (n.cn_pot < h.cn_pot))
           ? 1.0

@@ -26,24 +26,36 @@
 //     eta_e C_n^pot sin(alpha_E) (sqrt f'' - sqrt f_static) (LB eq. 20 in the same form); the
 //     static parts enter through the table's own c_l, c_d, so that steady flow gives them
 //     bit for bit;
-//  3. leading-edge vortex (LB eqs. 22-24): once C_n' passes the critical Cn1 (Cn2 below zero),
-//     vortex lift fed by C_v = C_n^pot (1 - K(f'')) accumulates with decay T_V0 while the
-//     vortex time tau_v (semichords since separation) is below T_VL, then decays at twice the
-//     rate; a new vortex is shed after T_VL + T_sh, T_sh = 2 (1 - f'') / St_sh ([2] eq. 9.119),
-//     if the separation is still growing and the attached load C_n^pot still rising (without
-//     that condition a vortex born at the top of a pitch cycle feeds negative vortex lift on the
-//     way down, which no measurement shows);
-//     its centre of pressure travels aft, C_m^v = -x_cp_bar (1 - cos(pi tau_v / T_VL)) C_n^v
-//     (LB eq. 25, tau_v / T_VL held at 1 once the vortex has passed the trailing edge).
-// The moment of the separated flow is the static c_m at the separation angle lagged like f
-// (alpha_f'' = alpha_f - D_alpha_f, the Minnema–Pierce form of [3] eqs. 1.43-1.44), exact in
-// steady flow. The separation lag T_f = T_f0 / sigma follows the leading edge: with it
-// separated (C_n' beyond Cn1 or Cn2), sigma = 2 while the trailing-edge separation point moves
-// forward (f' < f'': the vortex hastens separation, [2] §9.13.4; [3] "sigma1" = 2 or 1.75) and
-// sigma = 1/2 while it moves back (the separated shear layer delays reattachment, [3] sigma1 =
-// 0.5); sigma = 1 once the leading edge is attached again. This variant was chosen on the two
-// measured loops of tests/data/dynamic_stall (results/validation/README.md), against sigma
-// fixed at 1 and other combinations of these rules; none was best on both loops.
+//  3. leading-edge vortex (LB eqs. 22-24 in the form of [3] eqs. 1.47-1.57, OpenFAST's
+//     Minnema-Pierce variant "UAMod 3"): the changes of the vortex source C_v = C_n^pot (1 -
+//     K(f'')) feed the vortex lift C_n^v with decay T_V0 (eq. 1.47), except once the vortex
+//     has passed the trailing edge (tau_v > T_VL) while the attached load still grows, when it
+//     only decays (eq. 1.52); C_n^v acts while a vortex is tracked (eq. 1.53), from the step
+//     C_n' passes the critical Cn1 (Cn2 below zero); like OpenFAST's it does not carry a sign
+//     opposite to its source's into the next step (eq. 1.47's clip at 0, on both sides of
+//     alpha0). A new vortex is shed after T_VL + T_sh, T_sh = 2 (1 - f'') / St_sh ([2] eq.
+//     9.119), if the separation is still growing and the attached load C_n^pot still rising
+//     (without that condition a vortex born at the top of a pitch cycle feeds negative vortex
+//     lift on the way down, which no measurement shows); a vortex is forgotten 2 T_VL after
+//     its birth once the leading edge has reattached. Its chordwise force is C_c^v = C_n^v
+//     alpha_e (1 - tau_v / T_VL) (eq. 1.55), its centre of pressure travels aft, C_m^v =
+//     -x_cp_bar (1 - cos(pi tau_v / T_VL)) C_n^v (LB eq. 25, [3] eq. 1.57); beyond the
+//     trailing edge both follow these formulas to a chord downstream (tau_v = 2 T_VL, where
+//     the moment has faded to 0) and are held there.
+// The moment of the separated flow is the static c_m at the separation angle lagged with
+// 0.1 T_f (alpha_f'' = alpha_f - D_alpha_f, the Minnema–Pierce form of [3] eqs. 1.43-1.44),
+// exact in steady flow. The separation lag T_f = T_f0 / sigma follows the leading edge: with
+// it separated (C_n' beyond Cn1 or Cn2), sigma = 2 while the trailing-edge separation point
+// moves forward (f'' falling, [3] "TESF": the vortex hastens separation, [2] §9.13.4; [3]
+// "sigma1" = 2 or 1.75) and sigma = 1/2 while it moves back (the separated shear layer delays
+// reattachment, [3] sigma1 = 0.5); sigma = 1 once the leading edge is attached again. These
+// choices were made on the two measured loops of tests/data/dynamic_stall
+// (results/validation/README.md), each of OpenFAST's alternatives tried on top of the rest:
+// its sigma1 schedule was worse on both loops; its sigma3 (T_V) schedule better on NACA 0015
+// with OpenFAST's parameters (RMS C_L 0.141 against 0.146) but worse on S809 and with derived
+// parameters; its vortex-time rules (no rising-load condition, no forgetting) worse on
+// NACA 0015 and equal on S809; its linear separated-flow blend ("Pariya's change") worse on
+// both; Gonzalez's Kirchhoff factor ((1 + 2 sqrt f) / 3)^2 (UAMod 2) worse on S809.
 // Outside |alpha_E - alpha0| > UACutout the outputs blend linearly, over 5 deg,
 // to the static table ([3] "UACutout"): hover and reversed flow stay finite and defined.
 // Sheng et al.'s angle-based onset criterion [4] is not used: the Cn1 criterion keeps OpenFAST's
