@@ -5,6 +5,8 @@
 // independent of scheduling), and the caller waits until every worker has left the batch.
 #include "flapir/opt/batch_evaluator.hpp"
 
+#include <chrono>
+#include <numeric>
 #include <stdexcept>
 
 namespace flapir::opt {
@@ -25,10 +27,12 @@ BatchEvaluator::~BatchEvaluator() {
   for (std::thread& w : workers_) w.join();
 }
 
-void BatchEvaluator::work(const Batch& batch) const {
+std::size_t BatchEvaluator::work(const Batch& batch) const {
   const std::size_t n = batch.xs->size();
-  for (std::size_t i = next_++; i < n; i = next_++)
-    (*batch.out)[i] = evaluate_safely(problem_, (*batch.xs)[i], &(*batch.times)[i]);
+  std::size_t done = 0;
+  for (std::size_t i = next_++; i < n; i = next_++, ++done)
+    (*batch.out)[i] = evaluate_safely(problem_, (*batch.xs)[i], batch.times ? &(*batch.times)[i] : nullptr);
+  return done;
 }
 
 void BatchEvaluator::worker_loop() {
@@ -52,11 +56,12 @@ std::vector<Evaluation> BatchEvaluator::evaluate(const std::vector<std::vector<d
                                                  std::vector<double>* seconds) const {
   const std::lock_guard<std::mutex> one_batch(serial_);
   std::vector<Evaluation> out(xs.size());
-  std::vector<double> times(xs.size(), 0.0);
-  const Batch batch{&xs, &out, &times};
+  std::vector<double> times(seconds ? xs.size() : 0, 0.0);
+  const Batch batch{&xs, &out, seconds ? &times : nullptr};
   next_ = 0;
   const double expected = seconds_per_evaluation_ * static_cast<double>(xs.size());
   const bool helped = !workers_.empty() && xs.size() > 1 && !(expected >= 0.0 && expected < kHandOverSeconds);
+
   if (helped) {
     {
       const std::lock_guard<std::mutex> lock(mutex_);
@@ -66,16 +71,25 @@ std::vector<Evaluation> BatchEvaluator::evaluate(const std::vector<std::vector<d
     }
     wake_.notify_all();
   }
-  work(batch);
+  const auto start = std::chrono::steady_clock::now();
+  const std::size_t mine = work(batch);
+  const double my_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   if (helped) {  // the workers hold pointers into this batch until they have left it
     std::unique_lock<std::mutex> lock(mutex_);
     done_.wait(lock, [&] { return busy_ == 0; });
   }
-  if (!xs.empty()) {
-    double total = 0.0;
-    for (double t : times) total += t;
-    seconds_per_evaluation_ = total / static_cast<double>(xs.size());
-  }
+  // The mean evaluation time: from each evaluation's when they were timed, else from the
+  // calling thread's own (all of them when it worked alone; with the workers, its evaluations
+  // ran one after another, the hand-over before them), else (the workers took every one) from
+  // the batch's wall time spread over the threads.
+  const double n = static_cast<double>(xs.size());
+  if (seconds && !xs.empty())
+    seconds_per_evaluation_ = std::accumulate(times.begin(), times.end(), 0.0) / n;
+  else if (mine > 0)
+    seconds_per_evaluation_ = my_seconds / static_cast<double>(mine);
+  else if (!xs.empty())
+    seconds_per_evaluation_ = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() *
+                              static_cast<double>(workers_.size() + 1) / n;
   if (seconds) *seconds = std::move(times);
   return out;
 }

@@ -33,12 +33,18 @@ void pick_distinct(Random& rng, std::size_t n, std::size_t exclude, std::size_t 
 }
 }  // namespace
 
-bool better(const Evaluation& a, const Evaluation& b) {
-  const double va = a.violation(), vb = b.violation();
-  if (va == 0.0 && vb == 0.0) return a.objectives[0] < b.objectives[0];
-  if (va == 0.0 || vb == 0.0) return va == 0.0;
-  return va < vb;
+Standing standing(const Evaluation& e) {
+  const double v = e.violation();
+  return {v, v == 0.0 ? e.objectives[0] : 0.0};
 }
+
+bool better(const Standing& a, const Standing& b) {
+  if (a.violation == 0.0 && b.violation == 0.0) return a.objective < b.objective;
+  if (a.violation == 0.0 || b.violation == 0.0) return a.violation == 0.0;
+  return a.violation < b.violation;
+}
+
+bool better(const Evaluation& a, const Evaluation& b) { return better(standing(a), standing(b)); }
 
 std::string DeSettings::validate() const {
   if (population != 0 && population < 6) return "population must be 0 (automatic) or >= 6";
@@ -122,7 +128,8 @@ DeState DifferentialEvolution::initialise(const Evaluator& evaluator,
     round_integers(xs[i]);
   }
   std::vector<double> seconds;
-  std::vector<Evaluation> evals = evaluator.evaluate(xs, &seconds);
+  // (Each evaluation is timed only for the record: timing costs more than a cheap objective.)
+  std::vector<Evaluation> evals = evaluator.evaluate(xs, record ? &seconds : nullptr);
   for (int i = 0; i < population_; ++i) state.population.push_back({xs[i], evals[i], s_.f, s_.cr});
   state.evaluations = population_;
   if (problem_.objectives() > 1) update_archive(state, state.population);
@@ -233,7 +240,8 @@ void DifferentialEvolution::step_classic(DeState& state, const Evaluator& evalua
     crs[i] = cr;
   }
   std::vector<double> seconds;
-  std::vector<Evaluation> evals = evaluator.evaluate(xs, &seconds);
+  // (Each evaluation is timed only for the record: timing costs more than a cheap objective.)
+  std::vector<Evaluation> evals = evaluator.evaluate(xs, record ? &seconds : nullptr);
   state.evaluations += static_cast<long long>(n);
 
   if (!multi) {

@@ -19,7 +19,7 @@ double Evaluation::violation() const {
 
 Evaluation evaluate_safely(const Problem& problem, const std::vector<double>& x,
                            double* seconds) {
-  const auto start = std::chrono::steady_clock::now();
+  const auto start = seconds ? std::chrono::steady_clock::now() : std::chrono::steady_clock::time_point{};
   Evaluation e;
   try {
     e = problem.evaluate(x);

@@ -69,6 +69,18 @@ double lehmer_mean(const std::vector<double>& s, const std::vector<double>& w) {
   return den > 0.0 ? num / den : 0.0;
 }
 
+// The indices of `standings` from the best by the feasibility rules, ties by index (a stable
+// insertion sort: populations are small, and std::stable_sort allocates a buffer per call).
+std::vector<std::size_t> ranked(const std::vector<Standing>& standings) {
+  std::vector<std::size_t> order(standings.size());
+  for (std::size_t i = 0; i < order.size(); ++i) {
+    std::size_t k = i;
+    for (; k > 0 && better(standings[i], standings[order[k - 1]]); --k) order[k] = order[k - 1];
+    order[k] = i;
+  }
+  return order;
+}
+
 // How much better `trial` is than `parent` (given that it is better): see the file comment.
 double improvement(const Evaluation& parent, const Evaluation& trial) {
   const double vp = parent.violation(), vt = trial.violation();
@@ -147,10 +159,9 @@ void DifferentialEvolution::step_success_history(DeState& state, const Evaluator
   const auto& pop = state.population;
 
   // Members ranked by the feasibility rules (ties by index), for pbest.
-  std::vector<std::size_t> rank(n);
-  std::iota(rank.begin(), rank.end(), 0);
-  std::stable_sort(rank.begin(), rank.end(),
-                   [&](std::size_t a, std::size_t b) { return better(pop[a].evaluation, pop[b].evaluation); });
+  std::vector<Standing> standings(n);
+  for (std::size_t i = 0; i < n; ++i) standings[i] = standing(pop[i].evaluation);
+  const std::vector<std::size_t> rank = ranked(standings);
   const double fraction = p.p_start + (p.p_end - p.p_start) * t;
   const std::size_t top =
       std::clamp<std::size_t>(static_cast<std::size_t>(std::lround(fraction * static_cast<double>(n))), 2, n);
@@ -191,7 +202,8 @@ void DifferentialEvolution::step_success_history(DeState& state, const Evaluator
     crs[i] = cr;
   }
   std::vector<double> seconds;
-  std::vector<Evaluation> evals = evaluator.evaluate(xs, &seconds);
+  // (Each evaluation is timed only for the record: timing costs more than a cheap objective.)
+  std::vector<Evaluation> evals = evaluator.evaluate(xs, record ? &seconds : nullptr);
   state.evaluations += static_cast<long long>(n);
 
   // Selection, with the successful parameters and their weights.
@@ -201,11 +213,13 @@ void DifferentialEvolution::step_success_history(DeState& state, const Evaluator
   weight.reserve(n);
   bool finite = true;
   for (std::size_t i = 0; i < n; ++i) {
-    if (better(state.population[i].evaluation, evals[i])) continue;
+    const Standing parent = standings[i], offspring = standing(evals[i]);
+    if (better(parent, offspring)) continue;
     // The record keeps the trials: copies then, moves without one.
     Individual trial = record ? Individual{xs[i], evals[i], fs[i], crs[i]}
                               : Individual{std::move(xs[i]), std::move(evals[i]), fs[i], crs[i]};
-    if (better(trial.evaluation, state.population[i].evaluation)) {
+    standings[i] = offspring;
+    if (better(offspring, parent)) {
       good_f.push_back(fs[i]);
       good_cr.push_back(crs[i]);
       weight.push_back(improvement(state.population[i].evaluation, trial.evaluation));
@@ -234,11 +248,7 @@ void DifferentialEvolution::step_success_history(DeState& state, const Evaluator
   // Linear population size reduction: the worst members go (the rest keep their order).
   const std::size_t keep = static_cast<std::size_t>(population_after(state.evaluations));
   if (keep < n) {
-    std::vector<std::size_t> order(n);
-    std::iota(order.begin(), order.end(), 0);
-    std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
-      return better(state.population[a].evaluation, state.population[b].evaluation);
-    });
+    const std::vector<std::size_t> order = ranked(standings);
     std::vector<bool> kept(n, false);
     for (std::size_t r = 0; r < keep; ++r) kept[order[r]] = true;
     std::vector<Individual> next;

@@ -41,7 +41,8 @@ class BatchEvaluator final : public Evaluator {
     std::vector<Evaluation>* out = nullptr;
     std::vector<double>* times = nullptr;
   };
-  void work(const Batch& batch) const;
+  // Evaluates indices of `batch` until none is left; returns how many it evaluated.
+  std::size_t work(const Batch& batch) const;
   void worker_loop();
 
   const Problem& problem_;

@@ -202,4 +202,13 @@ class DifferentialEvolution {
 // violation between infeasible ones, smaller first objective between feasible ones.
 bool better(const Evaluation& a, const Evaluation& b);
 
+// What the feasibility rules read of an evaluation, computed once (for ranking many members):
+// its violation, and its first objective when it is feasible (0 otherwise).
+struct Standing {
+  double violation = 0.0, objective = 0.0;
+};
+Standing standing(const Evaluation& e);
+// better() on standings: better(a, b) == better(standing(a), standing(b)).
+bool better(const Standing& a, const Standing& b);
+
 }  // namespace flapir::opt
