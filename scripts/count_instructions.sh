@@ -14,7 +14,7 @@ n=${1:-}
 shift || true
 workloads=("$@")
 if [ ${#workloads[@]} -eq 0 ]; then
-  mapfile -t workloads < <(build/tests/benchmarks/solver_instructions 2>&1 | tr ' ' '\n' | grep '^BM_')
+  mapfile -t workloads < <(build/tests/benchmarks/solver_instructions --list)
 fi
 count() {  # instructions of one run: workload, repetitions
   valgrind --tool=callgrind --callgrind-out-file=/dev/null build/tests/benchmarks/solver_instructions "$1" "$2" 2>&1 \

@@ -6,7 +6,6 @@
 #include "flapir/opt/batch_evaluator.hpp"
 
 #include <chrono>
-#include <numeric>
 #include <stdexcept>
 
 namespace flapir::opt {
@@ -61,7 +60,6 @@ std::vector<Evaluation> BatchEvaluator::evaluate(const std::vector<std::vector<d
   next_ = 0;
   const double expected = seconds_per_evaluation_ * static_cast<double>(xs.size());
   const bool helped = !workers_.empty() && xs.size() > 1 && !(expected >= 0.0 && expected < kHandOverSeconds);
-
   if (helped) {
     {
       const std::lock_guard<std::mutex> lock(mutex_);
@@ -78,18 +76,10 @@ std::vector<Evaluation> BatchEvaluator::evaluate(const std::vector<std::vector<d
     std::unique_lock<std::mutex> lock(mutex_);
     done_.wait(lock, [&] { return busy_ == 0; });
   }
-  // The mean evaluation time: from each evaluation's when they were timed, else from the
-  // calling thread's own (all of them when it worked alone; with the workers, its evaluations
-  // ran one after another, the hand-over before them), else (the workers took every one) from
-  // the batch's wall time spread over the threads.
-  const double n = static_cast<double>(xs.size());
-  if (seconds && !xs.empty())
-    seconds_per_evaluation_ = std::accumulate(times.begin(), times.end(), 0.0) / n;
-  else if (mine > 0)
-    seconds_per_evaluation_ = my_seconds / static_cast<double>(mine);
-  else if (!xs.empty())
-    seconds_per_evaluation_ = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() *
-                              static_cast<double>(workers_.size() + 1) / n;
+  // The mean evaluation time, from the calling thread's own evaluations (all of them when it
+  // worked alone; with the workers, its share ran one evaluation after another, the hand-over
+  // before it); kept when the workers took every one.
+  if (mine > 0) seconds_per_evaluation_ = my_seconds / static_cast<double>(mine);
   if (seconds) *seconds = std::move(times);
   return out;
 }

@@ -69,8 +69,9 @@ double lehmer_mean(const std::vector<double>& s, const std::vector<double>& w) {
   return den > 0.0 ? num / den : 0.0;
 }
 
-// The indices of `standings` from the best by the feasibility rules, ties by index (a stable
-// insertion sort: populations are small, and std::stable_sort allocates a buffer per call).
+// The indices of `standings` from the best by the feasibility rules, ties by index: a stable
+// insertion sort (populations are small; std::stable_sort allocates a buffer on every call,
+// and took the 10-D sphere run 5 % longer, 322-324 against 305-309 ns per evaluation).
 std::vector<std::size_t> ranked(const std::vector<Standing>& standings) {
   std::vector<std::size_t> order(standings.size());
   for (std::size_t i = 0; i < order.size(); ++i) {
@@ -82,10 +83,9 @@ std::vector<std::size_t> ranked(const std::vector<Standing>& standings) {
 }
 
 // How much better `trial` is than `parent` (given that it is better): see the file comment.
-double improvement(const Evaluation& parent, const Evaluation& trial) {
-  const double vp = parent.violation(), vt = trial.violation();
-  if (vp == 0.0 && vt == 0.0) return parent.objectives[0] - trial.objectives[0];
-  return vp - vt;
+double improvement(const Standing& parent, const Standing& trial) {
+  if (parent.violation == 0.0 && trial.violation == 0.0) return parent.objective - trial.objective;
+  return parent.violation - trial.violation;
 }
 
 }  // namespace
@@ -222,7 +222,7 @@ void DifferentialEvolution::step_success_history(DeState& state, const Evaluator
     if (better(offspring, parent)) {
       good_f.push_back(fs[i]);
       good_cr.push_back(crs[i]);
-      weight.push_back(improvement(state.population[i].evaluation, trial.evaluation));
+      weight.push_back(improvement(parent, offspring));
       finite = finite && std::isfinite(weight.back()) && weight.back() > 0.0;
       state.archive.push_back(std::move(state.population[i]));
     }

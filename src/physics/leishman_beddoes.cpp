@@ -89,6 +89,13 @@ double square(double x) { return x * x; }
 // Kirchhoff's factor K(f) = ((1 + sqrt f) / 2)^2 (LB eq. 19).
 double kirchhoff(double f) { return square(0.5 * (1.0 + std::sqrt(f))); }
 
+// The vortex's travel tau_v / T_VL: 1 at the trailing edge, held at 2, a chord downstream,
+// where its moment has faded ([3] eq. 1.57) and beyond which its chordwise force stays.
+double vortex_travel(double tau_v, double t_vl) {
+  const double travel = tau_v / t_vl;
+  return travel < 2.0 ? travel : 2.0;  // (not std::min, which keeps the element loop scalar)
+}
+
 // Static normal force of a table row at angle a (rad), with Cd0 removed from the drag ([3]
 // eqs. 1.2: C_l = C_n cos a + C_c sin a, C_d = C_n sin a - C_c cos a + Cd0).
 double normal_force(double a, double cl, double cd, double cd0) {
@@ -523,12 +530,10 @@ FLAPIR_ALWAYS_INLINE ElementStep element_step(const LeishmanBeddoesParameters& p
   const bool tracked = h.tau_v > 0.0;
   const double vortex = tracked ? cn_v : 0.0;
   // Its chordwise force ([3] eq. 1.55, Minnema-Pierce: tan(alpha_e) ~ alpha_e), which turns
-  // negative once the vortex is past the trailing edge, held at its value a chord downstream
-  // (2 T_VL) as the moment below is (unbounded, a vortex tracked long after it left the chord
-  // made c_l so uneven in the trial angle that the lifting line stalled on 441 instead of 113
-  // of the Fejtek & Nehera sweep's 2520 steps).
-  const double reach_travel = h.tau_v / p.T_VL;
-  const double vortex_reach = 1.0 - (reach_travel < 2.0 ? reach_travel : 2.0);
+  // negative once the vortex is past the trailing edge, held a chord downstream (unbounded, a
+  // vortex tracked long after it left the chord made c_l so uneven in the trial angle that the
+  // lifting line stalled on 441 instead of 113 of the Fejtek & Nehera sweep's 2520 steps).
+  const double vortex_reach = 1.0 - vortex_travel(h.tau_v, p.T_VL);
   const double d_cc_v = vortex * (alpha - p.alpha0) * vortex_reach;
 
   const double d_cn = d_cn_f + vortex;
@@ -578,10 +583,10 @@ FLAPIR_ALWAYS_INLINE ElementStep element_step(const LeishmanBeddoesParameters& p
   const double tau = reborn | gone ? 0.0 : running;
   n.tau_v = tau;
   // The vortex's centre of pressure reaches the trailing edge at tau_v = T_VL; its moment
-  // then fades as [3] eq. 1.57 has it, to 0 a chord downstream (held there beyond 2 T_VL).
-  const double travel = tau < 2.0 * p.T_VL ? tau / p.T_VL : 2.0;
-  const double cm_v =
-      -p.x_cp_bar * (1.0 - detail::sincos_reduced(std::numbers::pi * travel).cos) * vortex;
+  // then fades as [3] eq. 1.57 has it, to 0 a chord downstream.
+  const double cm_v = -p.x_cp_bar *
+                      (1.0 - detail::sincos_reduced(std::numbers::pi * vortex_travel(tau, p.T_VL)).cos) *
+                      vortex;
   const double cm = polar.lookup(alpha_ff).cm + cm_v;
   const double cd = st.cd + d_cn * sin_a - (d_cc + d_cc_v) * cos_a;
   s.out.cd = cd + w * (st.cd - cd);

@@ -2,6 +2,7 @@
 // instruction count (scripts/count_instructions.sh runs it with 0 and N repetitions and
 // reports the difference per repetition, so that loading the design is not counted).
 // Usage: solver_instructions WORKLOAD REPETITIONS   (WORKLOAD: a solver_benchmark name)
+//        solver_instructions --list                  (the workloads, one per line)
 // Exit 2 with the valid names for an unknown workload.
 #include <cstdio>
 #include <cstdlib>
@@ -11,6 +12,10 @@
 
 int main(int argc, char** argv) {
   const auto workloads = flapir::bench::solver_workloads();
+  if (argc == 2 && std::string(argv[1]) == "--list") {
+    for (const auto& w : workloads) std::printf("%s\n", w.name.c_str());
+    return 0;
+  }
   const char* count = argc == 3 ? argv[2] : "";
   char* end = nullptr;
   const long repetitions = std::strtol(count, &end, 10);

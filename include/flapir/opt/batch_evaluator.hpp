@@ -49,7 +49,7 @@ class BatchEvaluator final : public Evaluator {
   int threads_;
   mutable std::mutex serial_;  // one batch at a time
   mutable std::atomic<std::size_t> next_{0};  // the next index of the batch to evaluate
-  mutable double seconds_per_evaluation_ = -1.0;  // the previous batch's mean (< 0: none yet)
+  mutable double seconds_per_evaluation_ = -1.0;  // the last batch's mean on the calling thread (< 0: none yet)
   mutable std::mutex mutex_;   // guards the fields below
   mutable std::condition_variable wake_, done_;
   mutable Batch batch_;
