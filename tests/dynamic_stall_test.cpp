@@ -206,6 +206,54 @@ TEST(DynamicStall, TrialLiftRisesWithTheAngleThroughAStallCycleOnARaggedLowReyno
   EXPECT_GE(steepest_fall, 0.0);
 }
 
+// The cycle-mean loads are continuous in the motion: a vortex born or ended between two steps
+// starts or stops at the crossing (see "Continuity" in the
+// header), and a vortex whose C_n' barely passes Cn1 is weak. An optimiser moves the motion by
+// less than a step's worth; with the vortex clock in whole steps, the loads jumped there
+// (the default study's optima sat on such jumps). NACA 0015 with OpenFAST's parameters at a
+// coarse 80 steps per cycle, 11 +- 5 deg to 14.3 +- 5 deg in steps of 0.02 deg, where the
+// peak C_n' passes Cn1: each change of the cycle-mean c_l and c_m from one mean angle to the
+// next is compared with the median change of its 9 neighbours. Before: up to 0.0051 (c_l)
+// and 0.0016 (c_m) off; now 0.0014 and 0.0001 (what remains in c_l: whether the load still
+// rises when a new vortex is due, a decision of the single-vortex model).
+TEST(DynamicStall, CycleMeanLoadsAreContinuousInTheMotionThroughStallOnset) {
+  const auto cases = flapir::test::dynamic_stall_cases();
+  const auto polar = flapir::test::static_table(cases[0]);
+  const auto airfoil = std::make_shared<const LeishmanBeddoesAirfoil>(
+      polar, flapir::test::openfast_parameters(cases[0]));
+  study::PitchingAirfoilCase motion = cases[0].motion;
+  motion.steps_per_cycle = 80;
+  motion.amplitude_deg = 5.0;
+  std::vector<double> mean_cl, mean_cm;
+  for (int i = 0; i <= 165; ++i) {
+    motion.mean_deg = 11.0 + 0.02 * i;
+    const auto loop =
+        study::simulate_pitching_airfoil(motion, study::SectionModel::kDynamicStall, *polar, airfoil);
+    double cl = 0.0, cm = 0.0;
+    for (std::size_t k = 0; k + 1 < loop.size(); ++k) {  // (the last sample repeats the first)
+      cl += loop[k].cl;
+      cm += loop[k].cm;
+    }
+    mean_cl.push_back(cl / static_cast<double>(loop.size() - 1));
+    mean_cm.push_back(cm / static_cast<double>(loop.size() - 1));
+  }
+  const auto worst_jump = [](const std::vector<double>& v) {
+    std::vector<double> change;
+    for (std::size_t i = 1; i < v.size(); ++i) change.push_back(v[i] - v[i - 1]);
+    double worst = 0.0;
+    for (std::size_t i = 0; i < change.size(); ++i) {
+      const std::size_t from = i >= 4 ? i - 4 : 0, to = std::min(change.size(), i + 5);
+      std::vector<double> near(change.begin() + static_cast<std::ptrdiff_t>(from),
+                               change.begin() + static_cast<std::ptrdiff_t>(to));
+      std::nth_element(near.begin(), near.begin() + static_cast<std::ptrdiff_t>(near.size() / 2), near.end());
+      worst = std::max(worst, std::abs(change[i] - near[near.size() / 2]));
+    }
+    return worst;
+  };
+  EXPECT_LT(worst_jump(mean_cl), 0.002);
+  EXPECT_LT(worst_jump(mean_cm), 0.0004);
+}
+
 // The measured loops. Tolerances: the figures this model reaches (results/validation/README.md
 // has all of them), rounded up in the third decimal, so that a change for the worse fails;
 // OpenFAST UnsteadyAero's best variant per case, run on the same two cases, gives the
@@ -226,18 +274,19 @@ TEST(DynamicStallValidation, Naca0015LoopWithOpenFastsParametersBeatsOpenFastOnL
   const auto cases = flapir::test::dynamic_stall_cases();
   study::LoopFigures f;
   const study::LoopComparison with_openfast_parameters = run_case(cases[0], true, &f);
-  // Reached: RMS c_l 0.146, c_m 0.043 (OpenFAST: 0.149, 0.038; the static table: 0.563,
+  // Reached: RMS c_l 0.145, c_m 0.043 (OpenFAST: 0.149, 0.038; the static table: 0.563,
   // 0.054); peak c_l 1.78 at 22.3 deg (OpenFAST 1.87; measured 2.04 at 23.1); loop area 12.1
   // deg (OpenFAST 12.6; measured 15.3). OpenFAST is closer on moment, peak and area.
-  EXPECT_LT(with_openfast_parameters.rms_cl, 0.146);
+  EXPECT_LT(with_openfast_parameters.rms_cl, 0.145);
   EXPECT_LT(with_openfast_parameters.rms_cm, 0.044);
   EXPECT_NEAR(f.peak_cl, 1.781, 0.005);
   EXPECT_NEAR(f.loop_area_deg, 12.10, 0.05);
   const study::LoopComparison derived = run_case(cases[0], false, &f);
   // Derived parameters (T_f0 = 3, T_V0 = 6, T_VL = 11 of Leishman & Beddoes): c_l half the
-  // static table's error, c_m worse than the table's.
-  EXPECT_LT(derived.rms_cl, 0.253);
-  EXPECT_LT(derived.rms_cm, 0.070);
+  // static table's error, c_m worse than the table's. (0.2527 and 0.0700 before the vortex's
+  // onset and end became continuous, see the header; 0.2542 and 0.0703 since.)
+  EXPECT_LT(derived.rms_cl, 0.255);
+  EXPECT_LT(derived.rms_cm, 0.071);
 }
 
 TEST(DynamicStallValidation, S809LoopBeatsTheStaticTableOnLiftAndOpenFastOnMoment) {
@@ -245,7 +294,7 @@ TEST(DynamicStallValidation, S809LoopBeatsTheStaticTableOnLiftAndOpenFastOnMomen
   study::LoopFigures f;
   // Static table: RMS c_l 0.364, c_m 0.043; OpenFAST 0.158, 0.061.
   const study::LoopComparison derived = run_case(cases[1], false, &f);
-  EXPECT_LT(derived.rms_cl, 0.191);
+  EXPECT_LT(derived.rms_cl, 0.192);  // 0.1906 before the continuous onset, 0.1910 since
   EXPECT_LT(derived.rms_cm, 0.045);
   const study::LoopComparison supplied = run_case(cases[1], true, &f);
   EXPECT_LT(supplied.rms_cl, 0.177);

@@ -14,7 +14,7 @@
 // The fields of detail::LeishmanBeddoesState, for code that handles each of them alike.
 #define FLAPIR_LB_FIELDS(X)                                                              \
   X(cn_pot) X(d_p) X(f_p) X(d_f) X(alpha_f) X(d_alpha_f) X(c_v) X(cn_v) X(tau_v) X(f_pp) \
-  X(le_separated) X(separating) X(loading)
+  X(le_separated) X(separating) X(loading) X(d_cn_pot) X(vortex_weight) X(excursion)
 
 namespace flapir {
 
@@ -38,6 +38,9 @@ constexpr double kStallClearance = 3.0 * kDeg;
 constexpr double kStallSeparation = 0.7;
 // Width of the blend to the static table beyond UACutout.
 constexpr double kCutoutBlend = 5.0 * kDeg;
+// A vortex reaches its full weight once C_n' has gone this far (as attached normal force:
+// C_nalpha x this angle) beyond the critical Cn1 or Cn2 (see "Continuity" in the header).
+constexpr double kOnsetBand = 1.0 * kDeg;
 
 struct Entry {
   const char* name;
@@ -86,6 +89,29 @@ std::string degrees(double rad) {
 }
 
 double square(double x) { return x * x; }
+// x limited to [0, 1]; NaN gives 1. (Selects, not std::clamp: the element loop stays vectorised.)
+double unit_interval(double x) { return x < 0.0 ? 0.0 : (x < 1.0 ? x : 1.0); }
+// The fraction of a step of length ds during which a clock starting at `start` stays below
+// `limit`: 1 for a step of length 0 that starts below it.
+double fraction_below(double limit, double start, double ds) {
+  return ds > 0.0 ? unit_interval((limit - start) / ds) : (start < limit ? 1.0 : 0.0);
+}
+// The part of the step from x0 to x1 on the far side of `level` (x1 past it, x0 not): the
+// fraction of the step after x crossed it, on a straight line between the two.
+double fraction_after(double level, double x0, double x1) {
+  return unit_interval((x1 - level) / (x1 - x0));
+}
+
+// The fraction of a step during which the attached load C_n^pot grew in magnitude: its rate,
+// taken as the step before's increment at that step's middle and this step's at this one's,
+// is a straight line in time; the load grows where it has the load's sign.
+double loading_fraction(double last_rise, double rise, double cn_pot) {
+  const double sign = cn_pot < 0.0 ? -1.0 : 1.0;
+  const double r0 = sign * 0.5 * (last_rise + rise), r1 = sign * (1.5 * rise - 0.5 * last_rise);
+  const double cross = r0 / (r0 - r1);  // where the rate changes sign, 0..1 over the step
+  const bool all = (r0 > 0.0) & (r1 > 0.0), none = (r0 <= 0.0) & (r1 <= 0.0);
+  return all ? 1.0 : (none ? 0.0 : (r0 > 0.0 ? cross : 1.0 - cross));
+}
 // Kirchhoff's factor K(f) = ((1 + sqrt f) / 2)^2 (LB eq. 19).
 double kirchhoff(double f) { return square(0.5 * (1.0 + std::sqrt(f))); }
 
@@ -524,11 +550,11 @@ FLAPIR_ALWAYS_INLINE ElementStep element_step(const LeishmanBeddoesParameters& p
   // clips it at 0); the step's own output is not clipped, so that c_l stays smooth in the
   // trial angle (a clip there stalled the lifting line on 4 of the default design's 240 steps).
   n.c_v = n.cn_pot * (1.0 - k_dyn);
-  const bool fed = !((h.tau_v > p.T_VL) & loading);
-  const double cn_v = h.cn_v * (eh_v * eh_v) + (fed ? (n.c_v - h.c_v) * eh_v : 0.0);
+  // (Both conditions of the exception as fractions of the step, see "Continuity".)
+  const double fed = 1.0 - h.loading * (1.0 - fraction_below(p.T_VL, h.tau_v, ds));
+  const double cn_v = h.cn_v * (eh_v * eh_v) + fed * (n.c_v - h.c_v) * eh_v;
   n.cn_v = cn_v * n.c_v < 0.0 ? 0.0 : cn_v;
-  const bool tracked = h.tau_v > 0.0;
-  const double vortex = tracked ? cn_v : 0.0;
+  const double vortex = h.vortex_weight * cn_v;
   // Its chordwise force ([3] eq. 1.55, Minnema-Pierce: tan(alpha_e) ~ alpha_e), which turns
   // negative once the vortex is past the trailing edge, held a chord downstream (unbounded, a
   // vortex tracked long after it left the chord made c_l so uneven in the trial angle that the
@@ -554,7 +580,7 @@ FLAPIR_ALWAYS_INLINE ElementStep element_step(const LeishmanBeddoesParameters& p
     const double dk_dyn = root_dyn > 0.0 ? 0.25 * (1.0 + root_dyn) / root_dyn * df_pp : 0.0;
     const double dk_st = root_st > 0.0 ? 0.25 * (1.0 + root_st) / root_st * sep.cl_slope : 0.0;
     const double dvortex =
-        tracked & fed ? (p.C_nalpha * (1.0 - k_dyn) - n.cn_pot * dk_dyn) * eh_v : 0.0;
+        h.vortex_weight * fed * (p.C_nalpha * (1.0 - k_dyn) - n.cn_pot * dk_dyn) * eh_v;
     const double dd_cn = p.C_nalpha * (k_dyn - k_st) + n.cn_pot * (dk_dyn - dk_st) + dvortex;
     const double droot_dyn = root_dyn > 0.0 ? 0.5 * df_pp / root_dyn : 0.0;
     const double droot_st = root_st > 0.0 ? 0.5 * sep.cl_slope / root_st : 0.0;
@@ -575,13 +601,38 @@ FLAPIR_ALWAYS_INLINE ElementStep element_step(const LeishmanBeddoesParameters& p
   // (The conditions below use & and |, not && and ||: without short-circuit branches GCC
   // vectorises the element loop.)
   const double t_sh = 2.0 * (1.0 - h.f_pp) / p.St_sh;
-  const double running = (h.tau_v > 0.0) | le_sep ? h.tau_v + ds : 0.0;
+  // The vortex clock. A vortex born within this step (C_n' past Cn1 or Cn2 at its end, not at
+  // its start) starts at the crossing, the fraction theta of the step before the end.
+  const double cn_prime_last = h.cn_pot - h.d_p;
+  const bool le_sep_now = (cn_prime > p.Cn1) | (cn_prime < p.Cn2);
+  const bool has_clock = h.tau_v > 0.0;
+  const bool onset = !has_clock & !le_sep & le_sep_now;
+  const double theta = cn_prime > p.Cn1 ? fraction_after(p.Cn1, cn_prime_last, cn_prime)
+                                        : fraction_after(-p.Cn2, -cn_prime_last, -cn_prime);
+  const double running = has_clock ? h.tau_v + ds : (le_sep ? ds : (onset ? theta * ds : 0.0));
   // A new vortex while the attached load still grows (a vortex is not born on the way down);
-  // the vortex has gone after twice its travel time with the leading edge reattached.
+  // the vortex has gone after twice its travel time with the leading edge reattached, and
+  // still acts in the next step for the fraction of this one before that (the later of the
+  // clock passing 2 T_VL and C_n' coming back within Cn1 and Cn2).
   const bool reborn = le_sep & separating & loading & (running >= p.T_VL + t_sh);
-  const bool gone = !le_sep & (running > 2.0 * p.T_VL);
+  const bool gone = !le_sep_now & (running > 2.0 * p.T_VL);
+  const double before_end = fraction_below(2.0 * p.T_VL, h.tau_v, ds);
+  const double before_reattached =
+      !le_sep ? 0.0
+              : (cn_prime_last > p.Cn1 ? 1.0 - fraction_after(-p.Cn1, -cn_prime_last, -cn_prime)
+                                       : 1.0 - fraction_after(p.Cn2, cn_prime_last, cn_prime));
+  const double lasted = before_end > before_reattached ? before_end : before_reattached;
   const double tau = reborn | gone ? 0.0 : running;
   n.tau_v = tau;
+  // The vortex's weight in the next step: its share of time (theta after its birth, `lasted`
+  // after it has gone, else 1 while it lives), times its strength, which grows with the
+  // farthest C_n' has gone past the critical value in its life, to 1 at kOnsetBand.
+  const double time_weight = gone ? lasted : (onset ? theta : (running > 0.0 ? 1.0 : 0.0));
+  const double beyond = cn_prime > p.Cn1 ? cn_prime - p.Cn1 : (cn_prime < p.Cn2 ? p.Cn2 - cn_prime : 0.0);
+  const double peak = h.excursion > beyond ? h.excursion : beyond;
+  n.excursion = (time_weight > 0.0) & !gone ? peak : 0.0;
+  n.vortex_weight = time_weight * unit_interval(peak / (p.C_nalpha * kOnsetBand));
+  n.d_cn_pot = n.cn_pot - h.cn_pot;
   // The vortex's centre of pressure reaches the trailing edge at tau_v = T_VL; its moment
   // then fades as [3] eq. 1.57 has it, to 0 a chord downstream.
   const double cm_v = -p.x_cp_bar *
@@ -592,12 +643,9 @@ FLAPIR_ALWAYS_INLINE ElementStep element_step(const LeishmanBeddoesParameters& p
   s.out.cd = cd + w * (st.cd - cd);
   s.out.cm = cm + w * (st.cm - cm);
 
-  n.le_separated = (cn_prime > p.Cn1) | (cn_prime < p.Cn2) ? 1.0 : 0.0;
+  n.le_separated = le_sep_now ? 1.0 : 0.0;
   n.separating = n.f_pp < h.f_pp ? 1.0 : 0.0;  // [3] "TESF"
-  n.loading =
-      ((n.cn_pot >= 0.0) & (n.cn_pot > h.cn_pot)) | ((n.cn_pot < 0.0) & (n.cn_pot < h.cn_pot))
-          ? 1.0
-          : 0.0;
+  n.loading = loading_fraction(h.d_cn_pot, n.cn_pot - h.cn_pot, n.cn_pot);
   return s;
 }
 

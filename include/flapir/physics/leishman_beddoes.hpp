@@ -61,6 +61,25 @@
 // Sheng et al.'s angle-based onset criterion [4] is not used: the Cn1 criterion keeps OpenFAST's
 // parameters meaningful, so that tuned AeroDyn tables carry over.
 //
+// Continuity. The model's regime changes are events in time (C_n' passing Cn1 or Cn2, the
+// vortex clock passing T_VL or 2 T_VL, the attached load turning), which a time-stepped model
+// places at whole steps: a motion changed by a hair could move one by a step and the loads by
+// that step's worth, or (C_n' just touching Cn1) switch a whole vortex and the C_n^v fed
+// since the last one on or off; the shipped default study's optima sat on such jumps of its
+// cycle-mean lift (0.25 %) and peak power (0.2 %). Here (FlapIR's own measures, not in [1]-[3];
+// tests/dynamic_stall_test.cpp, "CycleMeanLoadsAreContinuous..."): a vortex born within a
+// step starts at the crossing, interpolated linearly in C_n' (its clock at theta ds, theta
+// the fraction of the step after it; it acts with weight theta in the next step); a vortex
+// that has gone (2 T_VL, leading edge reattached) acts in the next step for the fraction of
+// the step before that; the feed's exception (eq. 1.52) applies for the fraction of the step
+// past T_VL times the fraction during which the attached load grew, the load's rate taken
+// as a straight line through the last two steps' increments; and a vortex's weight grows with
+// the farthest C_n' has gone beyond the critical value in its life, C_nalpha x 1 deg giving
+// the full vortex (a leading edge that separates gradually). On the two measured loops at
+// 720 steps per cycle these move the RMS errors by at most 0.0015 (results/validation). What
+// remains discrete: whether the load still rises when a new vortex is due (the single-vortex
+// model restarts its clock), and the separation lag's switch with the leading edge.
+//
 // On a Reynolds-number set (LeishmanBeddoesSet) every polar has its own parameters; an element
 // takes them interpolated linearly in log Re with its coefficients' weight (polar_set.hpp), and
 // its static and separation tables at its bracket, for the step.
@@ -189,11 +208,15 @@ namespace detail {
 // One element's states after a step (LeishmanBeddoesArray holds them as arrays): the attached
 // normal force and its pressure-lag deficiency, f' and its deficiency, alpha_f and its
 // deficiency, the vortex source C_v, vortex normal force and time (semichords), f'', and the
-// step's flow regime as flags (1 or 0: leading edge separated, separation growing, attached
-// load rising), which the next step uses.
+// step's flow regime (leading edge separated and separation growing as flags, 1 or 0; the
+// fraction of the step during which the attached load grew), which the next step uses; the
+// step's increment of the attached normal force, the vortex's weight in the next step and
+// the farthest C_n' has gone beyond the critical value in the vortex's life (see
+// "Continuity").
 struct LeishmanBeddoesState {
   double cn_pot, d_p, f_p, d_f, alpha_f, d_alpha_f, c_v, cn_v, tau_v, f_pp;
   double le_separated, separating, loading;
+  double d_cn_pot, vortex_weight, excursion;
 };
 }  // namespace detail
 
@@ -236,6 +259,7 @@ class LeishmanBeddoesArray {
   struct States {
     std::vector<double> cn_pot, d_p, f_p, d_f, alpha_f, d_alpha_f, c_v, cn_v, tau_v, f_pp;
     std::vector<double> le_separated, separating, loading;
+    std::vector<double> d_cn_pot, vortex_weight, excursion;
     void assign(std::size_t n);
   };
   // On a set, per element: the interpolated parameters the model uses (one array per
