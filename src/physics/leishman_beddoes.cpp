@@ -89,8 +89,9 @@ std::string degrees(double rad) {
 }
 
 double square(double x) { return x * x; }
-// x limited to [0, 1]; NaN gives 1. (Selects, not std::clamp: the element loop stays vectorised.)
-double unit_interval(double x) { return x < 0.0 ? 0.0 : (x < 1.0 ? x : 1.0); }
+// x limited to [0, 1]. (Selects, not std::clamp, and ordered comparisons: GCC vectorises the
+// element loop then.)
+double unit_interval(double x) { return x < 0.0 ? 0.0 : (x > 1.0 ? 1.0 : x); }
 // The fraction of a step of length ds during which a clock starting at `start` stays below
 // `limit`: 1 for a step of length 0 that starts below it.
 double fraction_below(double limit, double start, double ds) {
@@ -109,8 +110,7 @@ double loading_fraction(double last_rise, double rise, double cn_pot) {
   const double sign = cn_pot < 0.0 ? -1.0 : 1.0;
   const double r0 = sign * 0.5 * (last_rise + rise), r1 = sign * (1.5 * rise - 0.5 * last_rise);
   const double cross = r0 / (r0 - r1);  // where the rate changes sign, 0..1 over the step
-  const bool all = (r0 > 0.0) & (r1 > 0.0), none = (r0 <= 0.0) & (r1 <= 0.0);
-  return all ? 1.0 : (none ? 0.0 : (r0 > 0.0 ? cross : 1.0 - cross));
+  return r0 > 0.0 ? (r1 > 0.0 ? 1.0 : cross) : (r1 > 0.0 ? 1.0 - cross : 0.0);
 }
 // Kirchhoff's factor K(f) = ((1 + sqrt f) / 2)^2 (LB eq. 19).
 double kirchhoff(double f) { return square(0.5 * (1.0 + std::sqrt(f))); }
@@ -630,7 +630,9 @@ FLAPIR_ALWAYS_INLINE ElementStep element_step(const LeishmanBeddoesParameters& p
   const double time_weight = gone ? lasted : (onset ? theta : (running > 0.0 ? 1.0 : 0.0));
   const double beyond = cn_prime > p.Cn1 ? cn_prime - p.Cn1 : (cn_prime < p.Cn2 ? p.Cn2 - cn_prime : 0.0);
   const double peak = h.excursion > beyond ? h.excursion : beyond;
-  n.excursion = (time_weight > 0.0) & !gone ? peak : 0.0;
+  const double lives_on = gone ? 0.0 : time_weight;  // (not `(time_weight > 0) & !gone`,
+                                                      // which keeps the loop scalar)
+  n.excursion = lives_on > 0.0 ? peak : 0.0;
   n.vortex_weight = time_weight * unit_interval(peak / (p.C_nalpha * kOnsetBand));
   n.d_cn_pot = n.cn_pot - h.cn_pot;
   // The vortex's centre of pressure reaches the trailing edge at tau_v = T_VL; its moment
