@@ -2,6 +2,7 @@
 // against the two measured pitching cycles of tests/data/dynamic_stall/ (model.md §6).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 
@@ -207,8 +208,8 @@ TEST(DynamicStall, TrialLiftRisesWithTheAngleThroughAStallCycleOnARaggedLowReyno
 }
 
 // The cycle-mean loads are continuous in the motion: a vortex born or ended between two steps
-// starts or stops at the crossing (see "Continuity" in the
-// header), and a vortex whose C_n' barely passes Cn1 is weak. An optimiser moves the motion by
+// starts or stops at the crossing (see "Continuity" in the header), and a vortex whose C_n'
+// barely passes Cn1 is weak. An optimiser moves the motion by
 // less than a step's worth; with the vortex clock in whole steps, the loads jumped there
 // (the default study's optima sat on such jumps). NACA 0015 with OpenFAST's parameters at a
 // coarse 80 steps per cycle, 11 +- 5 deg to 14.3 +- 5 deg in steps of 0.02 deg, where the
@@ -245,8 +246,9 @@ TEST(DynamicStall, CycleMeanLoadsAreContinuousInTheMotionThroughStallOnset) {
       const std::size_t from = i >= 4 ? i - 4 : 0, to = std::min(change.size(), i + 5);
       std::vector<double> near(change.begin() + static_cast<std::ptrdiff_t>(from),
                                change.begin() + static_cast<std::ptrdiff_t>(to));
-      std::nth_element(near.begin(), near.begin() + static_cast<std::ptrdiff_t>(near.size() / 2), near.end());
-      worst = std::max(worst, std::abs(change[i] - near[near.size() / 2]));
+      const auto middle = near.begin() + static_cast<std::ptrdiff_t>(near.size() / 2);
+      std::nth_element(near.begin(), middle, near.end());
+      worst = std::max(worst, std::abs(change[i] - *middle));
     }
     return worst;
   };

@@ -628,7 +628,8 @@ FLAPIR_ALWAYS_INLINE ElementStep element_step(const LeishmanBeddoesParameters& p
   // after it has gone, else 1 while it lives), times its strength, which grows with the
   // farthest C_n' has gone past the critical value in its life, to 1 at kOnsetBand.
   const double time_weight = gone ? lasted : (onset ? theta : (running > 0.0 ? 1.0 : 0.0));
-  const double beyond = cn_prime > p.Cn1 ? cn_prime - p.Cn1 : (cn_prime < p.Cn2 ? p.Cn2 - cn_prime : 0.0);
+  const double beyond =
+      cn_prime > p.Cn1 ? cn_prime - p.Cn1 : (cn_prime < p.Cn2 ? p.Cn2 - cn_prime : 0.0);
   const double peak = h.excursion > beyond ? h.excursion : beyond;
   const double lives_on = gone ? 0.0 : time_weight;  // (not `(time_weight > 0) & !gone`,
                                                       // which keeps the loop scalar)
