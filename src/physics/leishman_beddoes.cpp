@@ -14,7 +14,7 @@
 // The fields of detail::LeishmanBeddoesState, for code that handles each of them alike.
 #define FLAPIR_LB_FIELDS(X)                                                              \
   X(cn_pot) X(d_p) X(f_p) X(d_f) X(alpha_f) X(d_alpha_f) X(c_v) X(cn_v) X(tau_v) X(f_pp) \
-  X(le_separated) X(separating) X(loading) X(d_cn_pot) X(vortex_weight) X(excursion)
+  X(le_separated) X(separating) X(loading) X(d_cn_pot) X(vortex_weight) X(excursion) X(le_weight) X(d_f_pp)
 
 namespace flapir {
 
@@ -103,11 +103,12 @@ double fraction_after(double level, double x0, double x1) {
   return unit_interval((x1 - level) / (x1 - x0));
 }
 
-// The fraction of a step during which the attached load C_n^pot grew in magnitude: its rate,
-// taken as the step before's increment at that step's middle and this step's at this one's,
-// is a straight line in time; the load grows where it has the load's sign.
-double loading_fraction(double last_rise, double rise, double cn_pot) {
-  const double sign = cn_pot < 0.0 ? -1.0 : 1.0;
+// The fraction of a step during which a quantity changed with the sign of `direction`: its
+// rate, taken as the step before's increment at that step's middle and this step's at this
+// one's, is a straight line in time. (The attached load grows in magnitude: direction C_n^pot;
+// f'' falls: direction -1.)
+double share_moving(double last_rise, double rise, double direction) {
+  const double sign = direction < 0.0 ? -1.0 : 1.0;
   const double r0 = sign * 0.5 * (last_rise + rise), r1 = sign * (1.5 * rise - 0.5 * last_rise);
   const double cross = r0 / (r0 - r1);  // where the rate changes sign, 0..1 over the step
   return r0 > 0.0 ? (r1 > 0.0 ? 1.0 : cross) : (r1 > 0.0 ? 1.0 - cross : 0.0);
@@ -397,7 +398,7 @@ LeishmanBeddoesArray::LeishmanBeddoesArray(std::size_t n,
       separation_table_(airfoil_->separation().table()) {
   held_.assign(n);
   next_.assign(n);
-  for (std::vector<double>* v : {&ds_, &e_p_, &e_f_, &e_v_}) v->assign(n, 0.0);
+  for (std::vector<double>* v : {&ds_, &e_p_, &f_exponent_, &e_v_}) v->assign(n, 0.0);
 }
 
 LeishmanBeddoesArray::LeishmanBeddoesArray(std::size_t n, std::shared_ptr<const LeishmanBeddoesSet> set)
@@ -405,7 +406,7 @@ LeishmanBeddoesArray::LeishmanBeddoesArray(std::size_t n, std::shared_ptr<const 
       separation_table_(set_->separation_table()) {
   held_.assign(n);
   next_.assign(n);
-  for (std::vector<double>* v : {&ds_, &e_p_, &e_f_, &e_v_}) v->assign(n, 0.0);
+  for (std::vector<double>* v : {&ds_, &e_p_, &f_exponent_, &e_v_}) v->assign(n, 0.0);
   element_.assign(n);
 }
 
@@ -445,7 +446,7 @@ void LeishmanBeddoesArray::start() {
   updated_ = false;
   std::fill(ds_.begin(), ds_.end(), 0.0);
   std::fill(e_p_.begin(), e_p_.end(), 1.0);
-  std::fill(e_f_.begin(), e_f_.end(), 1.0);
+  std::fill(f_exponent_.begin(), f_exponent_.end(), 0.0);
   std::fill(e_v_.begin(), e_v_.end(), 1.0);
 }
 
@@ -459,7 +460,7 @@ void LeishmanBeddoesArray::begin_step(const double* ds) {
     for (std::size_t i = 0; i < n_; ++i) {
       ds_[i] = ds[i];
       e_p_[i] = detail::exp(-0.5 / element_.T_p[i] * ds[i]);
-      e_f_[i] = detail::exp(-0.5 / element_.T_f0[i] * ds[i]);
+      f_exponent_[i] = -0.5 / element_.T_f0[i] * ds[i];
       e_v_[i] = detail::exp(-0.5 / element_.T_V0[i] * ds[i]);
     }
     return;
@@ -470,13 +471,13 @@ void LeishmanBeddoesArray::begin_step(const double* ds) {
     const std::size_t n = n_;
     double* __restrict step = ds_.data();
     double* __restrict e_p = e_p_.data();
-    double* __restrict e_f = e_f_.data();
+    double* __restrict f_exponent = f_exponent_.data();
     double* __restrict e_v = e_v_.data();
 #pragma omp simd
     for (std::size_t i = 0; i < n; ++i) {
       step[i] = ds[i];
       e_p[i] = detail::exp(kp * ds[i]);
-      e_f[i] = detail::exp(kf * ds[i]);
+      f_exponent[i] = kf * ds[i];
       e_v[i] = detail::exp(kv * ds[i]);
     }
   });
@@ -494,8 +495,8 @@ struct ElementStep {
 };
 
 // The step of one element to circulatory angle `alpha` from the held state `h`, with the
-// step's reduced-time increment ds and half-step decay factors sqrt(exp(-ds/T)) eh_* (see
-// the header for the equations). kTrial: only c_l and its slope dc_l/dalpha (the lifting
+// step's reduced-time increment ds, half-step decay factors sqrt(exp(-ds/T)) eh_p and eh_v
+// and the separation lag's exponent -ds / (2 T_f0) (see the header for the equations). kTrial: only c_l and its slope dc_l/dalpha (the lifting
 // line's trial evaluations; the states are not needed), else c_l, c_d, c_m and the states.
 // (Table: PolarTable for one polar, BracketTable on a Reynolds-number set.)
 template <bool kTrial, class Table>
@@ -503,7 +504,7 @@ FLAPIR_ALWAYS_INLINE ElementStep element_step(const LeishmanBeddoesParameters& p
                                               const Table& polar,
                                               const Table& separation,
                                               const ElementState& h, double alpha, double ds,
-                                              double eh_p, double eh_f, double eh_v) {
+                                              double eh_p, double f_exponent, double eh_v) {
   ElementStep s;
   ElementState& n = s.next;
   // The regime of the last step: leading edge separated (C_n' beyond Cn1 or Cn2), trailing-edge
@@ -521,7 +522,11 @@ FLAPIR_ALWAYS_INLINE ElementStep element_step(const LeishmanBeddoesParameters& p
   // the leading edge separated, 1/2 reattaching with it separated, else 1 (see the header).
   const PolarPoint sep_f = separation.lookup(n.alpha_f);  // f' and df'/dalpha_f
   n.f_p = sep_f.cl;
-  const double ehf = le_sep ? (separating ? eh_f * eh_f : std::sqrt(eh_f)) : eh_f;
+  // (With the step's shares of both conditions, see "Continuity": sigma = 1 + w_le (1.5 w_sep -
+  // 0.5), w_le the share of the step with the leading edge separated, w_sep that with f''
+  // falling; ehf = exp(sigma f_exponent), f_exponent = -ds / (2 T_f0).)
+  const double sigma = 1.0 + h.le_weight * (1.5 * h.separating - 0.5);
+  const double ehf = detail::exp(sigma * f_exponent);
   const double ef = ehf * ehf;
   n.d_f = h.d_f * ef + (n.f_p - h.f_p) * ehf;
   const double f_raw = n.f_p - n.d_f;
@@ -647,8 +652,12 @@ FLAPIR_ALWAYS_INLINE ElementStep element_step(const LeishmanBeddoesParameters& p
   s.out.cm = cm + w * (st.cm - cm);
 
   n.le_separated = le_sep_now ? 1.0 : 0.0;
-  n.separating = n.f_pp < h.f_pp ? 1.0 : 0.0;  // [3] "TESF"
-  n.loading = loading_fraction(h.d_cn_pot, n.cn_pot - h.cn_pot, n.cn_pot);
+  // f'' falling ([3] "TESF") and the leading edge separated, as shares of the step: f''s rate a
+  // line through its last two increments; the leading edge from its crossing within the step.
+  n.separating = share_moving(h.d_f_pp, n.f_pp - h.f_pp, -1.0);
+  n.d_f_pp = n.f_pp - h.f_pp;
+  n.le_weight = le_sep_now ? (le_sep ? 1.0 : theta) : (le_sep ? before_reattached : 0.0);
+  n.loading = share_moving(h.d_cn_pot, n.cn_pot - h.cn_pot, n.cn_pot);
   return s;
 }
 
@@ -662,6 +671,7 @@ ElementState steady_state(const LeishmanBeddoesParameters& p, const Table& separ
   s.f_p = s.f_pp = separation.lookup(alpha).cl;
   s.c_v = s.cn_pot * (1.0 - kirchhoff(s.f_pp));
   s.le_separated = s.cn_pot > p.Cn1 || s.cn_pot < p.Cn2 ? 1.0 : 0.0;
+  s.le_weight = s.le_separated;
   return s;
 }
 }  // namespace
@@ -689,10 +699,10 @@ void LeishmanBeddoesArray::hold_steady(const double* alpha_e) {
 PolarPoint LeishmanBeddoesArray::coefficients_at(std::size_t i, double alpha_e) const {
   if (set_)
     return element_step<true>(parameters(i), static_table(i), separation_table(i), held(i, alpha_e),
-                              alpha_e, ds_[i], e_p_[i], e_f_[i], e_v_[i])
+                              alpha_e, ds_[i], e_p_[i], f_exponent_[i], e_v_[i])
         .out;
   return element_step<true>(airfoil_->parameters(), polar_table_, separation_table_,
-                            held(i, alpha_e), alpha_e, ds_[i], e_p_[i], e_f_[i], e_v_[i])
+                            held(i, alpha_e), alpha_e, ds_[i], e_p_[i], f_exponent_[i], e_v_[i])
       .out;
 }
 
@@ -706,8 +716,8 @@ struct OnePolar {
   PolarTable polar, separation;
   template <bool kTrial>
   FLAPIR_ALWAYS_INLINE ElementStep step(std::size_t, const ElementState& h, double alpha,
-                                        double ds, double eh_p, double eh_f, double eh_v) const {
-    return element_step<kTrial>(p, polar, separation, h, alpha, ds, eh_p, eh_f, eh_v);
+                                        double ds, double eh_p, double f_exponent, double eh_v) const {
+    return element_step<kTrial>(p, polar, separation, h, alpha, ds, eh_p, f_exponent, eh_v);
   }
 };
 
@@ -720,14 +730,14 @@ struct OnReynoldsSet {
   const int *__restrict lo, *__restrict hi;
   template <bool kTrial>
   FLAPIR_ALWAYS_INLINE ElementStep step(std::size_t i, const ElementState& h, double alpha,
-                                        double ds, double eh_p, double eh_f, double eh_v) const {
+                                        double ds, double eh_p, double f_exponent, double eh_v) const {
     LeishmanBeddoesParameters p;
 #define FLAPIR_LB_READ(f) p.f = f[i];
     FLAPIR_LB_INTERPOLATED(FLAPIR_LB_READ)
 #undef FLAPIR_LB_READ
     const BracketTable at_polar{polar, lo[i], hi[i], w[i], alpha_min[i], alpha_max[i]};
     const BracketTable at_separation{separation, lo[i], hi[i], w[i], alpha_min[i], alpha_max[i]};
-    return element_step<kTrial>(p, at_polar, at_separation, h, alpha, ds, eh_p, eh_f, eh_v);
+    return element_step<kTrial>(p, at_polar, at_separation, h, alpha, ds, eh_p, f_exponent, eh_v);
   }
 };
 }  // namespace
@@ -750,7 +760,7 @@ FLAPIR_ALWAYS_INLINE int LeishmanBeddoesArray::element_loop(const Airfoil& airfo
   const double* __restrict alpha = alpha_e;
   const double* __restrict step = ds_.data();
   const double* __restrict e_p = e_p_.data();
-  const double* __restrict e_f = e_f_.data();
+  const double* __restrict f_exponent = f_exponent_.data();
   const double* __restrict e_v = e_v_.data();
   double* __restrict cl_out = cl;
   [[maybe_unused]] double* __restrict slope_out = slope;
@@ -763,7 +773,7 @@ FLAPIR_ALWAYS_INLINE int LeishmanBeddoesArray::element_loop(const Airfoil& airfo
     const ElementState held{FLAPIR_LB_FIELDS(FLAPIR_LB_LOAD)};
 #undef FLAPIR_LB_LOAD
     const ElementStep s =
-        airfoil.template step<kTrial>(i, held, alpha[i], step[i], e_p[i], e_f[i], e_v[i]);
+        airfoil.template step<kTrial>(i, held, alpha[i], step[i], e_p[i], f_exponent[i], e_v[i]);
     cl_out[i] = s.out.cl;
     outside += s.out.out_of_range ? 1 : 0;
     if constexpr (kTrial) {

@@ -75,10 +75,13 @@
 // past T_VL times the fraction during which the attached load grew, the load's rate taken
 // as a straight line through the last two steps' increments; and a vortex's weight grows with
 // the farthest C_n' has gone beyond the critical value in its life, C_nalpha x 1 deg giving
-// the full vortex (a leading edge that separates gradually). On the two measured loops at
-// 720 steps per cycle these move the RMS errors by at most 0.0015 (results/validation). What
-// remains discrete: whether the load still rises when a new vortex is due (the single-vortex
-// model restarts its clock), and the separation lag's switch with the leading edge.
+// the full vortex (a leading edge that separates gradually); the separation lag's sigma takes
+// the step's shares of the leading edge separated (from its crossings) and of f'' falling (its
+// rate a line through its last two increments): sigma = 1 + w_le (1.5 w_sep - 0.5), which is
+// 2, 1/2 and 1 where the flags are whole. On the two measured loops at 720 steps per cycle
+// these move the RMS errors by at most 0.0015 (results/validation). What remains discrete:
+// whether the load still rises when a new vortex is due (the single-vortex model restarts
+// its clock).
 //
 // On a Reynolds-number set (LeishmanBeddoesSet) every polar has its own parameters; an element
 // takes them interpolated linearly in log Re with its coefficients' weight (polar_set.hpp), and
@@ -208,15 +211,15 @@ namespace detail {
 // One element's states after a step (LeishmanBeddoesArray holds them as arrays): the attached
 // normal force and its pressure-lag deficiency, f' and its deficiency, alpha_f and its
 // deficiency, the vortex source C_v, vortex normal force and time (semichords), f'', and the
-// step's flow regime (leading edge separated and separation growing as flags, 1 or 0; the
-// fraction of the step during which the attached load grew), which the next step uses; the
-// step's increment of the attached normal force, the vortex's weight in the next step and
-// the farthest C_n' has gone beyond the critical value in the vortex's life (see
-// "Continuity").
+// step's flow regime (leading edge separated as a flag, 1 or 0; the shares of the step with
+// f'' falling and with the attached load growing), which the next step uses; the step's
+// increments of the attached normal force and of f'', the vortex's weight and the leading
+// edge's share of separation in the next step, and the farthest C_n' has gone beyond the
+// critical value in the vortex's life (see "Continuity").
 struct LeishmanBeddoesState {
   double cn_pot, d_p, f_p, d_f, alpha_f, d_alpha_f, c_v, cn_v, tau_v, f_pp;
   double le_separated, separating, loading;
-  double d_cn_pot, vortex_weight, excursion;
+  double d_cn_pot, vortex_weight, excursion, le_weight, d_f_pp;
 };
 }  // namespace detail
 
@@ -259,7 +262,7 @@ class LeishmanBeddoesArray {
   struct States {
     std::vector<double> cn_pot, d_p, f_p, d_f, alpha_f, d_alpha_f, c_v, cn_v, tau_v, f_pp;
     std::vector<double> le_separated, separating, loading;
-    std::vector<double> d_cn_pot, vortex_weight, excursion;
+    std::vector<double> d_cn_pot, vortex_weight, excursion, le_weight, d_f_pp;
     void assign(std::size_t n);
   };
   // On a set, per element: the interpolated parameters the model uses (one array per
@@ -294,8 +297,9 @@ class LeishmanBeddoesArray {
   ElementParameters element_;                   // on a set
   const ReynoldsBrackets* brackets_ = nullptr;  // on a set: the last set_reynolds()'s
   States held_, next_;
-  // Per step: ds and sqrt(exp(-ds / T)) for T_p, T_f0, T_V0.
-  std::vector<double> ds_, e_p_, e_f_, e_v_;
+  // Per step: ds, sqrt(exp(-ds / T)) for T_p and T_V0, and -ds / (2 T_f0) (the separation
+  // lag's T_f varies within a step's share of its conditions).
+  std::vector<double> ds_, e_p_, f_exponent_, e_v_;
   bool first_ = true;      // the next update is the first step's
   bool updated_ = false;   // update() ran since begin_step
 };
