@@ -214,9 +214,9 @@ TEST(DynamicStall, TrialLiftRisesWithTheAngleThroughAStallCycleOnARaggedLowReyno
 // (the default study's optima sat on such jumps). NACA 0015 with OpenFAST's parameters at a
 // coarse 80 steps per cycle, 11 +- 5 deg to 14.3 +- 5 deg in steps of 0.02 deg, where the
 // peak C_n' passes Cn1: each change of the cycle-mean c_l and c_m from one mean angle to the
-// next is compared with the median change of its 9 neighbours. Before: up to 0.0051 (c_l)
-// and 0.0016 (c_m) off; now 0.0014 and 0.0001 (what remains in c_l: whether the load still
-// rises when a new vortex is due, a decision of the single-vortex model).
+// next is compared with the median change of its 9 neighbours. With the vortex clock and the
+// separation lag's conditions in whole steps: up to 0.0051 (c_l) and 0.0016 (c_m) off; with
+// the vortex continuous alone, 0.0014 and 0.0001; now 0.00011 and 0.00003.
 TEST(DynamicStall, CycleMeanLoadsAreContinuousInTheMotionThroughStallOnset) {
   const auto cases = flapir::test::dynamic_stall_cases();
   const auto polar = flapir::test::static_table(cases[0]);
@@ -252,8 +252,8 @@ TEST(DynamicStall, CycleMeanLoadsAreContinuousInTheMotionThroughStallOnset) {
     }
     return worst;
   };
-  EXPECT_LT(worst_jump(mean_cl), 0.002);
-  EXPECT_LT(worst_jump(mean_cm), 0.0004);
+  EXPECT_LT(worst_jump(mean_cl), 0.0003);
+  EXPECT_LT(worst_jump(mean_cm), 0.0001);
 }
 
 // The measured loops. Tolerances: the figures this model reaches (results/validation/README.md
