@@ -14,7 +14,8 @@
 // The fields of detail::LeishmanBeddoesState, for code that handles each of them alike.
 #define FLAPIR_LB_FIELDS(X)                                                              \
   X(cn_pot) X(d_p) X(f_p) X(d_f) X(alpha_f) X(d_alpha_f) X(c_v) X(cn_v) X(tau_v) X(f_pp) \
-  X(le_separated) X(separating) X(loading) X(d_cn_pot) X(vortex_weight) X(excursion) X(le_weight) X(d_f_pp)
+  X(le_separated) X(separating) X(loading) X(d_cn_pot) X(vortex_weight) X(excursion)     \
+  X(le_weight) X(d_f_pp)
 
 namespace flapir {
 
@@ -496,8 +497,9 @@ struct ElementStep {
 
 // The step of one element to circulatory angle `alpha` from the held state `h`, with the
 // step's reduced-time increment ds, half-step decay factors sqrt(exp(-ds/T)) eh_p and eh_v
-// and the separation lag's exponent -ds / (2 T_f0) (see the header for the equations). kTrial: only c_l and its slope dc_l/dalpha (the lifting
-// line's trial evaluations; the states are not needed), else c_l, c_d, c_m and the states.
+// and the separation lag's exponent -ds / (2 T_f0) (see the header for the equations).
+// kTrial: only c_l and its slope dc_l/dalpha (the lifting line's trial evaluations; the
+// states are not needed), else c_l, c_d, c_m and the states.
 // (Table: PolarTable for one polar, BracketTable on a Reynolds-number set.)
 template <bool kTrial, class Table>
 FLAPIR_ALWAYS_INLINE ElementStep element_step(const LeishmanBeddoesParameters& p,
@@ -716,7 +718,8 @@ struct OnePolar {
   PolarTable polar, separation;
   template <bool kTrial>
   FLAPIR_ALWAYS_INLINE ElementStep step(std::size_t, const ElementState& h, double alpha,
-                                        double ds, double eh_p, double f_exponent, double eh_v) const {
+                                        double ds, double eh_p, double f_exponent,
+                                        double eh_v) const {
     return element_step<kTrial>(p, polar, separation, h, alpha, ds, eh_p, f_exponent, eh_v);
   }
 };
@@ -730,7 +733,8 @@ struct OnReynoldsSet {
   const int *__restrict lo, *__restrict hi;
   template <bool kTrial>
   FLAPIR_ALWAYS_INLINE ElementStep step(std::size_t i, const ElementState& h, double alpha,
-                                        double ds, double eh_p, double f_exponent, double eh_v) const {
+                                        double ds, double eh_p, double f_exponent,
+                                        double eh_v) const {
     LeishmanBeddoesParameters p;
 #define FLAPIR_LB_READ(f) p.f = f[i];
     FLAPIR_LB_INTERPOLATED(FLAPIR_LB_READ)
