@@ -114,6 +114,16 @@ double share_moving(double last_rise, double rise, double direction) {
   const double cross = r0 / (r0 - r1);  // where the rate changes sign, 0..1 over the step
   return r0 > 0.0 ? (r1 > 0.0 ? 1.0 : cross) : (r1 > 0.0 ? 1.0 - cross : 0.0);
 }
+
+// The separation lag's half-step factor sqrt(exp(-ds sigma / T_f0)) for a step from a state
+// with leading-edge share `le_weight` and share `separating` of f'' falling, given the step's
+// exponent -ds / (2 T_f0): T_f = T_f0 / sigma, sigma = 1 + w_le (1.5 w_sep - 0.5), which is 2,
+// 1/2 and 1 where the shares are whole (see "Continuity" in the header). It holds for the
+// whole step: computed once per step, not per trial.
+FLAPIR_ALWAYS_INLINE double separation_lag_factor(double le_weight, double separating,
+                                                 double f_exponent) {
+  return detail::exp((1.0 + le_weight * (1.5 * separating - 0.5)) * f_exponent);
+}
 // Kirchhoff's factor K(f) = ((1 + sqrt f) / 2)^2 (LB eq. 19).
 double kirchhoff(double f) { return square(0.5 * (1.0 + std::sqrt(f))); }
 
@@ -399,7 +409,7 @@ LeishmanBeddoesArray::LeishmanBeddoesArray(std::size_t n,
       separation_table_(airfoil_->separation().table()) {
   held_.assign(n);
   next_.assign(n);
-  for (std::vector<double>* v : {&ds_, &e_p_, &f_exponent_, &e_v_}) v->assign(n, 0.0);
+  for (std::vector<double>* v : {&ds_, &e_p_, &e_f_, &e_v_, &f_exponent_}) v->assign(n, 0.0);
 }
 
 LeishmanBeddoesArray::LeishmanBeddoesArray(std::size_t n, std::shared_ptr<const LeishmanBeddoesSet> set)
@@ -407,7 +417,7 @@ LeishmanBeddoesArray::LeishmanBeddoesArray(std::size_t n, std::shared_ptr<const 
       separation_table_(set_->separation_table()) {
   held_.assign(n);
   next_.assign(n);
-  for (std::vector<double>* v : {&ds_, &e_p_, &f_exponent_, &e_v_}) v->assign(n, 0.0);
+  for (std::vector<double>* v : {&ds_, &e_p_, &e_f_, &e_v_, &f_exponent_}) v->assign(n, 0.0);
   element_.assign(n);
 }
 
@@ -448,6 +458,7 @@ void LeishmanBeddoesArray::start() {
   std::fill(ds_.begin(), ds_.end(), 0.0);
   std::fill(e_p_.begin(), e_p_.end(), 1.0);
   std::fill(f_exponent_.begin(), f_exponent_.end(), 0.0);
+  std::fill(e_f_.begin(), e_f_.end(), 1.0);
   std::fill(e_v_.begin(), e_v_.end(), 1.0);
 }
 
@@ -462,6 +473,7 @@ void LeishmanBeddoesArray::begin_step(const double* ds) {
       ds_[i] = ds[i];
       e_p_[i] = detail::exp(-0.5 / element_.T_p[i] * ds[i]);
       f_exponent_[i] = -0.5 / element_.T_f0[i] * ds[i];
+      e_f_[i] = separation_lag_factor(held_.le_weight[i], held_.separating[i], f_exponent_[i]);
       e_v_[i] = detail::exp(-0.5 / element_.T_V0[i] * ds[i]);
     }
     return;
@@ -473,12 +485,16 @@ void LeishmanBeddoesArray::begin_step(const double* ds) {
     double* __restrict step = ds_.data();
     double* __restrict e_p = e_p_.data();
     double* __restrict f_exponent = f_exponent_.data();
+    double* __restrict e_f = e_f_.data();
     double* __restrict e_v = e_v_.data();
+    const double* __restrict le_weight = held_.le_weight.data();
+    const double* __restrict separating = held_.separating.data();
 #pragma omp simd
     for (std::size_t i = 0; i < n; ++i) {
       step[i] = ds[i];
       e_p[i] = detail::exp(kp * ds[i]);
       f_exponent[i] = kf * ds[i];
+      e_f[i] = separation_lag_factor(le_weight[i], separating[i], f_exponent[i]);
       e_v[i] = detail::exp(kv * ds[i]);
     }
   });
@@ -496,8 +512,8 @@ struct ElementStep {
 };
 
 // The step of one element to circulatory angle `alpha` from the held state `h`, with the
-// step's reduced-time increment ds, half-step decay factors sqrt(exp(-ds/T)) eh_p and eh_v
-// and the separation lag's exponent -ds / (2 T_f0) (see the header for the equations).
+// step's reduced-time increment ds and half-step decay factors sqrt(exp(-ds/T)) eh_p, eh_f
+// (T_f of the held state: separation_lag_factor) and eh_v (see the header for the equations).
 // kTrial: only c_l and its slope dc_l/dalpha (the lifting line's trial evaluations; the
 // states are not needed), else c_l, c_d, c_m and the states.
 // (Table: PolarTable for one polar, BracketTable on a Reynolds-number set.)
@@ -506,7 +522,7 @@ FLAPIR_ALWAYS_INLINE ElementStep element_step(const LeishmanBeddoesParameters& p
                                               const Table& polar,
                                               const Table& separation,
                                               const ElementState& h, double alpha, double ds,
-                                              double eh_p, double f_exponent, double eh_v) {
+                                              double eh_p, double eh_f, double eh_v) {
   ElementStep s;
   ElementState& n = s.next;
   // The regime of the last step: leading edge separated (C_n' beyond Cn1 or Cn2), trailing-edge
@@ -524,11 +540,8 @@ FLAPIR_ALWAYS_INLINE ElementStep element_step(const LeishmanBeddoesParameters& p
   // the leading edge separated, 1/2 reattaching with it separated, else 1 (see the header).
   const PolarPoint sep_f = separation.lookup(n.alpha_f);  // f' and df'/dalpha_f
   n.f_p = sep_f.cl;
-  // (With the step's shares of both conditions, see "Continuity": sigma = 1 + w_le (1.5 w_sep -
-  // 0.5), w_le the share of the step with the leading edge separated, w_sep that with f''
-  // falling; ehf = exp(sigma f_exponent), f_exponent = -ds / (2 T_f0).)
-  const double sigma = 1.0 + h.le_weight * (1.5 * h.separating - 0.5);
-  const double ehf = detail::exp(sigma * f_exponent);
+  // (With the step's shares of both conditions: separation_lag_factor.)
+  const double ehf = eh_f;
   const double ef = ehf * ehf;
   n.d_f = h.d_f * ef + (n.f_p - h.f_p) * ehf;
   const double f_raw = n.f_p - n.d_f;
@@ -695,16 +708,21 @@ void LeishmanBeddoesArray::hold_steady(const double* alpha_e) {
 #define FLAPIR_LB_STORE(f) held_.f[i] = s.f;
     FLAPIR_LB_FIELDS(FLAPIR_LB_STORE)
 #undef FLAPIR_LB_STORE
+    e_f_[i] = separation_lag_factor(s.le_weight, s.separating, f_exponent_[i]);
   }
 }
 
 PolarPoint LeishmanBeddoesArray::coefficients_at(std::size_t i, double alpha_e) const {
+  const ElementState h = held(i, alpha_e);
+  // (On the first step the held state is the steady one at alpha_e, so is its lag factor.)
+  const double eh_f =
+      first_ ? separation_lag_factor(h.le_weight, h.separating, f_exponent_[i]) : e_f_[i];
   if (set_)
-    return element_step<true>(parameters(i), static_table(i), separation_table(i), held(i, alpha_e),
-                              alpha_e, ds_[i], e_p_[i], f_exponent_[i], e_v_[i])
+    return element_step<true>(parameters(i), static_table(i), separation_table(i), h, alpha_e,
+                              ds_[i], e_p_[i], eh_f, e_v_[i])
         .out;
-  return element_step<true>(airfoil_->parameters(), polar_table_, separation_table_,
-                            held(i, alpha_e), alpha_e, ds_[i], e_p_[i], f_exponent_[i], e_v_[i])
+  return element_step<true>(airfoil_->parameters(), polar_table_, separation_table_, h, alpha_e,
+                            ds_[i], e_p_[i], eh_f, e_v_[i])
       .out;
 }
 
@@ -718,9 +736,9 @@ struct OnePolar {
   PolarTable polar, separation;
   template <bool kTrial>
   FLAPIR_ALWAYS_INLINE ElementStep step(std::size_t, const ElementState& h, double alpha,
-                                        double ds, double eh_p, double f_exponent,
+                                        double ds, double eh_p, double eh_f,
                                         double eh_v) const {
-    return element_step<kTrial>(p, polar, separation, h, alpha, ds, eh_p, f_exponent, eh_v);
+    return element_step<kTrial>(p, polar, separation, h, alpha, ds, eh_p, eh_f, eh_v);
   }
 };
 
@@ -733,7 +751,7 @@ struct OnReynoldsSet {
   const int *__restrict lo, *__restrict hi;
   template <bool kTrial>
   FLAPIR_ALWAYS_INLINE ElementStep step(std::size_t i, const ElementState& h, double alpha,
-                                        double ds, double eh_p, double f_exponent,
+                                        double ds, double eh_p, double eh_f,
                                         double eh_v) const {
     LeishmanBeddoesParameters p;
 #define FLAPIR_LB_READ(f) p.f = f[i];
@@ -741,7 +759,7 @@ struct OnReynoldsSet {
 #undef FLAPIR_LB_READ
     const BracketTable at_polar{polar, lo[i], hi[i], w[i], alpha_min[i], alpha_max[i]};
     const BracketTable at_separation{separation, lo[i], hi[i], w[i], alpha_min[i], alpha_max[i]};
-    return element_step<kTrial>(p, at_polar, at_separation, h, alpha, ds, eh_p, f_exponent, eh_v);
+    return element_step<kTrial>(p, at_polar, at_separation, h, alpha, ds, eh_p, eh_f, eh_v);
   }
 };
 }  // namespace
@@ -764,7 +782,7 @@ FLAPIR_ALWAYS_INLINE int LeishmanBeddoesArray::element_loop(const Airfoil& airfo
   const double* __restrict alpha = alpha_e;
   const double* __restrict step = ds_.data();
   const double* __restrict e_p = e_p_.data();
-  const double* __restrict f_exponent = f_exponent_.data();
+  const double* __restrict e_f = e_f_.data();
   const double* __restrict e_v = e_v_.data();
   double* __restrict cl_out = cl;
   [[maybe_unused]] double* __restrict slope_out = slope;
@@ -777,7 +795,7 @@ FLAPIR_ALWAYS_INLINE int LeishmanBeddoesArray::element_loop(const Airfoil& airfo
     const ElementState held{FLAPIR_LB_FIELDS(FLAPIR_LB_LOAD)};
 #undef FLAPIR_LB_LOAD
     const ElementStep s =
-        airfoil.template step<kTrial>(i, held, alpha[i], step[i], e_p[i], f_exponent[i], e_v[i]);
+        airfoil.template step<kTrial>(i, held, alpha[i], step[i], e_p[i], e_f[i], e_v[i]);
     cl_out[i] = s.out.cl;
     outside += s.out.out_of_range ? 1 : 0;
     if constexpr (kTrial) {

@@ -280,7 +280,7 @@ class LeishmanBeddoesArray {
   BracketTable separation_table(std::size_t i) const;
   // Element i's held state (the steady state at alpha_e on the first step).
   detail::LeishmanBeddoesState held(std::size_t i, double alpha_e) const;
-  // The first step: holds the steady state at each element's angle alpha_e.
+  // The first step: holds the steady state at each element's angle alpha_e (and its T_f factor).
   void hold_steady(const double* alpha_e);
   // The element loop of lift_all (kTrial) and update (see the .cpp).
   template <bool kTrial>
@@ -297,9 +297,9 @@ class LeishmanBeddoesArray {
   ElementParameters element_;                   // on a set
   const ReynoldsBrackets* brackets_ = nullptr;  // on a set: the last set_reynolds()'s
   States held_, next_;
-  // Per step: ds, sqrt(exp(-ds / T)) for T_p and T_V0, and -ds / (2 T_f0) (the separation
-  // lag's T_f varies within a step's share of its conditions).
-  std::vector<double> ds_, e_p_, f_exponent_, e_v_;
+  // Per step: ds, sqrt(exp(-ds / T)) for T_p, T_f (of the held state) and T_V0, and
+  // -ds / (2 T_f0), from which the first step's T_f factor follows its steady held state.
+  std::vector<double> ds_, e_p_, e_f_, e_v_, f_exponent_;
   bool first_ = true;      // the next update is the first step's
   bool updated_ = false;   // update() ran since begin_step
 };
