@@ -217,6 +217,45 @@ TEST(DynamicStall, TrialLiftRisesWithTheAngleThroughAStallCycleOnARaggedLowReyno
 // next is compared with the median change of its 9 neighbours. With the vortex clock and the
 // separation lag's conditions in whole steps: up to 0.0051 (c_l) and 0.0016 (c_m) off; with
 // the vortex continuous alone, 0.0014 and 0.0001; now 0.00011 and 0.00003.
+// The cycle-mean c_l and c_m of a pitching section with dynamic stall, for mean angles
+// first_deg, first_deg + step_deg, ... (count of them).
+struct CycleMeans {
+  std::vector<double> cl, cm;
+};
+CycleMeans cycle_means(study::PitchingAirfoilCase motion, const AirfoilPolar& polar,
+                       const std::shared_ptr<const LeishmanBeddoesAirfoil>& airfoil,
+                       double first_deg, double step_deg, int count) {
+  CycleMeans means;
+  for (int i = 0; i < count; ++i) {
+    motion.mean_deg = first_deg + step_deg * i;
+    const auto loop = study::simulate_pitching_airfoil(motion, study::SectionModel::kDynamicStall, polar, airfoil);
+    double cl = 0.0, cm = 0.0;
+    for (std::size_t k = 0; k + 1 < loop.size(); ++k) {  // (the last sample repeats the first)
+      cl += loop[k].cl;
+      cm += loop[k].cm;
+    }
+    means.cl.push_back(cl / static_cast<double>(loop.size() - 1));
+    means.cm.push_back(cm / static_cast<double>(loop.size() - 1));
+  }
+  return means;
+}
+
+// The largest jump of a sequence: each change against the median of its 9 neighbours.
+double worst_jump(const std::vector<double>& v) {
+  std::vector<double> change;
+  for (std::size_t i = 1; i < v.size(); ++i) change.push_back(v[i] - v[i - 1]);
+  double worst = 0.0;
+  for (std::size_t i = 0; i < change.size(); ++i) {
+    const std::size_t from = i >= 4 ? i - 4 : 0, to = std::min(change.size(), i + 5);
+    std::vector<double> near(change.begin() + static_cast<std::ptrdiff_t>(from),
+                             change.begin() + static_cast<std::ptrdiff_t>(to));
+    const auto middle = near.begin() + static_cast<std::ptrdiff_t>(near.size() / 2);
+    std::nth_element(near.begin(), middle, near.end());
+    worst = std::max(worst, std::abs(change[i] - *middle));
+  }
+  return worst;
+}
+
 TEST(DynamicStall, CycleMeanLoadsAreContinuousInTheMotionThroughStallOnset) {
   const auto cases = flapir::test::dynamic_stall_cases();
   const auto polar = flapir::test::static_table(cases[0]);
@@ -225,35 +264,35 @@ TEST(DynamicStall, CycleMeanLoadsAreContinuousInTheMotionThroughStallOnset) {
   study::PitchingAirfoilCase motion = cases[0].motion;
   motion.steps_per_cycle = 80;
   motion.amplitude_deg = 5.0;
-  std::vector<double> mean_cl, mean_cm;
-  for (int i = 0; i <= 165; ++i) {
-    motion.mean_deg = 11.0 + 0.02 * i;
-    const auto loop =
-        study::simulate_pitching_airfoil(motion, study::SectionModel::kDynamicStall, *polar, airfoil);
-    double cl = 0.0, cm = 0.0;
-    for (std::size_t k = 0; k + 1 < loop.size(); ++k) {  // (the last sample repeats the first)
-      cl += loop[k].cl;
-      cm += loop[k].cm;
-    }
-    mean_cl.push_back(cl / static_cast<double>(loop.size() - 1));
-    mean_cm.push_back(cm / static_cast<double>(loop.size() - 1));
-  }
-  const auto worst_jump = [](const std::vector<double>& v) {
-    std::vector<double> change;
-    for (std::size_t i = 1; i < v.size(); ++i) change.push_back(v[i] - v[i - 1]);
-    double worst = 0.0;
-    for (std::size_t i = 0; i < change.size(); ++i) {
-      const std::size_t from = i >= 4 ? i - 4 : 0, to = std::min(change.size(), i + 5);
-      std::vector<double> near(change.begin() + static_cast<std::ptrdiff_t>(from),
-                               change.begin() + static_cast<std::ptrdiff_t>(to));
-      const auto middle = near.begin() + static_cast<std::ptrdiff_t>(near.size() / 2);
-      std::nth_element(near.begin(), middle, near.end());
-      worst = std::max(worst, std::abs(change[i] - *middle));
-    }
-    return worst;
-  };
-  EXPECT_LT(worst_jump(mean_cl), 0.0003);
-  EXPECT_LT(worst_jump(mean_cm), 0.0001);
+  const CycleMeans means = cycle_means(motion, *polar, airfoil, 11.0, 0.02, 166);
+  EXPECT_LT(worst_jump(means.cl), 0.0003);
+  EXPECT_LT(worst_jump(means.cm), 0.0001);
+}
+
+// ... and through alpha0 on the default design's polar (XFOIL's NACA 8306 at Re 60,000,
+// derived parameters), where Cn2 (-0.005) lies next to zero, so that C_n' passes Cn2 and
+// C_n^pot passes 0 in the same steps: there the vortex lift of the sign opposite to its
+// source was dropped at once, the attached load's share of growth turned on the sign of
+// C_n^pot at the step's end, a vortex gone had its clock reset for its last share, and the
+// feed's exception ignored the vortex's end within the step; the default study's optima sat
+// on the jumps these made (lift 1.5e-4 N of 2.45 N). Section of the default design (chord
+// 76 mm, 11 m/s, 6.366 Hz: k 0.138) pitching 6 deg about mean angles from -9 to -3 deg in
+// steps of 0.02 deg, 80 steps per cycle. Measured: largest jump of c_l 6.3e-5, c_m 1.8e-5
+// (with the four rules above as they were: 0.0013 and 0.00025).
+TEST(DynamicStall, CycleMeanLoadsAreContinuousInTheMotionThroughZeroLift) {
+  const auto polar =
+      flapir::io::read_polar(std::string(FLAPIR_SOURCE_DIR) + "/configs/airfoils/naca8306_re60k.pol");
+  const auto airfoil =
+      std::make_shared<const LeishmanBeddoesAirfoil>(polar, std::vector<ParameterOverride>{});
+  study::PitchingAirfoilCase motion;
+  motion.chord = 0.076;
+  motion.speed = 11.0;
+  motion.frequency_hz = 6.366;
+  motion.amplitude_deg = 6.0;
+  motion.steps_per_cycle = 80;
+  const CycleMeans means = cycle_means(motion, *polar, airfoil, -9.0, 0.02, 301);
+  EXPECT_LT(worst_jump(means.cl), 1e-4);
+  EXPECT_LT(worst_jump(means.cm), 3e-5);
 }
 
 // The measured loops. Tolerances: the figures this model reaches (results/validation/README.md

@@ -42,6 +42,9 @@ constexpr double kCutoutBlend = 5.0 * kDeg;
 // A vortex reaches its full weight once C_n' has gone this far (as attached normal force:
 // C_nalpha x this angle) beyond the critical Cn1 or Cn2 (see "Continuity" in the header).
 constexpr double kOnsetBand = 1.0 * kDeg;
+// Vortex lift of the sign opposite to its source's is gone from the carried state once the
+// source has grown this far past 0 (as C_nalpha x this angle; see "Continuity").
+constexpr double kSignBand = 1.0 * kDeg;
 
 struct Entry {
   const char* name;
@@ -89,30 +92,45 @@ std::string degrees(double rad) {
   return s.str();
 }
 
-double square(double x) { return x * x; }
+FLAPIR_ALWAYS_INLINE double square(double x) { return x * x; }
 // x limited to [0, 1]. (Selects, not std::clamp, and ordered comparisons: GCC vectorises the
 // element loop then.)
-double unit_interval(double x) { return x < 0.0 ? 0.0 : (x > 1.0 ? 1.0 : x); }
+FLAPIR_ALWAYS_INLINE double unit_interval(double x) { return x < 0.0 ? 0.0 : (x > 1.0 ? 1.0 : x); }
 // The fraction of a step of length ds during which a clock starting at `start` stays below
 // `limit`: 1 for a step of length 0 that starts below it.
-double fraction_below(double limit, double start, double ds) {
+FLAPIR_ALWAYS_INLINE double fraction_below(double limit, double start, double ds) {
   return ds > 0.0 ? unit_interval((limit - start) / ds) : (start < limit ? 1.0 : 0.0);
 }
 // The part of the step from x0 to x1 on the far side of `level` (x1 past it, x0 not): the
 // fraction of the step after x crossed it, on a straight line between the two.
-double fraction_after(double level, double x0, double x1) {
+FLAPIR_ALWAYS_INLINE double fraction_after(double level, double x0, double x1) {
   return unit_interval((x1 - level) / (x1 - x0));
 }
 
-// The fraction of a step during which a quantity changed with the sign of `direction`: its
-// rate, taken as the step before's increment at that step's middle and this step's at this
-// one's, is a straight line in time. (The attached load grows in magnitude: direction C_n^pot;
-// f'' falls: direction -1.)
-double share_moving(double last_rise, double rise, double direction) {
-  const double sign = direction < 0.0 ? -1.0 : 1.0;
-  const double r0 = sign * 0.5 * (last_rise + rise), r1 = sign * (1.5 * rise - 0.5 * last_rise);
-  const double cross = r0 / (r0 - r1);  // where the rate changes sign, 0..1 over the step
-  return r0 > 0.0 ? (r1 > 0.0 ? 1.0 : cross) : (r1 > 0.0 ? 1.0 - cross : 0.0);
+// The part of a step during which a straight line in time, from g0 at its start to g1 at its
+// end, is positive: the interval [lo, hi] of [0, 1] (empty: lo = hi).
+struct StepInterval {
+  double lo, hi;
+};
+FLAPIR_ALWAYS_INLINE StepInterval positive_part(double g0, double g1) {
+  const double cross = g0 / (g0 - g1);  // where it changes sign (used only if it does)
+  return {g0 > 0.0 ? 0.0 : (g1 > 0.0 ? cross : 1.0), g0 > 0.0 ? (g1 > 0.0 ? 1.0 : cross) : 1.0};
+}
+FLAPIR_ALWAYS_INLINE double overlap(const StepInterval& a, const StepInterval& b) {
+  const double lo = a.lo > b.lo ? a.lo : b.lo, hi = a.hi < b.hi ? a.hi : b.hi;
+  return hi > lo ? hi - lo : 0.0;
+}
+
+// The fraction of a step during which a quantity changed with the sign of a direction, which
+// goes in a straight line from `direction0` at the step's start to `direction1` at its end:
+// the quantity's rate, taken as the step before's increment at that step's middle and this
+// step's at this one's, is a straight line in time too. (The attached load grows in magnitude:
+// the direction is C_n^pot, whose sign may change within the step; f'' falls: direction -1.)
+// Continuous in all four arguments.
+FLAPIR_ALWAYS_INLINE double share_moving(double last_rise, double rise, double direction0, double direction1) {
+  const double r0 = 0.5 * (last_rise + rise), r1 = 1.5 * rise - 0.5 * last_rise;
+  return overlap(positive_part(r0, r1), positive_part(direction0, direction1)) +
+         overlap(positive_part(-r0, -r1), positive_part(-direction0, -direction1));
 }
 
 // The separation lag's half-step factor sqrt(exp(-ds sigma / T_f0)) for a step from a state
@@ -127,10 +145,12 @@ FLAPIR_ALWAYS_INLINE double separation_lag_factor(double le_weight, double separ
 // Kirchhoff's factor K(f) = ((1 + sqrt f) / 2)^2 (LB eq. 19).
 double kirchhoff(double f) { return square(0.5 * (1.0 + std::sqrt(f))); }
 
-// The vortex's travel tau_v / T_VL: 1 at the trailing edge, held at 2, a chord downstream,
-// where its moment has faded ([3] eq. 1.57) and beyond which its chordwise force stays.
-double vortex_travel(double tau_v, double t_vl) {
-  const double travel = tau_v / t_vl;
+// The vortex's travel |tau_v| / T_VL: 1 at the trailing edge, held at 2, a chord downstream,
+// where its moment has faded ([3] eq. 1.57) and beyond which its chordwise force stays. (A
+// negative clock is that of a vortex gone in the last step at -tau_v, whose share of that step
+// still acts, at its final travel.)
+FLAPIR_ALWAYS_INLINE double vortex_travel(double tau_v, double t_vl) {
+  const double travel = (tau_v < 0.0 ? -tau_v : tau_v) / t_vl;
   return travel < 2.0 ? travel : 2.0;  // (not std::min, which keeps the element loop scalar)
 }
 
@@ -563,17 +583,60 @@ FLAPIR_ALWAYS_INLINE ElementStep element_step(const LeishmanBeddoesParameters& p
   const double d_cn_f = n.cn_pot * (k_dyn - k_st);
   const double d_cc = p.eta_e * n.cn_pot * sin_a * (root_dyn - root_st);
 
+  // The vortex clock. A vortex born within this step (C_n' past Cn1 or Cn2 at its end, not at
+  // its start) starts at the crossing, the fraction theta of the step before the end. (The
+  // conditions use & and |, not && and ||: without short-circuit branches GCC vectorises the
+  // element loop.)
+  const double cn_prime_last = h.cn_pot - h.d_p;
+  const bool le_sep_now = (cn_prime > p.Cn1) | (cn_prime < p.Cn2);
+  const bool has_clock = h.tau_v > 0.0;
+  const bool onset = !has_clock & !le_sep & le_sep_now;
+  const double theta = cn_prime > p.Cn1 ? fraction_after(p.Cn1, cn_prime_last, cn_prime)
+                                        : fraction_after(-p.Cn2, -cn_prime_last, -cn_prime);
+  const double running = has_clock ? h.tau_v + ds : (le_sep ? ds : (onset ? theta * ds : 0.0));
+  // The vortex has gone after twice its travel time with the leading edge reattached, at
+  // `lasted`, the fraction of the step before that (the later of the clock passing 2 T_VL and
+  // C_n' coming back within Cn1 and Cn2); it still acts in the next step for that fraction.
+  const bool gone = !le_sep_now & (running > 2.0 * p.T_VL);
+  const double before_end = fraction_below(2.0 * p.T_VL, h.tau_v, ds);
+  const double before_reattached =
+      !le_sep ? 0.0
+              : (cn_prime_last > p.Cn1 ? 1.0 - fraction_after(-p.Cn1, -cn_prime_last, -cn_prime)
+                                       : 1.0 - fraction_after(p.Cn2, cn_prime_last, cn_prime));
+  const double lasted = before_end > before_reattached ? before_end : before_reattached;
+
   // 3. Leading-edge vortex (LB eqs. 22-24, [3] eqs. 1.47-1.53): the vortex source's changes
   // feed C_n^v, except once the vortex has passed the trailing edge while the attached load
   // still grows (then it only decays), and it acts while a vortex is tracked (tau_v > 0).
   // C_n^v does not carry into the next step with the sign opposite to its source's (OpenFAST
-  // clips it at 0); the step's own output is not clipped, so that c_l stays smooth in the
-  // trial angle (a clip there stalled the lifting line on 4 of the default design's 240 steps).
+  // clips it at 0); here it fades out as the opposite source grows from 0 to C_nalpha x
+  // kSignBand, since a clip at once jumps when the source passes 0 with C_n^pot (alpha_E
+  // crossing alpha0, see "Continuity"). The step's own output is not clipped, so that c_l stays
+  // smooth in the trial angle (a clip there stalled the lifting line on 4 of the default
+  // design's 240 steps).
   n.c_v = n.cn_pot * (1.0 - k_dyn);
-  // (Both conditions of the exception as fractions of the step, see "Continuity".)
-  const double fed = 1.0 - h.loading * (1.0 - fraction_below(p.T_VL, h.tau_v, ds));
+  // (Both conditions of the exception as fractions of the step, see "Continuity": the load's
+  // share of growth times the part of the step with the clock past T_VL and the vortex not yet
+  // gone. The vortex's end within the step is predicted from the held state alone, so that the
+  // feed does not depend on the trial angle (the lifting line's Newton iteration needs c_l
+  // smooth in it): the later of the clock passing 2 T_VL and the leading edge reattaching on
+  // C_n' extrapolated by the last step's increment of C_n^pot.)
+  const double cn_prime_predicted = cn_prime_last + h.d_cn_pot;
+  const double predicted_after =
+      h.d_cn_pot == 0.0 ? 0.0
+                        : (cn_prime_last > p.Cn1
+                               ? fraction_after(-p.Cn1, -cn_prime_last, -cn_prime_predicted)
+                               : fraction_after(p.Cn2, cn_prime_last, cn_prime_predicted));
+  const double predicted_reattached = le_sep ? 1.0 - predicted_after : 0.0;
+  const double predicted_end =
+      before_end > predicted_reattached ? before_end : predicted_reattached;
+  const bool clock_ends = has_clock & (h.tau_v + ds > 2.0 * p.T_VL);
+  const double tracked = clock_ends ? predicted_end : 1.0;
+  const double past_edge = tracked - fraction_below(p.T_VL, h.tau_v, ds);
+  const double fed = 1.0 - h.loading * (past_edge > 0.0 ? past_edge : 0.0);
   const double cn_v = h.cn_v * (eh_v * eh_v) + fed * (n.c_v - h.c_v) * eh_v;
-  n.cn_v = cn_v * n.c_v < 0.0 ? 0.0 : cn_v;
+  const double source_along = cn_v < 0.0 ? -n.c_v : n.c_v;  // < 0: the opposite sign
+  n.cn_v = cn_v * unit_interval(1.0 + source_along / (p.C_nalpha * kSignBand));
   const double vortex = h.vortex_weight * cn_v;
   // Its chordwise force ([3] eq. 1.55, Minnema-Pierce: tan(alpha_e) ~ alpha_e), which turns
   // negative once the vortex is past the trailing edge, held a chord downstream (unbounded, a
@@ -618,31 +681,12 @@ FLAPIR_ALWAYS_INLINE ElementStep element_step(const LeishmanBeddoesParameters& p
   const double eh2 = ehf * ehf, eh5 = eh2 * eh2 * ehf, ehm = eh5 * eh5;
   n.d_alpha_f = h.d_alpha_f * (ehm * ehm) + (n.alpha_f - h.alpha_f) * ehm;
   const double alpha_ff = n.alpha_f - n.d_alpha_f;
-  // (The conditions below use & and |, not && and ||: without short-circuit branches GCC
-  // vectorises the element loop.)
   const double t_sh = 2.0 * (1.0 - h.f_pp) / p.St_sh;
-  // The vortex clock. A vortex born within this step (C_n' past Cn1 or Cn2 at its end, not at
-  // its start) starts at the crossing, the fraction theta of the step before the end.
-  const double cn_prime_last = h.cn_pot - h.d_p;
-  const bool le_sep_now = (cn_prime > p.Cn1) | (cn_prime < p.Cn2);
-  const bool has_clock = h.tau_v > 0.0;
-  const bool onset = !has_clock & !le_sep & le_sep_now;
-  const double theta = cn_prime > p.Cn1 ? fraction_after(p.Cn1, cn_prime_last, cn_prime)
-                                        : fraction_after(-p.Cn2, -cn_prime_last, -cn_prime);
-  const double running = has_clock ? h.tau_v + ds : (le_sep ? ds : (onset ? theta * ds : 0.0));
-  // A new vortex while the attached load still grows (a vortex is not born on the way down);
-  // the vortex has gone after twice its travel time with the leading edge reattached, and
-  // still acts in the next step for the fraction of this one before that (the later of the
-  // clock passing 2 T_VL and C_n' coming back within Cn1 and Cn2).
+  // A new vortex while the attached load still grows (a vortex is not born on the way down).
   const bool reborn = le_sep & separating & loading & (running >= p.T_VL + t_sh);
-  const bool gone = !le_sep_now & (running > 2.0 * p.T_VL);
-  const double before_end = fraction_below(2.0 * p.T_VL, h.tau_v, ds);
-  const double before_reattached =
-      !le_sep ? 0.0
-              : (cn_prime_last > p.Cn1 ? 1.0 - fraction_after(-p.Cn1, -cn_prime_last, -cn_prime)
-                                       : 1.0 - fraction_after(p.Cn2, cn_prime_last, cn_prime));
-  const double lasted = before_end > before_reattached ? before_end : before_reattached;
-  const double tau = reborn | gone ? 0.0 : running;
+  // (A vortex gone keeps its clock, negated, for its share in the next step: see
+  // vortex_travel.)
+  const double tau = gone ? -running : (reborn ? 0.0 : running);
   n.tau_v = tau;
   // The vortex's weight in the next step: its share of time (theta after its birth, `lasted`
   // after it has gone, else 1 while it lives), times its strength, which grows with the
@@ -669,10 +713,10 @@ FLAPIR_ALWAYS_INLINE ElementStep element_step(const LeishmanBeddoesParameters& p
   n.le_separated = le_sep_now ? 1.0 : 0.0;
   // f'' falling ([3] "TESF") and the leading edge separated, as shares of the step: f''s rate a
   // line through its last two increments; the leading edge from its crossing within the step.
-  n.separating = share_moving(h.d_f_pp, n.f_pp - h.f_pp, -1.0);
+  n.separating = share_moving(h.d_f_pp, n.f_pp - h.f_pp, -1.0, -1.0);
   n.d_f_pp = n.f_pp - h.f_pp;
   n.le_weight = le_sep_now ? (le_sep ? 1.0 : theta) : (le_sep ? before_reattached : 0.0);
-  n.loading = share_moving(h.d_cn_pot, n.cn_pot - h.cn_pot, n.cn_pot);
+  n.loading = share_moving(h.d_cn_pot, n.cn_pot - h.cn_pot, h.cn_pot, n.cn_pot);
   return s;
 }
 

@@ -78,10 +78,18 @@
 // the full vortex (a leading edge that separates gradually); the separation lag's sigma takes
 // the step's shares of the leading edge separated (from its crossings) and of f'' falling (its
 // rate a line through its last two increments): sigma = 1 + w_le (1.5 w_sep - 0.5), which is
-// 2, 1/2 and 1 where the flags are whole. On the two measured loops at 720 steps per cycle
-// these move the RMS errors by at most 0.0015 (results/validation). What remains discrete:
-// whether the load still rises when a new vortex is due (the single-vortex model restarts
-// its clock).
+// 2, 1/2 and 1 where the flags are whole. Where alpha_E passes alpha0 (on cambered low-Reynolds
+// polars Cn2 lies next to 0, so C_n' passes Cn2 there too; the default design's optima sat on
+// these jumps once the ones above were gone): the vortex lift of the sign opposite to its
+// source's fades out of the carried state over C_nalpha x 1 deg of source instead of being
+// dropped at once; the attached load's share of growth takes C_n^pot's sign change within
+// the step (a straight line between the step's ends); a vortex gone keeps its final clock for
+// its last share (its chordwise force at its final travel, not at the leading edge); and the
+// feed's exception ends where the vortex does within the step, predicted from the held state
+// (clock, and C_n' extrapolated by the last increment of C_n^pot), so that c_l stays smooth in
+// the trial angle. On the two measured loops at 720 steps per cycle these move the RMS errors
+// by at most 0.0015 (results/validation). What remains discrete: whether the load still rises
+// when a new vortex is due (the single-vortex model restarts its clock).
 //
 // On a Reynolds-number set (LeishmanBeddoesSet) every polar has its own parameters; an element
 // takes them interpolated linearly in log Re with its coefficients' weight (polar_set.hpp), and
