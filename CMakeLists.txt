@@ -70,6 +70,7 @@ add_library(flapir_physics STATIC
   src/physics/trailing_wake.cpp
   src/physics/lifting_line.cpp
   src/physics/wing.cpp
+  src/physics/cycle_extremes.cpp
   src/physics/flapping_mav.cpp
   src/physics/design.cpp
   src/physics/theory.cpp)

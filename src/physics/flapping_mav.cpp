@@ -9,6 +9,7 @@
 #include <numbers>
 #include <stdexcept>
 
+#include "flapir/physics/cycle_extremes.hpp"
 #include "flapir/physics/trailing_wake.hpp"
 
 namespace flapir {
@@ -112,6 +113,10 @@ FlappingMAV::FlappingMAV(Design design) : design_(std::move(design)) {
     }
     polar_use_.push_back(use);
   }
+  const std::size_t averaged =
+      static_cast<std::size_t>(design_.simulation.steps_per_cycle) * design_.simulation.cycles_averaged;
+  for (std::vector<double>* v : {&averaged_lift_, &averaged_thrust_, &averaged_power_})
+    v->assign(averaged, 0.0);
   double chord_area = 0.0;
   for (const Wing& w : wings_) chord_area += 2.0 * w.area() * w.mean_chord();
   mean_chord_ = chord_area / reference_area_;
@@ -220,8 +225,6 @@ Summary FlappingMAV::simulate(History* history) {
 
   Summary s;
   s.steps = total;
-  s.peak_lift = s.peak_thrust = s.peak_power = -std::numeric_limits<double>::infinity();
-  s.min_lift = s.min_thrust = s.min_power = std::numeric_limits<double>::infinity();
   int down_count = 0, up_count = 0;
   long long ll_iterations = 0;
   for (PolarUse& use : polar_use_) {
@@ -289,12 +292,10 @@ Summary FlappingMAV::simulate(History* history) {
       s.upstroke += total_loads;
       ++up_count;
     }
-    s.peak_lift = std::max(s.peak_lift, total_loads.lift);
-    s.min_lift = std::min(s.min_lift, total_loads.lift);
-    s.peak_thrust = std::max(s.peak_thrust, total_loads.thrust);
-    s.min_thrust = std::min(s.min_thrust, total_loads.thrust);
-    s.peak_power = std::max(s.peak_power, total_loads.power);
-    s.min_power = std::min(s.min_power, total_loads.power);
+    const std::size_t sample = static_cast<std::size_t>(k - first_logged);
+    averaged_lift_[sample] = total_loads.lift;
+    averaged_thrust_[sample] = total_loads.thrust;
+    averaged_power_[sample] = total_loads.power;
     if (!all_finite(total_loads)) s.finite = false;
     if (history) {
       const Coefficients c = coefficients(total_loads);
@@ -307,6 +308,16 @@ Summary FlappingMAV::simulate(History* history) {
   }
 
   s.averaged_steps = total - first_logged;
+  // The extremes between the steps too (cycle_extremes.hpp).
+  const Extremes lift = periodic_extremes(averaged_lift_.data(), averaged_lift_.size());
+  const Extremes thrust = periodic_extremes(averaged_thrust_.data(), averaged_thrust_.size());
+  const Extremes power = periodic_extremes(averaged_power_.data(), averaged_power_.size());
+  s.peak_lift = lift.max;
+  s.min_lift = lift.min;
+  s.peak_thrust = thrust.max;
+  s.min_thrust = thrust.min;
+  s.peak_power = power.max;
+  s.min_power = power.min;
   s.mean *= 1.0 / s.averaged_steps;
   // No flapping, no strokes: their averages are undefined (NaN), not zero.
   const double nan = std::numeric_limits<double>::quiet_NaN();

@@ -39,6 +39,9 @@ struct Summary {
   // Downstroke: d beta / dt < 0 of the first wing, upstroke > 0; NaN when the wing does not flap.
   Loads mean, downstroke, upstroke;
   Coefficients mean_coefficients, downstroke_coefficients, upstroke_coefficients;
+  // Extremes of the vehicle's loads over the averaged cycles, between the steps too: of the
+  // periodic cubic interpolant through the steps' values (cycle_extremes.hpp), so they may
+  // exceed every step's value in the history.
   double peak_lift = 0, min_lift = 0, peak_thrust = 0, min_thrust = 0;  // N
   double peak_power = 0, min_power = 0;                                 // W
   // Propulsive efficiency T V_inf / P (model.md §4); NaN unless T > 0, P > 0 and V_inf > 0.
@@ -147,6 +150,9 @@ class FlappingMAV {
   BodyKinematics body_;
   std::vector<Wing> wings_;
   std::vector<PolarUse> polar_use_;  // sized and named by the constructor
+  // The vehicle's lift, thrust and power at each step of the averaged cycles (sized by the
+  // constructor), from which simulate() takes the extremes.
+  std::vector<double> averaged_lift_, averaged_thrust_, averaged_power_;
   double reference_speed_ = 0, reference_area_ = 0, mean_chord_ = 0;
 };
 
