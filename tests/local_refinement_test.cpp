@@ -43,6 +43,25 @@ TEST(LocalRefinement, CobylaReachesTheConstrainedOptimum) {
   EXPECT_NEAR(r.best.objectives[0], 7.0 / 18.0, 1e-6) << r.nlopt_result;
 }
 
+// NLopt runs in rounds while they gain: COBYLA on the 4-D Rosenbrock valley with a loose
+// tolerance ends a round once its trust region has shrunk to the tolerance, far from the
+// optimum (one round: f = 0.181 after 1,073 evaluations); the rounds after it, each from the
+// best point with the full initial step, go on down the valley (measured: 15 rounds, f = 0.112
+// after 1,857 evaluations).
+TEST(LocalRefinement, RoundsContinueWhileTheyGain) {
+  const auto p = make_test_problem("rosenbrock", 4);
+  const std::vector<double> x0 = {0.5, 0.5, 0.5, 0.5};
+  RefinementSettings s;
+  s.algorithm = LocalAlgorithm::kCobyla;
+  s.max_evaluations = 5000;
+  s.relative_tolerance = 1e-3;
+  const RefinementResult r = refine(*p, x0, p->evaluate(x0), s);
+  EXPECT_GT(r.rounds, 1);
+  EXPECT_LT(r.best.objectives[0], 0.15);
+  EXPECT_LE(r.evaluations, 5000);
+  EXPECT_EQ(r.evaluations, static_cast<int>(r.trace.x.size()));
+}
+
 // Sphere with its minimum outside the box at x = -6: the answer is the bound itself.
 class ShiftedSphere : public Problem {
  public:

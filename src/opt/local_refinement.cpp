@@ -166,30 +166,44 @@ RefinementResult refine(const Problem& problem, const std::vector<double>& x,
     return out;
   }
 
+  // Rounds: NLopt from the best point so far, again while the budget lasts and the last round
+  // gained (a trust-region method ends once its radius has shrunk to the tolerance, which on
+  // a long curved ridge of active constraints happens far from its optimum; a new round
+  // starts with the full initial step).
   std::vector<double> z(n);
-  for (std::size_t k = 0; k < n; ++k) {
-    const std::size_t i = c.free[k];
-    z[k] = std::clamp((x[i] - c.lo[i]) / (c.hi[i] - c.lo[i]), 0.0, 1.0);
-  }
-  try {
-    nlopt::opt opt(cobyla ? nlopt::LN_COBYLA : nlopt::LN_BOBYQA, static_cast<unsigned>(n));
-    opt.set_lower_bounds(std::vector<double>(n, 0.0));
-    opt.set_upper_bounds(std::vector<double>(n, 1.0));
-    opt.set_min_objective(objective, &c);
-    if (cobyla)
-      opt.add_inequality_mconstraint(constraints, &c, std::vector<double>(constraint_count, 0.0));
-    opt.set_maxeval(settings.max_evaluations);
-    opt.set_xtol_rel(settings.relative_tolerance);
-    opt.set_initial_step(settings.initial_step);
-    double f = 0.0;
-    out.nlopt_result = result_name(opt.optimize(z, f));
-  } catch (const nlopt::roundoff_limited&) {
-    out.nlopt_result = "ROUNDOFF_LIMITED";
-  } catch (const nlopt::forced_stop&) {
-    out.nlopt_result = "FORCED_STOP";
-    out.interrupted = stop_requested && stop_requested->load() != 0;
-  } catch (const std::exception& e) {
-    out.nlopt_result = std::string("FAILURE (") + e.what() + ")";
+  for (int round = 0;; ++round) {
+    const Evaluation round_start = c.best;
+    for (std::size_t k = 0; k < n; ++k) {
+      const std::size_t i = c.free[k];
+      z[k] = std::clamp((c.best_x[i] - c.lo[i]) / (c.hi[i] - c.lo[i]), 0.0, 1.0);
+    }
+    const int remaining = settings.max_evaluations - static_cast<int>(c.trace.x.size());
+    bool stopped = false;
+    try {
+      nlopt::opt opt(cobyla ? nlopt::LN_COBYLA : nlopt::LN_BOBYQA, static_cast<unsigned>(n));
+      opt.set_lower_bounds(std::vector<double>(n, 0.0));
+      opt.set_upper_bounds(std::vector<double>(n, 1.0));
+      opt.set_min_objective(objective, &c);
+      if (cobyla)
+        opt.add_inequality_mconstraint(constraints, &c, std::vector<double>(constraint_count, 0.0));
+      opt.set_maxeval(remaining);
+      opt.set_xtol_rel(settings.relative_tolerance);
+      opt.set_initial_step(settings.initial_step);
+      double f = 0.0;
+      out.nlopt_result = result_name(opt.optimize(z, f));
+    } catch (const nlopt::roundoff_limited&) {
+      out.nlopt_result = "ROUNDOFF_LIMITED";
+    } catch (const nlopt::forced_stop&) {
+      out.nlopt_result = "FORCED_STOP";
+      out.interrupted = stop_requested && stop_requested->load() != 0;
+      stopped = true;
+    } catch (const std::exception& e) {
+      out.nlopt_result = std::string("FAILURE (") + e.what() + ")";
+      stopped = true;
+    }
+    out.rounds = round + 1;
+    const bool gained = better(c.seen(c.best), c.seen(round_start));
+    if (stopped || !gained || static_cast<int>(c.trace.x.size()) >= settings.max_evaluations) break;
   }
   // Whatever NLopt returned, the answer is the best point seen.
   out.x = c.best_x;

@@ -504,8 +504,9 @@ class Session {
           " restarts the refinement from the same design, which gives the uninterrupted result");
       return false;
     }
-    say("refinement (" + r.algorithm + ", " + std::to_string(r.evaluations) + " evaluations, " +
-        r.nlopt_result + "): " + cfg.objectives[0].output + " " + objective(r.start) + " -> " +
+    say("refinement (" + r.algorithm + ", " + std::to_string(r.rounds) +
+        (r.rounds == 1 ? " round, " : " rounds, ") + std::to_string(r.evaluations) +
+        " evaluations, last round " + r.nlopt_result + "): " + cfg.objectives[0].output + " " + objective(r.start) + " -> " +
         objective(r.best) +
         (r.improved ? (multi ? " (the refined design joins the front and is best.yaml)" : "")
                     : (multi ? " (no gain: the compromise point stands)" : " (no gain: the DE's best stands)")));

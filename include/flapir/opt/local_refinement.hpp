@@ -55,7 +55,8 @@ struct RefinementResult {
   Evaluation start, best;          // their evaluations (every objective of the problem)
   int evaluations = 0;             // evaluations spent
   std::string algorithm;           // "BOBYQA" or "COBYLA"
-  std::string nlopt_result;        // NLopt's stop reason, e.g. "XTOL_REACHED", "ROUNDOFF_LIMITED"
+  std::string nlopt_result;        // NLopt's stop reason in the last round, e.g. "XTOL_REACHED"
+  int rounds = 0;                  // NLopt runs (see refine())
   bool improved = false;           // better(best, start) (epsilon-constraint: scalarised)
   bool interrupted = false;        // stopped by a stop request before NLopt ended
   GenerationRecord trace;          // every evaluation made, in order (not checkpointed)
@@ -67,7 +68,8 @@ struct RefinementResult {
 // evaluations count as infeasible. Never throws for NLopt's own failures (they end the
 // refinement with the best point so far); throws std::invalid_argument when the problem has
 // several objectives and no `epsilon` (or one that does not match it) or the settings are
-// invalid. When
+// invalid. NLopt runs in rounds: each from the best point so far with the full initial step,
+// the next one only while evaluations remain and the last one gained. When
 // `stop_requested` is given and becomes non-zero, no further evaluation starts: NLopt is
 // force-stopped and the result (the best point so far) has `interrupted` set.
 RefinementResult refine(const Problem& problem, const std::vector<double>& x,
