@@ -127,7 +127,8 @@ FLAPIR_ALWAYS_INLINE double overlap(const StepInterval& a, const StepInterval& b
 // step's at this one's, is a straight line in time too. (The attached load grows in magnitude:
 // the direction is C_n^pot, whose sign may change within the step; f'' falls: direction -1.)
 // Continuous in all four arguments.
-FLAPIR_ALWAYS_INLINE double share_moving(double last_rise, double rise, double direction0, double direction1) {
+FLAPIR_ALWAYS_INLINE double share_moving(double last_rise, double rise, double direction0,
+                                          double direction1) {
   const double r0 = 0.5 * (last_rise + rise), r1 = 1.5 * rise - 0.5 * last_rise;
   return overlap(positive_part(r0, r1), positive_part(direction0, direction1)) +
          overlap(positive_part(-r0, -r1), positive_part(-direction0, -direction1));

@@ -1,14 +1,14 @@
 // The extremes of a periodic load history between its time steps.
 //
 // A cycle is simulated at steps_per_cycle samples, but its loads are a continuous function of
-// time: their largest sample misses the peak between two samples (by about 0.6 % of the default
-// design's peak power at 80 steps per cycle), and which sample is largest changes as a design
-// changes, so that the sampled peak has a kink wherever two samples tie. A constraint on it
-// (extremes.power_max_W <= 35 in the default study) then has a corner at each tie, and every
-// corner is a local optimum for the optimiser: the default study's seeds ended on different
-// ones, 0.14 % apart in thrust. The extreme of a continuous interpolant through the samples
-// is continuous in the design, differentiable where the extreme is unique, and closer to the
-// true peak.
+// time: their largest sample misses the peak between two samples (at one of the default
+// study's optima two samples tied at 35.000 W and the peak between them was 0.11 % higher), and
+// which sample is largest changes as a design changes, so that the sampled peak has a kink
+// wherever two samples tie. A constraint on it (extremes.power_max_W <= 35 in the default
+// study) then has a corner at each tie, and every corner is a local optimum for the optimiser:
+// the default study's seeds ended on different ones. The extreme of a continuous interpolant
+// through the samples is continuous in the design, differentiable where the extreme is unique,
+// and closer to the true peak.
 #pragma once
 
 #include <cstddef>

@@ -218,8 +218,9 @@ class LeishmanBeddoesSet {
 namespace detail {
 // One element's states after a step (LeishmanBeddoesArray holds them as arrays): the attached
 // normal force and its pressure-lag deficiency, f' and its deficiency, alpha_f and its
-// deficiency, the vortex source C_v, vortex normal force and time (semichords), f'', and the
-// step's flow regime (leading edge separated as a flag, 1 or 0; the shares of the step with
+// deficiency, the vortex source C_v, vortex normal force and time (semichords; negated when
+// the vortex went in this step, for its last share in the next; 0 without a vortex), f'', and
+// the step's flow regime (leading edge separated as a flag, 1 or 0; the shares of the step with
 // f'' falling and with the attached load growing), which the next step uses; the step's
 // increments of the attached normal force and of f'', the vortex's weight and the leading
 // edge's share of separation in the next step, and the farthest C_n' has gone beyond the
