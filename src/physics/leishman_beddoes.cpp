@@ -594,12 +594,21 @@ FLAPIR_ALWAYS_INLINE ElementStep element_step(const LeishmanBeddoesParameters& p
   const bool onset = !has_clock & !le_sep & le_sep_now;
   const double theta = cn_prime > p.Cn1 ? fraction_after(p.Cn1, cn_prime_last, cn_prime)
                                         : fraction_after(-p.Cn2, -cn_prime_last, -cn_prime);
-  const double running = has_clock ? h.tau_v + ds : (le_sep ? ds : (onset ? theta * ds : 0.0));
+  // A leading edge separating again while a vortex is tracked: the tracked vortex goes on in
+  // proportion to its strength (its share of a full vortex, from its excursion) and to the
+  // share of the step before its clock passes 2 T_VL, and the new separation's clock and share
+  // of the step take the rest, so that a vortex left by a tiny excursion, or one at the end of
+  // its life, does not hold the clock of the next one (see "Continuity").
+  const bool again = has_clock & !le_sep & le_sep_now;
+  const double strength_held = unit_interval(h.excursion / (p.C_nalpha * kOnsetBand));
+  const double before_end = fraction_below(2.0 * p.T_VL, h.tau_v, ds);
+  const double carried = strength_held * before_end;
+  const double clock_on = has_clock ? h.tau_v + ds : (le_sep ? ds : (onset ? theta * ds : 0.0));
+  const double running = again ? carried * clock_on + (1.0 - carried) * theta * ds : clock_on;
   // The vortex has gone after twice its travel time with the leading edge reattached, at
   // `lasted`, the fraction of the step before that (the later of the clock passing 2 T_VL and
   // C_n' coming back within Cn1 and Cn2); it still acts in the next step for that fraction.
   const bool gone = !le_sep_now & (running > 2.0 * p.T_VL);
-  const double before_end = fraction_below(2.0 * p.T_VL, h.tau_v, ds);
   const double before_reattached =
       !le_sep ? 0.0
               : (cn_prime_last > p.Cn1 ? 1.0 - fraction_after(-p.Cn1, -cn_prime_last, -cn_prime)
@@ -634,7 +643,8 @@ FLAPIR_ALWAYS_INLINE ElementStep element_step(const LeishmanBeddoesParameters& p
   const bool clock_ends = has_clock & (h.tau_v + ds > 2.0 * p.T_VL);
   const double tracked = clock_ends ? predicted_end : 1.0;
   const double past_edge = tracked - fraction_below(p.T_VL, h.tau_v, ds);
-  const double fed = 1.0 - h.loading * (past_edge > 0.0 ? past_edge : 0.0);
+  // (A weak vortex holds the feed back only in proportion to its strength.)
+  const double fed = 1.0 - h.loading * strength_held * (past_edge > 0.0 ? past_edge : 0.0);
   const double cn_v = h.cn_v * (eh_v * eh_v) + fed * (n.c_v - h.c_v) * eh_v;
   const double source_along = cn_v < 0.0 ? -n.c_v : n.c_v;  // < 0: the opposite sign
   n.cn_v = cn_v * unit_interval(1.0 + source_along / (p.C_nalpha * kSignBand));
@@ -692,7 +702,11 @@ FLAPIR_ALWAYS_INLINE ElementStep element_step(const LeishmanBeddoesParameters& p
   // The vortex's weight in the next step: its share of time (theta after its birth, `lasted`
   // after it has gone, else 1 while it lives), times its strength, which grows with the
   // farthest C_n' has gone past the critical value in its life, to 1 at kOnsetBand.
-  const double time_weight = gone ? lasted : (onset ? theta : (running > 0.0 ? 1.0 : 0.0));
+  const double time_weight =
+      gone ? lasted
+           : (onset ? theta
+                    : (again ? carried + (1.0 - carried) * theta
+                             : (running > 0.0 ? 1.0 : 0.0)));
   const double beyond =
       cn_prime > p.Cn1 ? cn_prime - p.Cn1 : (cn_prime < p.Cn2 ? p.Cn2 - cn_prime : 0.0);
   const double peak = h.excursion > beyond ? h.excursion : beyond;

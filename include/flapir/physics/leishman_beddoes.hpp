@@ -87,7 +87,12 @@
 // its last share (its chordwise force at its final travel, not at the leading edge); and the
 // feed's exception ends where the vortex does within the step, predicted from the held state
 // (clock, and C_n' extrapolated by the last increment of C_n^pot), so that c_l stays smooth in
-// the trial angle. On the two measured loops at 720 steps per cycle these move the RMS errors
+// the trial angle. A weak vortex (one whose C_n' barely passed the critical value) holds that
+// exception back only in proportion to its strength, and when the leading edge separates again
+// while a vortex is tracked, the tracked one goes on in proportion to its strength and to the
+// share of the step before its clock passes 2 T_VL, the new separation's clock taking the rest
+// (else a vortex left by a tiny excursion held the clock of the next real one, 1 semichord
+// early on the default design). On the two measured loops at 720 steps per cycle these move the RMS errors
 // by at most 0.0015 (results/validation). What remains discrete: whether the load still rises
 // when a new vortex is due (the single-vortex model restarts its clock).
 //
