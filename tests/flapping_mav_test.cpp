@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <memory>
@@ -15,6 +16,7 @@
 #include "flapir/io/config_loader.hpp"
 #include "flapir/physics/theory.hpp"
 #include "flapir/physics/wagner.hpp"
+#include "flapir/study/flapping_problem.hpp"
 
 namespace flapir {
 namespace {
@@ -351,6 +353,60 @@ TEST(FlappingMAV, RefusesInvalidDesignNamingTheField) {
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("wings[0].geometry.root_chord"), std::string::npos) << e.what();
   }
+}
+
+}  // namespace
+}  // namespace flapir
+
+namespace flapir {
+namespace {
+
+// The default study's outputs are smooth where its optimisers had found jumps: the answers of
+// four seeds of configs/default.yaml under earlier forms of the dynamic-stall model, each on a
+// jump of its lift (2e-5 to 8e-4 N) made by one of the rules made continuous since (a vortex
+// gone by its clock, one gone as the leading edge reattached, a vortex left by a tiny
+// excursion holding the next one's clock and the feed, one at the end of its life when the
+// leading edge separated again; leishman_beddoes.hpp, "Continuity"). At each, for each of the
+// run's five variables, the forward and backward differences over 1e-6 of its range of the
+// mean lift and thrust (N) and the peak power (W) agree within 5 % of the larger plus 1e-7
+// (the lifting line's convergence; measured: within 5.2e-8; with the dynamic-stall model of
+// commit c04439c two of the 60 comparisons fail, by up to 2.3e-6).
+TEST(FlappingMAV, DefaultStudysOutputsAreSmoothWhereOptimaHadFoundJumps) {
+  const Design base = io::load_design(std::string(FLAPIR_SOURCE_DIR) + "/configs/default_design.yaml").design;
+  const char* paths[] = {"frequency_hz", "wings[0].kinematics.flap.amplitude_deg",
+                         "wings[0].kinematics.twist.amplitude_deg",
+                         "wings[0].kinematics.twist.phase_deg", "wings[0].kinematics.pitch.mean_deg"};
+  const double ranges[] = {7.0, 35.0, 40.0, 120.0, 14.0};  // the run file's bounds
+  const std::vector<std::vector<double>> optima = {
+      {5.204117538623154, 40.41009327094871, 34.61217918447109, 81.60458524868288, -0.12326233852401121},
+      {5.6369075673992315, 37.273825221402134, 34.27077847985835, 80.81772877354945, -0.22350778410951389},
+      {5.557743718319872, 38.223282470933626, 35.08571516923644, 80.66261377230973, -0.1972235754978433},
+      {5.830788478307867, 35.96788519865275, 34.01748397679827, 80.75466265617274, -0.2628189776265728}};
+  const auto outputs = [&](const std::vector<double>& x) {
+    Design d = base;
+    std::string error;
+    for (std::size_t i = 0; i < x.size(); ++i) EXPECT_TRUE(study::set_design_value(d, paths[i], x[i], &error)) << error;
+    const Summary s = FlappingMAV(d).simulate();
+    return std::vector<double>{s.mean.lift, s.mean.thrust, s.peak_power};
+  };
+  double worst = 0.0;
+  for (const std::vector<double>& x : optima) {
+    const std::vector<double> centre = outputs(x);
+    for (std::size_t i = 0; i < x.size(); ++i) {
+      std::vector<double> up = x, down = x;
+      up[i] += 1e-6 * ranges[i];
+      down[i] -= 1e-6 * ranges[i];
+      const std::vector<double> above = outputs(up), below = outputs(down);
+      for (std::size_t j = 0; j < centre.size(); ++j) {
+        const double forward = above[j] - centre[j], backward = centre[j] - below[j];
+        const double mismatch = std::abs(forward - backward);
+        worst = std::max(worst, mismatch);
+        EXPECT_LT(mismatch, 0.05 * std::max(std::abs(forward), std::abs(backward)) + 1e-7) << "optimum " << x[0] << " Hz, variable " << paths[i] << ", output " << j
+                                  << ": forward " << forward << ", backward " << backward;
+      }
+    }
+  }
+  EXPECT_LT(worst, 1e-6);
 }
 
 }  // namespace
