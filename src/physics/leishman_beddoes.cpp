@@ -143,6 +143,41 @@ FLAPIR_ALWAYS_INLINE double separation_lag_factor(double le_weight, double separ
                                                  double f_exponent) {
   return detail::exp((1.0 + le_weight * (1.5 * separating - 0.5)) * f_exponent);
 }
+// The share of a step during which a leading edge separated at its start (C_n' = `last`,
+// beyond Cn1 or Cn2) stays separated, C_n' going on a straight line to `now`: 1 if it is still
+// beyond at the end (or C_n' did not change).
+FLAPIR_ALWAYS_INLINE double share_before_reattached(const LeishmanBeddoesParameters& p,
+                                                    double last, double now) {
+  const double after = now == last ? 0.0
+                                   : (last > p.Cn1 ? fraction_after(-p.Cn1, -last, -now)
+                                                   : fraction_after(p.Cn2, last, now));
+  return 1.0 - after;
+}
+
+// The share of a step in which the vortex source's changes feed C_n^v, from the held state
+// alone (so that it is computed once per step and the trial c_l does not depend on it): all
+// of it but the exception of [3] eq. 1.52 (the vortex past the trailing edge while the attached
+// load grows), as fractions of the step (see "Continuity"): the load's share of growth times
+// the part of the step with the clock (tau_v, 0 without a vortex) past T_VL and the vortex not
+// yet gone, times the vortex's strength (its excursion's share of a full vortex). Its end is
+// the later of the clock passing 2 T_VL and the leading edge (separated: le_separated)
+// reattaching on C_n' (`cn_prime`) extrapolated by the last increment of C_n^pot.
+FLAPIR_ALWAYS_INLINE double feed_share(const LeishmanBeddoesParameters& p, double cn_prime,
+                                       double d_cn_pot, double tau_v, double le_separated,
+                                       double excursion, double loading, double ds) {
+  const bool le_sep = le_separated > 0.5, has_clock = tau_v > 0.0;
+  const double before_end = fraction_below(2.0 * p.T_VL, tau_v, ds);
+  const double predicted_reattached =
+      le_sep ? share_before_reattached(p, cn_prime, cn_prime + d_cn_pot) : 0.0;
+  const double predicted_end =
+      before_end > predicted_reattached ? before_end : predicted_reattached;
+  const bool clock_ends = has_clock & (tau_v + ds > 2.0 * p.T_VL);
+  const double tracked = clock_ends ? predicted_end : 1.0;
+  const double past_edge = tracked - fraction_below(p.T_VL, tau_v, ds);
+  const double strength = unit_interval(excursion / (p.C_nalpha * kOnsetBand));
+  return 1.0 - loading * strength * (past_edge > 0.0 ? past_edge : 0.0);
+}
+
 // Kirchhoff's factor K(f) = ((1 + sqrt f) / 2)^2 (LB eq. 19).
 double kirchhoff(double f) { return square(0.5 * (1.0 + std::sqrt(f))); }
 
@@ -430,7 +465,7 @@ LeishmanBeddoesArray::LeishmanBeddoesArray(std::size_t n,
       separation_table_(airfoil_->separation().table()) {
   held_.assign(n);
   next_.assign(n);
-  for (std::vector<double>* v : {&ds_, &e_p_, &e_f_, &e_v_, &f_exponent_}) v->assign(n, 0.0);
+  for (std::vector<double>* v : {&ds_, &e_p_, &e_f_, &e_v_, &f_exponent_, &feed_}) v->assign(n, 0.0);
 }
 
 LeishmanBeddoesArray::LeishmanBeddoesArray(std::size_t n, std::shared_ptr<const LeishmanBeddoesSet> set)
@@ -438,7 +473,7 @@ LeishmanBeddoesArray::LeishmanBeddoesArray(std::size_t n, std::shared_ptr<const 
       separation_table_(set_->separation_table()) {
   held_.assign(n);
   next_.assign(n);
-  for (std::vector<double>* v : {&ds_, &e_p_, &e_f_, &e_v_, &f_exponent_}) v->assign(n, 0.0);
+  for (std::vector<double>* v : {&ds_, &e_p_, &e_f_, &e_v_, &f_exponent_, &feed_}) v->assign(n, 0.0);
   element_.assign(n);
 }
 
@@ -481,6 +516,7 @@ void LeishmanBeddoesArray::start() {
   std::fill(f_exponent_.begin(), f_exponent_.end(), 0.0);
   std::fill(e_f_.begin(), e_f_.end(), 1.0);
   std::fill(e_v_.begin(), e_v_.end(), 1.0);
+  std::fill(feed_.begin(), feed_.end(), 1.0);
 }
 
 void LeishmanBeddoesArray::begin_step(const double* ds) {
@@ -496,6 +532,9 @@ void LeishmanBeddoesArray::begin_step(const double* ds) {
       f_exponent_[i] = -0.5 / element_.T_f0[i] * ds[i];
       e_f_[i] = separation_lag_factor(held_.le_weight[i], held_.separating[i], f_exponent_[i]);
       e_v_[i] = detail::exp(-0.5 / element_.T_V0[i] * ds[i]);
+      feed_[i] = feed_share(parameters(i), held_.cn_pot[i] - held_.d_p[i], held_.d_cn_pot[i],
+                            held_.tau_v[i], held_.le_separated[i], held_.excursion[i],
+                            held_.loading[i], ds[i]);
     }
     return;
   }
@@ -508,8 +547,16 @@ void LeishmanBeddoesArray::begin_step(const double* ds) {
     double* __restrict f_exponent = f_exponent_.data();
     double* __restrict e_f = e_f_.data();
     double* __restrict e_v = e_v_.data();
+    double* __restrict feed = feed_.data();
     const double* __restrict le_weight = held_.le_weight.data();
     const double* __restrict separating = held_.separating.data();
+    const double* __restrict cn_pot = held_.cn_pot.data();
+    const double* __restrict d_p = held_.d_p.data();
+    const double* __restrict d_cn_pot = held_.d_cn_pot.data();
+    const double* __restrict tau_v = held_.tau_v.data();
+    const double* __restrict le_separated = held_.le_separated.data();
+    const double* __restrict excursion = held_.excursion.data();
+    const double* __restrict loading = held_.loading.data();
 #pragma omp simd
     for (std::size_t i = 0; i < n; ++i) {
       step[i] = ds[i];
@@ -517,6 +564,8 @@ void LeishmanBeddoesArray::begin_step(const double* ds) {
       f_exponent[i] = kf * ds[i];
       e_f[i] = separation_lag_factor(le_weight[i], separating[i], f_exponent[i]);
       e_v[i] = detail::exp(kv * ds[i]);
+      feed[i] = feed_share(p, cn_pot[i] - d_p[i], d_cn_pot[i], tau_v[i], le_separated[i],
+                           excursion[i], loading[i], ds[i]);
     }
   });
 }
@@ -543,7 +592,8 @@ FLAPIR_ALWAYS_INLINE ElementStep element_step(const LeishmanBeddoesParameters& p
                                               const Table& polar,
                                               const Table& separation,
                                               const ElementState& h, double alpha, double ds,
-                                              double eh_p, double eh_f, double eh_v) {
+                                              double eh_p, double eh_f, double eh_v,
+                                              double fed) {
   ElementStep s;
   ElementState& n = s.next;
   // The regime of the last step: leading edge separated (C_n' beyond Cn1 or Cn2), trailing-edge
@@ -610,9 +660,7 @@ FLAPIR_ALWAYS_INLINE ElementStep element_step(const LeishmanBeddoesParameters& p
   // C_n' coming back within Cn1 and Cn2); it still acts in the next step for that fraction.
   const bool gone = !le_sep_now & (running > 2.0 * p.T_VL);
   const double before_reattached =
-      !le_sep ? 0.0
-              : (cn_prime_last > p.Cn1 ? 1.0 - fraction_after(-p.Cn1, -cn_prime_last, -cn_prime)
-                                       : 1.0 - fraction_after(p.Cn2, cn_prime_last, cn_prime));
+      le_sep ? share_before_reattached(p, cn_prime_last, cn_prime) : 0.0;
   const double lasted = before_end > before_reattached ? before_end : before_reattached;
 
   // 3. Leading-edge vortex (LB eqs. 22-24, [3] eqs. 1.47-1.53): the vortex source's changes
@@ -625,26 +673,7 @@ FLAPIR_ALWAYS_INLINE ElementStep element_step(const LeishmanBeddoesParameters& p
   // smooth in the trial angle (a clip there stalled the lifting line on 4 of the default
   // design's 240 steps).
   n.c_v = n.cn_pot * (1.0 - k_dyn);
-  // (Both conditions of the exception as fractions of the step, see "Continuity": the load's
-  // share of growth times the part of the step with the clock past T_VL and the vortex not yet
-  // gone. The vortex's end within the step is predicted from the held state alone, so that the
-  // feed does not depend on the trial angle (the lifting line's Newton iteration needs c_l
-  // smooth in it): the later of the clock passing 2 T_VL and the leading edge reattaching on
-  // C_n' extrapolated by the last step's increment of C_n^pot.)
-  const double cn_prime_predicted = cn_prime_last + h.d_cn_pot;
-  const double predicted_after =
-      h.d_cn_pot == 0.0 ? 0.0
-                        : (cn_prime_last > p.Cn1
-                               ? fraction_after(-p.Cn1, -cn_prime_last, -cn_prime_predicted)
-                               : fraction_after(p.Cn2, cn_prime_last, cn_prime_predicted));
-  const double predicted_reattached = le_sep ? 1.0 - predicted_after : 0.0;
-  const double predicted_end =
-      before_end > predicted_reattached ? before_end : predicted_reattached;
-  const bool clock_ends = has_clock & (h.tau_v + ds > 2.0 * p.T_VL);
-  const double tracked = clock_ends ? predicted_end : 1.0;
-  const double past_edge = tracked - fraction_below(p.T_VL, h.tau_v, ds);
-  // (A weak vortex holds the feed back only in proportion to its strength.)
-  const double fed = 1.0 - h.loading * strength_held * (past_edge > 0.0 ? past_edge : 0.0);
+  // (The share of the step fed, `fed`: feed_share, once per step.)
   const double cn_v = h.cn_v * (eh_v * eh_v) + fed * (n.c_v - h.c_v) * eh_v;
   const double source_along = cn_v < 0.0 ? -n.c_v : n.c_v;  // < 0: the opposite sign
   n.cn_v = cn_v * unit_interval(1.0 + source_along / (p.C_nalpha * kSignBand));
@@ -768,20 +797,26 @@ void LeishmanBeddoesArray::hold_steady(const double* alpha_e) {
     FLAPIR_LB_FIELDS(FLAPIR_LB_STORE)
 #undef FLAPIR_LB_STORE
     e_f_[i] = separation_lag_factor(s.le_weight, s.separating, f_exponent_[i]);
+    feed_[i] = feed_share(set_ ? parameters(i) : airfoil_->parameters(), s.cn_pot - s.d_p,
+                          s.d_cn_pot, s.tau_v, s.le_separated, s.excursion, s.loading, ds_[i]);
   }
 }
 
 PolarPoint LeishmanBeddoesArray::coefficients_at(std::size_t i, double alpha_e) const {
   const ElementState h = held(i, alpha_e);
   // (On the first step the held state is the steady one at alpha_e, so is its lag factor.)
+  const LeishmanBeddoesParameters p = set_ ? parameters(i) : airfoil_->parameters();
   const double eh_f =
       first_ ? separation_lag_factor(h.le_weight, h.separating, f_exponent_[i]) : e_f_[i];
+  const double fed = first_ ? feed_share(p, h.cn_pot - h.d_p, h.d_cn_pot, h.tau_v,
+                                         h.le_separated, h.excursion, h.loading, ds_[i])
+                            : feed_[i];
   if (set_)
-    return element_step<true>(parameters(i), static_table(i), separation_table(i), h, alpha_e,
-                              ds_[i], e_p_[i], eh_f, e_v_[i])
+    return element_step<true>(p, static_table(i), separation_table(i), h, alpha_e, ds_[i],
+                              e_p_[i], eh_f, e_v_[i], fed)
         .out;
-  return element_step<true>(airfoil_->parameters(), polar_table_, separation_table_, h, alpha_e,
-                            ds_[i], e_p_[i], eh_f, e_v_[i])
+  return element_step<true>(p, polar_table_, separation_table_, h, alpha_e, ds_[i], e_p_[i],
+                            eh_f, e_v_[i], fed)
       .out;
 }
 
@@ -795,9 +830,9 @@ struct OnePolar {
   PolarTable polar, separation;
   template <bool kTrial>
   FLAPIR_ALWAYS_INLINE ElementStep step(std::size_t, const ElementState& h, double alpha,
-                                        double ds, double eh_p, double eh_f,
-                                        double eh_v) const {
-    return element_step<kTrial>(p, polar, separation, h, alpha, ds, eh_p, eh_f, eh_v);
+                                        double ds, double eh_p, double eh_f, double eh_v,
+                                        double fed) const {
+    return element_step<kTrial>(p, polar, separation, h, alpha, ds, eh_p, eh_f, eh_v, fed);
   }
 };
 
@@ -810,15 +845,16 @@ struct OnReynoldsSet {
   const int *__restrict lo, *__restrict hi;
   template <bool kTrial>
   FLAPIR_ALWAYS_INLINE ElementStep step(std::size_t i, const ElementState& h, double alpha,
-                                        double ds, double eh_p, double eh_f,
-                                        double eh_v) const {
+                                        double ds, double eh_p, double eh_f, double eh_v,
+                                        double fed) const {
     LeishmanBeddoesParameters p;
 #define FLAPIR_LB_READ(f) p.f = f[i];
     FLAPIR_LB_INTERPOLATED(FLAPIR_LB_READ)
 #undef FLAPIR_LB_READ
     const BracketTable at_polar{polar, lo[i], hi[i], w[i], alpha_min[i], alpha_max[i]};
     const BracketTable at_separation{separation, lo[i], hi[i], w[i], alpha_min[i], alpha_max[i]};
-    return element_step<kTrial>(p, at_polar, at_separation, h, alpha, ds, eh_p, eh_f, eh_v);
+    return element_step<kTrial>(p, at_polar, at_separation, h, alpha, ds, eh_p, eh_f, eh_v,
+                                fed);
   }
 };
 }  // namespace
@@ -843,6 +879,7 @@ FLAPIR_ALWAYS_INLINE int LeishmanBeddoesArray::element_loop(const Airfoil& airfo
   const double* __restrict e_p = e_p_.data();
   const double* __restrict e_f = e_f_.data();
   const double* __restrict e_v = e_v_.data();
+  const double* __restrict feed = feed_.data();
   double* __restrict cl_out = cl;
   [[maybe_unused]] double* __restrict slope_out = slope;
   [[maybe_unused]] double* __restrict cd_out = cd;
@@ -854,7 +891,8 @@ FLAPIR_ALWAYS_INLINE int LeishmanBeddoesArray::element_loop(const Airfoil& airfo
     const ElementState held{FLAPIR_LB_FIELDS(FLAPIR_LB_LOAD)};
 #undef FLAPIR_LB_LOAD
     const ElementStep s =
-        airfoil.template step<kTrial>(i, held, alpha[i], step[i], e_p[i], e_f[i], e_v[i]);
+        airfoil.template step<kTrial>(i, held, alpha[i], step[i], e_p[i], e_f[i], e_v[i],
+                                      feed[i]);
     cl_out[i] = s.out.cl;
     outside += s.out.out_of_range ? 1 : 0;
     if constexpr (kTrial) {

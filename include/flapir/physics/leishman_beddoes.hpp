@@ -311,9 +311,10 @@ class LeishmanBeddoesArray {
   ElementParameters element_;                   // on a set
   const ReynoldsBrackets* brackets_ = nullptr;  // on a set: the last set_reynolds()'s
   States held_, next_;
-  // Per step: ds, sqrt(exp(-ds / T)) for T_p, T_f (of the held state) and T_V0, and
-  // -ds / (2 T_f0), from which the first step's T_f factor follows its steady held state.
-  std::vector<double> ds_, e_p_, e_f_, e_v_, f_exponent_;
+  // Per step: ds, sqrt(exp(-ds / T)) for T_p, T_f (of the held state) and T_V0, -ds / (2 T_f0)
+  // (from which the first step's T_f factor follows its steady held state), and the share of
+  // the step that feeds the vortex lift (of the held state, as the T_f factor).
+  std::vector<double> ds_, e_p_, e_f_, e_v_, f_exponent_, feed_;
   bool first_ = true;      // the next update is the first step's
   bool updated_ = false;   // update() ran since begin_step
 };
