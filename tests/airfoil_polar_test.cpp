@@ -163,6 +163,34 @@ TEST(ReynoldsPolarSet, ResampledMembersReproduceTheirOwnTables) {
   }
 }
 
+// A set whose members are one polar is that polar bit for bit at every angle: resampled on its
+// own angles a polar copies its rows (the angles as its file gave them in degrees), where a
+// round trip of the angles through radians had moved some rows by an ulp.
+TEST(ReynoldsPolarSet, SetOfOnePolarIsThatPolarBitForBit) {
+  const std::shared_ptr<const AirfoilPolar> polar =
+      io::read_polar(std::string(FLAPIR_SOURCE_DIR) + "/configs/airfoils/naca8306_re60k.pol");
+  const ReynoldsPolarSet set({{3e4, polar}, {6e4, polar}, {1e5, polar}});
+  const PolarTable t = set.table();
+  ASSERT_EQ(set.rows(), static_cast<int>(polar->size()));
+  for (int j = 0; j < 3; ++j) {
+    for (int i = 0; i < set.rows(); ++i) {
+      ASSERT_EQ(t.alpha[i], polar->table().alpha[i]) << i;
+      ASSERT_EQ(t.cm[j * set.rows() + i], polar->table().cm[i]) << i << " member " << j;
+    }
+  }
+  for (int k = 0; k <= 20000; ++k) {
+    const double x = (-22.0 + 49.0 * k / 20000.0) * kDeg;
+    const PolarPoint q = polar->lookup(x);
+    for (int j = 0; j < 3; ++j) {
+      const PolarPoint p = t.at(t.locate(x), j * set.rows());
+      ASSERT_EQ(p.cl, q.cl) << x;
+      ASSERT_EQ(p.cd, q.cd) << x;
+      ASSERT_EQ(p.cm, q.cm) << x;
+      ASSERT_EQ(p.cl_slope, q.cl_slope) << x;
+    }
+  }
+}
+
 // Between members the coefficients are linear in log Re (at the geometric mean, the average),
 // clamped outside the Reynolds range, which is flagged; the flag for angles is the set's range.
 TEST(ReynoldsPolarSet, InterpolatesLinearlyInLogReAndClampsOutside) {

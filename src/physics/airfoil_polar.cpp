@@ -33,6 +33,7 @@ AirfoilPolar::AirfoilPolar(std::string name, std::vector<PolarRow> rows) : name_
     }
     const double count = static_cast<double>(j - i);
     if (j - i > 1) merged_at.push_back(rows[i].alpha_deg);
+    alpha_deg_.push_back(rows[i].alpha_deg);
     alpha_.push_back(rows[i].alpha_deg * kDeg);
     cl_.push_back(cl / count);
     cd_.push_back(cd / count);

@@ -50,11 +50,22 @@ void ReynoldsBrackets::set(std::size_t i, const ReynoldsBracket& b) {
 }
 
 std::shared_ptr<const AirfoilPolar> resample(const AirfoilPolar& polar, const std::vector<double>& grid_deg) {
+  // The polar's own rows are copied (its angles in degrees, as it was given them, and its
+  // coefficients), so that resampled on its own angles a polar is itself bit for bit; the
+  // other angles are interpolated.
   constexpr double kDegree = std::numbers::pi / 180.0;
+  const PolarTable table = polar.table();
+  const std::vector<double>& own = polar.alpha_deg();
   std::vector<PolarRow> rows;
+  std::size_t next = 0;  // the polar's first row at or above the grid's angle
   for (const double a : grid_deg) {
-    const PolarPoint p = polar.lookup(a * kDegree);
-    rows.push_back({a, p.cl, p.cd, p.cm});
+    while (next < own.size() && own[next] < a) ++next;
+    if (next < own.size() && own[next] == a) {
+      rows.push_back({a, table.cl[next], table.cd[next], table.cm[next]});
+    } else {
+      const PolarPoint p = polar.lookup(a * kDegree);
+      rows.push_back({a, p.cl, p.cd, p.cm});
+    }
   }
   return std::make_shared<const AirfoilPolar>(polar.name(), rows);
 }
@@ -76,14 +87,12 @@ ReynoldsPolarSet::ReynoldsPolarSet(std::vector<ReynoldsPolar> members) : members
   }
   // The common grid: every member's angles (deg, as the files give them, so that equal angles
   // merge exactly).
-  constexpr double kDeg = std::numbers::pi / 180.0;
   std::vector<double> grid;
   alpha_min_ = 1e300;
   alpha_max_ = -1e300;
   for (std::size_t j = 0; j < members_.size(); ++j) {
     const AirfoilPolar& p = *members_[j].polar;
-    const PolarTable t = p.table();
-    for (int i = 0; i <= t.last_row; ++i) grid.push_back(t.alpha[i] / kDeg);
+    grid.insert(grid.end(), p.alpha_deg().begin(), p.alpha_deg().end());
     alpha_min_ = std::min(alpha_min_, p.alpha_min_rad());
     alpha_max_ = std::max(alpha_max_, p.alpha_max_rad());
     if (j > 0 && !(std::min(p.alpha_max_rad(), members_[j - 1].polar->alpha_max_rad()) >

@@ -75,6 +75,9 @@ class AirfoilPolar {
   double alpha_max_rad() const { return alpha_.back(); }
   // Number of distinct angles after merging.
   std::size_t size() const { return alpha_.size(); }
+  // The distinct angles (deg) as the rows gave them, increasing: table().alpha[i] is
+  // alpha_deg()[i] * pi / 180.
+  const std::vector<double>& alpha_deg() const { return alpha_deg_; }
   // Angles (deg) that had duplicates merged, and gaps wider than 3x the median spacing,
   // as human-readable notes (empty when the table is clean).
   const std::vector<std::string>& notes() const { return notes_; }
@@ -85,6 +88,7 @@ class AirfoilPolar {
  private:
   std::string name_;
   std::vector<double> alpha_, cl_, cd_, cm_, slope_;
+  std::vector<double> alpha_deg_;
   std::vector<int> bucket_;  // segment index at the start of each uniform bucket
   double bucket_origin_ = 0.0, bucket_inv_width_ = 0.0;
   int last_bucket_ = 0, last_segment_ = 0;
