@@ -52,6 +52,7 @@ TEST(SectionArray, EveryElementEqualsTheSameElementAdvancedAloneBitForBit) {
   }
   SectionArray together(chords, common);
   std::vector<double> induced(kElements);
+  const std::vector<double> ones(kElements, 1.0);  // the quasi-steady line's speed ratio
   const double dt = 2e-4;
   int outside = 0, reversed = 0;
   for (int j = 0; j < 400; ++j) {
@@ -75,7 +76,7 @@ TEST(SectionArray, EveryElementEqualsTheSameElementAdvancedAloneBitForBit) {
     } else {
       together.advance(dt);
     }
-    const int out_of_range = together.compute_loads(induced.data());
+    const int out_of_range = together.compute_loads(induced.data(), ones.data());
     const SectionLoadArrays& l = together.loads();
     int outside_alone = 0;
     for (int k = 0; k < kElements; ++k) {
@@ -109,6 +110,7 @@ template <class Check>
 void run_pair(SectionArray& a, SectionArray& b, Check&& check) {
   const std::size_t n = a.size();
   std::vector<double> induced(n);
+  const std::vector<double> ones(n, 1.0);
   for (int j = 0; j < 300; ++j) {
     for (SectionArray* s : {&a, &b}) {
       for (std::size_t k = 0; k < n; ++k) {
@@ -125,7 +127,7 @@ void run_pair(SectionArray& a, SectionArray& b, Check&& check) {
       } else {
         s->advance(2e-4);
       }
-      s->compute_loads(induced.data());
+      s->compute_loads(induced.data(), ones.data());
     }
     check(j);
   }
@@ -221,7 +223,7 @@ TEST(SectionArray, RestartAfterANonFiniteRunEqualsAFreshStart) {
       s.inputs().alpha_acc[k] = e.alpha_acc;
     }
   };
-  const std::vector<double> induced(chords.size(), 0.0);
+  const std::vector<double> induced(chords.size(), 0.0), ones(chords.size(), 1.0);
   fill(used, 0, -3.0);
   used.start();
   for (int j = 1; j < 20; ++j) {
@@ -237,11 +239,59 @@ TEST(SectionArray, RestartAfterANonFiniteRunEqualsAFreshStart) {
       } else {
         s->advance(1e-3);
       }
-      s->compute_loads(induced.data());
+      s->compute_loads(induced.data(), ones.data());
     }
     for (std::size_t k = 0; k < chords.size(); ++k) {
       ASSERT_EQ(used.alpha_geometric()[k], fresh.alpha_geometric()[k]) << k << " " << j;
       ASSERT_EQ(used.loads().f_n[k], fresh.loads().f_n[k]) << k << " " << j;
+    }
+  }
+}
+
+// The effective wind's speed ratio h (the unsteady wake's vector downwash) scales the
+// circulatory loads by h^2: two arrays with the same kinematics (no rates, so no apparent
+// mass) and induced angles, loads at h = 1 and at a per-element h, differ by h^2 in every
+// load, to rounding.
+TEST(SectionArray, SpeedRatioScalesTheCirculatoryLoadsByItsSquare) {
+  const std::shared_ptr<const AirfoilPolar> polar =
+      io::read_polar(std::string(FLAPIR_SOURCE_DIR) + "/configs/airfoils/naca8306_inviscid.pol");
+  SectionParameters common;
+  common.polar = polar.get();
+  const std::vector<double> chords(8, 0.1);
+  SectionArray plain(chords, common), scaled(chords, common);
+  std::vector<double> induced(chords.size()), ratio(chords.size()), ones(chords.size(), 1.0);
+  for (std::size_t k = 0; k < chords.size(); ++k) {
+    induced[k] = 0.02 * static_cast<double>(k) - 0.05;
+    ratio[k] = 0.8 + 0.05 * static_cast<double>(k);
+  }
+  for (int j = 0; j < 30; ++j) {
+    for (SectionArray* s : {&plain, &scaled}) {
+      for (std::size_t k = 0; k < chords.size(); ++k) {
+        SectionInput e = kinematics(static_cast<int>(k) + 6, j, 1e-3);  // (element 5 is at rest)
+        e.w_n_rate = 0.0;  // no apparent mass: every load is circulatory
+        e.alpha_rate = 0.0;
+        e.alpha_acc = 0.0;
+        s->inputs().w_c[k] = e.w_c;
+        s->inputs().w_n[k] = e.w_n;
+        s->inputs().w_n_rate[k] = e.w_n_rate;
+        s->inputs().alpha_rate[k] = e.alpha_rate;
+        s->inputs().alpha_acc[k] = e.alpha_acc;
+      }
+      if (j == 0) {
+        s->start();
+      } else {
+        s->advance(1e-3);
+      }
+    }
+    plain.compute_loads(induced.data(), ones.data());
+    scaled.compute_loads(induced.data(), ratio.data());
+    for (std::size_t k = 0; k < chords.size(); ++k) {
+      const double h2 = ratio[k] * ratio[k];
+      EXPECT_NEAR(scaled.loads().f_n[k], h2 * plain.loads().f_n[k], 1e-12 * (1.0 + std::abs(plain.loads().f_n[k]))) << k;
+      EXPECT_NEAR(scaled.loads().f_c[k], h2 * plain.loads().f_c[k], 1e-12 * (1.0 + std::abs(plain.loads().f_c[k]))) << k;
+      EXPECT_NEAR(scaled.loads().m_pitch_axis[k], h2 * plain.loads().m_pitch_axis[k],
+                  1e-12 * (1.0 + std::abs(plain.loads().m_pitch_axis[k]))) << k;
+      ASSERT_NE(plain.loads().f_n[k], 0.0) << k;
     }
   }
 }

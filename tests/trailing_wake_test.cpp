@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <complex>
 #include <cstdio>
@@ -132,23 +133,48 @@ StraightWing straight_wing(double ar, int n) {
 TEST(TrailingWake, ImpulsiveStartRisesFromTwoDimensionalToPrandtl) {
   // A wing started impulsively at a fixed unsteady angle: at s = 0 its wake has no length and
   // every strip is 2-D (no induced angle); the circulation then falls monotonically to the
-  // quasi-steady (Prandtl) solution, within 1e-6 after 80,000 semichords of travel (the wake's
-  // slowest term, 1 - 1/u, like Wagner's; steps of 4 semichords: the recurrence is exact for
-  // a constant input at any step).
+  // steady lifting line of the same equations (the downwash added to the wind as a vector),
+  // within 1e-6 after 80,000 semichords of travel (the wake's slowest term, 1 - 1/u, like
+  // Wagner's; steps of 4 semichords: the recurrence is exact for a constant input at any
+  // step). That solution is Prandtl's (the quasi-steady line's) but for the vector form's
+  // second-order terms, within alpha a_max (a = w / U, the downwash angle). The chord is at an
+  // angle to the wing's plane, so that the wind's angle to the plane (phi) is not alpha.
   const int n = 20;
   const StraightWing w = straight_wing(6.0, n);
   const AirfoilPolar polar = AirfoilPolar::thin_airfoil(30.0);
   const PolarLiftCurves lift(polar);
-  const double v = 10.0, alpha = 0.05, c = w.chords[0], dt = 2.0 * c / v;
+  // The chord at 0.02 rad to the wing's plane: the wind at phi = 0.03 to it.
+  const double v = 10.0, alpha = 0.05, theta = 0.02, phi = alpha - theta, c = w.chords[0], dt = 2.0 * c / v;
   std::vector<double> speed(n, v), alpha_us(n, alpha), alpha_i(n), ds(n, 2.0 * v * dt / c);
+  const std::vector<double> chord_angle(n, theta);
 
   LiftingLine steady(w.edges, w.points, w.chords, true);
-  steady.solve(speed.data(), alpha_us.data(), lift, 1e-13, 50, alpha_i.data());
+  steady.solve(speed.data(), alpha_us.data(), chord_angle.data(), lift, 1e-13, 50, alpha_i.data());
   const Eigen::VectorXd prandtl = steady.circulation();
+  // The steady solution of the vector form, by chord iteration (the linear theory's Jacobian
+  // I + pi c K, Eigen's LU) on the steady sheet's influence K: F(Gamma) = Gamma - 1/2 c h U
+  // 2 pi (alpha - alpha_i) = 0, alpha_i = atan2(a cos phi, 1 - a sin phi),
+  // h = sqrt(1 - 2 a sin phi + a^2), a = a_raw / (1 + a_raw^4)^(1/4), a_raw = (K Gamma) / U.
+  const Eigen::MatrixXd jacobian = Eigen::MatrixXd::Identity(n, n) + kPi * c * steady.influence();
+  const Eigen::PartialPivLU<Eigen::MatrixXd> chord_step(jacobian);
+  Eigen::VectorXd vector_form = prandtl;
+  double a_max = 0.0;
+  for (int iteration = 0; iteration < 100; ++iteration) {
+    const Eigen::VectorXd a_raw = steady.influence() * vector_form / v;
+    Eigen::VectorXd residual(n);
+    for (int i = 0; i < n; ++i) {
+      const double a = a_raw[i] / std::pow(1.0 + std::pow(a_raw[i], 4), 0.25);
+      const double along = 1.0 - a * std::sin(phi), across = a * std::cos(phi);
+      residual[i] = vector_form[i] - 0.5 * c * std::hypot(along, across) * v * 2.0 * kPi *
+                                         (alpha - std::atan2(across, along));
+    }
+    vector_form -= chord_step.solve(residual);
+    a_max = a_raw.cwiseAbs().maxCoeff();
+  }
 
   LiftingLine line(w.edges, w.points, w.chords, true, std::vector<double>(n + 1, v));
   line.start_wake();
-  line.solve(speed.data(), alpha_us.data(), lift, 1e-13, 50, alpha_i.data());
+  line.solve(speed.data(), alpha_us.data(), chord_angle.data(), lift, 1e-13, 50, alpha_i.data());
   ASSERT_TRUE(line.converged());
   for (int i = 0; i < n; ++i) {
     EXPECT_NEAR(alpha_i[i], 0.0, 1e-14) << i;
@@ -159,14 +185,19 @@ TEST(TrailingWake, ImpulsiveStartRisesFromTwoDimensionalToPrandtl) {
   const int steps = static_cast<int>(80000.0 / ds[0]);
   for (int k = 1; k <= steps; ++k) {
     line.advance_wake(dt, ds.data());
-    line.solve(speed.data(), alpha_us.data(), lift, 1e-13, 50, alpha_i.data());
+    line.solve(speed.data(), alpha_us.data(), chord_angle.data(), lift, 1e-13, 50, alpha_i.data());
     ASSERT_TRUE(line.converged()) << k;
     monotonic = monotonic && line.circulation()[0] <= last_mid + 1e-14;
     last_mid = line.circulation()[0];
   }
   EXPECT_TRUE(monotonic);
-  for (int i = 0; i < n; ++i)
-    EXPECT_NEAR(line.circulation()[i] / prandtl[i], 1.0, 1e-6) << i;
+  double off_prandtl = 0.0;
+  for (int i = 0; i < n; ++i) {
+    EXPECT_NEAR(line.circulation()[i] / vector_form[i], 1.0, 1e-6) << i;
+    EXPECT_NEAR(line.circulation()[i] / prandtl[i], 1.0, alpha * a_max) << i;
+    off_prandtl = std::max(off_prandtl, std::abs(line.circulation()[i] / prandtl[i] - 1.0));
+  }
+  std::printf("steady limit against Prandtl: %.2e (bound alpha a_max = %.2e)\n", off_prandtl, alpha * a_max);
 }
 
 // First harmonic of y over one cycle sampled at `phase` (fractions of the cycle), as
@@ -249,15 +280,18 @@ Reference read_reference(const std::string& name) {
 struct FlapCase {
   const char* name;  // k01 or k03
   double reduced_frequency;
-  bool mean_lift_goal_met;
+  double mean_lift_tolerance;  // relative
 };
 
 void check_against_uvlm(const FlapCase c) {
   // configs/cases/uvlm_flap_<k>.yaml against its UVLM history (20 elements, 160 steps per
   // cycle, the sixth cycle). Goals: mean thrust within 5 % (the quasi-steady line is 28 % and
   // 33 % low) and the first lift harmonic within 5 % in amplitude and 3 deg in phase, met at
-  // both k; mean lift within the lifting line's steady offset at aspect ratio 10, +3.3 %, met at
-  // k = 0.1 (at k = 0.3 the model is 6.5 % high: not asserted).
+  // both k; mean lift within the lifting line's steady offset at aspect ratio 10 (the steady
+  // wing's C_L against the lattice's 0.426: +3.3 % with the quasi-steady line, +3.1 % with the
+  // unsteady wake's vector form). Reached: +2.4 % at k = 0.1 (tested within 3.3 %) and +3.3 %
+  // at k = 0.3 (tested within 3.5 %: 0.2 points past this model's steady offset). With the
+  // downwash rotating the wind instead of adding to it, k = 0.3 was 6.5 % high.
   const Reference ref = read_reference(std::string("uvlm_flap_") + c.name + ".csv");
   Design d = io::load_design(std::string(FLAPIR_SOURCE_DIR) + "/configs/cases/uvlm_flap_" +
                              c.name + ".yaml").design;
@@ -283,13 +317,11 @@ void check_against_uvlm(const FlapCase c) {
   EXPECT_NEAR(wrap_deg(h[0].phase_deg - h_ref.phase_deg), 0.0, 3.0);
   EXPECT_NEAR(thrust[0] / t_ref, 1.0, 0.05);
   EXPECT_GT(std::abs(thrust[1] / t_ref - 1.0), 0.25);  // the quasi-steady line's shortfall
-  if (c.mean_lift_goal_met) {
-    EXPECT_NEAR(lift[0] / l_ref, 1.0, 0.033);
-  }
+  EXPECT_NEAR(lift[0] / l_ref, 1.0, c.mean_lift_tolerance);
 }
 
-TEST(UvlmFlap, LiftSwingAndThrustAtK01) { check_against_uvlm({"k01", 0.1, true}); }
-TEST(UvlmFlap, LiftSwingAndThrustAtK03) { check_against_uvlm({"k03", 0.3, false}); }
+TEST(UvlmFlap, LiftSwingAndThrustAtK01) { check_against_uvlm({"k01", 0.1, 0.033}); }
+TEST(UvlmFlap, LiftSwingAndThrustAtK03) { check_against_uvlm({"k03", 0.3, 0.035}); }
 
 }  // namespace
 }  // namespace flapir

@@ -83,6 +83,12 @@ LiftingLine::LiftingLine(const std::vector<double>& edges, const std::vector<dou
   downwash_.resize(n);
   slope_.resize(n);
   half_chord_slope_.resize(n);
+  speed_ratio_ = Eigen::VectorXd::Ones(n);
+  inflow_.resize(n);
+  sin_inflow_.resize(n);
+  cos_inflow_.resize(n);
+  sin_effective_.resize(n);
+  cos_effective_.resize(n);
   upper_.resize((n + kVectorRows - 1) / kVectorRows * kVectorRows, n);
   lower_ = Eigen::MatrixXd::Zero(upper_.rows(), n);
   solve_work_.resize(upper_.rows());
@@ -260,28 +266,85 @@ double LiftingLine::evaluate(const double* speed, const double* alpha_unsteady,
                              const SectionLiftCurves& lift, double* alpha_induced) {
   const Eigen::Index n = gamma_.size();
   compute_downwash();
-  for (Eigen::Index i = 0; i < n; ++i) {
-    // The (lagged) downwash angle; quasi-steady: gain 1, offset 0.
-    const double u = std::max(speed[i], kSpeedFloor);
-    alpha_induced[i] = (lag_gain_[i] * downwash_[i] + lag_offset_[i]) / u;
-    trial_alpha_[i] = alpha_unsteady[i] - alpha_induced[i];  // eq. 3.35
+  if (unsteady_) {
+    detail::run_vectorised([&]() FLAPIR_INLINE_BODY {
+      const double* __restrict gain = lag_gain_.data();
+      const double* __restrict offset = lag_offset_.data();
+      const double* __restrict w = downwash_.data();
+      const double* __restrict sin_phi = sin_inflow_.data();
+      const double* __restrict cos_phi = cos_inflow_.data();
+      double* __restrict induced = alpha_induced;
+      double* __restrict ratio = speed_ratio_.data();
+      double* __restrict trial = trial_alpha_.data();
+      double* __restrict sin_eff = sin_effective_.data();
+      double* __restrict cos_eff = cos_effective_.data();
+#pragma omp simd
+      for (Eigen::Index i = 0; i < n; ++i) {
+        // The lagged downwash W[w] as a velocity normal to the wake's plane, added to the
+        // strip's 2-D effective wind (unit speed at phi to the plane): a = W[w] / U, limited
+        // below 1, turns it by alpha_i = atan2(a cos phi, 1 - a sin phi) and scales its speed
+        // by h = sqrt(1 - 2 a sin phi + a^2) (model in the header).
+        const double u = std::max(speed[i], kSpeedFloor);
+        const double a_raw = (gain[i] * w[i] + offset[i]) / u;
+        const double a_raw2 = a_raw * a_raw;
+        const double limit = 1.0 + a_raw2 * a_raw2;
+        const double root4 = std::sqrt(std::sqrt(limit));
+        const double a = a_raw / root4;
+        const double along = 1.0 - a * sin_phi[i], across = a * cos_phi[i];
+        const double alpha_i = detail::atan2(across, along);
+        const double h = std::sqrt(along * along + across * across);
+        induced[i] = alpha_i;
+        ratio[i] = h;
+        trial[i] = alpha_unsteady[i] - alpha_i;
+        // The effective wind's direction to the plane, (cos phi, sin phi - a) / h, each times
+        // the limit's derivative da/da_raw = (1 + a_raw^4)^(-5/4) for the Jacobian (none when
+        // h = 0: a = 1 against a wind normal to the plane).
+        const double inv_h = h > 0.0 ? 1.0 / (h * root4 * limit) : 0.0;
+        cos_eff[i] = cos_phi[i] * inv_h;
+        sin_eff[i] = (sin_phi[i] - a) * inv_h;
+      }
+    });
+  } else {
+    for (Eigen::Index i = 0; i < n; ++i) {
+      // The downwash angle (eq. 3.33); the speed is the strip's own.
+      const double u = std::max(speed[i], kSpeedFloor);
+      alpha_induced[i] = downwash_[i] / u;
+      trial_alpha_[i] = alpha_unsteady[i] - alpha_induced[i];  // eq. 3.35
+    }
   }
   lift.lift_all(static_cast<std::size_t>(n), trial_alpha_.data(), trial_cl_.data(), slope_.data());
   double norm = 0.0;
   for (Eigen::Index i = 0; i < n; ++i) {
-    residual_[i] = gamma_[i] - 0.5 * speed[i] * chord_[i] * trial_cl_[i];  // eq. 3.37
+    // eq. 3.37, with the effective wind's speed h U
+    residual_[i] = gamma_[i] - 0.5 * speed[i] * speed_ratio_[i] * chord_[i] * trial_cl_[i];
     norm = std::max(norm, std::abs(residual_[i]));
+  }
+  if (unsteady_) {
+    // The Jacobian's slope: d(h c_l)/da = -(c_l' cos phi_eff + c_l sin phi_eff) per unit a
+    // (phi_eff the effective wind's angle to the plane), where the quasi-steady line has -c_l'.
+    for (Eigen::Index i = 0; i < n; ++i)
+      slope_[i] = slope_[i] * cos_effective_[i] + trial_cl_[i] * sin_effective_[i];
   }
   return norm;
 }
 
-int LiftingLine::solve(const double* speed, const double* alpha_unsteady,
+int LiftingLine::solve(const double* speed, const double* alpha_unsteady, const double* chord_angle,
                        const SectionLiftCurves& lift, double tolerance, int max_iterations,
                        double* alpha_induced) {
   // Start from the circulation extrapolated linearly from the last two solutions; where
   // that does not converge (past stall the equations can have several solutions, and the
   // extrapolation can start near another), start again from the last solution.
   converged_ = false;
+  if (unsteady_) {
+    // Each strip's 2-D wind's angle to the wake's plane, phi = alpha_unsteady - chord angle.
+    detail::run_vectorised([&]() FLAPIR_INLINE_BODY {
+      const std::size_t n = static_cast<std::size_t>(gamma_.size());
+      double* __restrict phi = inflow_.data();
+#pragma omp simd
+      for (std::size_t i = 0; i < n; ++i) phi[i] = alpha_unsteady[i] - chord_angle[i];
+      detail::sincos_each(n, phi, sin_inflow_.data(), cos_inflow_.data());
+    });
+  }
   last_solution_ = gamma_;
   int iterations = 0;
   if (solutions_ >= 2) {

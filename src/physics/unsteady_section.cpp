@@ -181,7 +181,7 @@ void SectionArray::lift_all(std::size_t n, const double* alpha_eff, double* cl,
   }
 }
 
-int SectionArray::compute_loads(const double* alpha_induced) {
+int SectionArray::compute_loads(const double* alpha_induced, const double* speed_ratio) {
   const std::size_t n = size();
   // Effective angles, then the circulatory coefficients there: from the static polar, or
   // from dynamic stall (which also records the step's states).
@@ -257,6 +257,7 @@ int SectionArray::compute_loads(const double* alpha_induced) {
     const double* __restrict cl_in = loads_.cl.data();
     const double* __restrict cd_in = loads_.cd.data();
     const double* __restrict cm_in = cm_quarter_.data();
+    const double* __restrict ratio = speed_ratio;
     double* __restrict f_c = loads_.f_c.data();
     double* __restrict f_n = loads_.f_n.data();
     double* __restrict m_pa = loads_.m_pitch_axis.data();
@@ -265,7 +266,9 @@ int SectionArray::compute_loads(const double* alpha_induced) {
 #pragma omp simd
     for (std::size_t i = 0; i < n; ++i) {
       const double c = chord[i], b = b_arr[i], u = u_arr[i];
-      const double q = 0.5 * rho * u * u;
+      // The circulatory loads' dynamic pressure, on the effective wind's speed ratio[i] u.
+      const double u_eff = u * ratio[i];
+      const double q = 0.5 * rho * u_eff * u_eff;
 
       // Circulatory lift and drag (eqs. 3.39-3.41) on the effective relative wind: the relative
       // wind rotated by the wake- and span-induced angles delta.
@@ -324,7 +327,8 @@ void UnsteadySection::advance(const SectionInput& in, double dt) {
 
 SectionLoads UnsteadySection::loads(double alpha_induced) {
   SectionLoads out;
-  out.out_of_range = elements_.compute_loads(&alpha_induced) > 0;
+  const double speed_ratio = 1.0;
+  out.out_of_range = elements_.compute_loads(&alpha_induced, &speed_ratio) > 0;
   const SectionLoadArrays& l = elements_.loads();
   out.f_c = l.f_c[0];
   out.f_n = l.f_n[0];

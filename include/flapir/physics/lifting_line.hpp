@@ -22,9 +22,25 @@
 // With the unsteady wake (flapir/physics/trailing_wake.hpp) the downwash is that of the 3-D wake
 // carrying the circulation's history, w = K_0 Gamma + w_past, and it enters
 // each strip's Wagner integral as a plunge velocity does (Boutet & Dimitriadis 2018): the angle
-// the strip sees is alpha_unsteady - alpha_i with alpha_i = W[w] / U, W the Wagner-lagged value
-// of w (one WagnerState per strip, affine in this step's w). The equations and the Newton
-// iteration are the same with K_0 and the lag's gain in the Jacobian.
+// the strip sees is alpha_unsteady - alpha_i, W[w] being the Wagner-lagged value of w (one
+// WagnerState per strip, affine in this step's w). The wake lies in the wing's plane, so its
+// downwash is a velocity normal to that plane; it adds to the strip's 2-D effective wind
+// (speed U at phi = alpha_unsteady - theta to the plane, theta the chord's angle to it) as a
+// vector, the Kutta-Joukowski form of Phillips & Snyder [2]: with a = W[w] / U the wind turns
+// by alpha_i = atan2(a cos phi, 1 - a sin phi) and its speed becomes h U,
+// h = sqrt(1 - 2 a sin phi + a^2), so that F_n = Gamma_n - 1/2 h U_n c_n c_l and the section's
+// circulatory loads go with (h U)^2. For small angles this is alpha_i = a, h = 1; where a
+// flapping strip's wind is steep to the plane (38 deg at the tip of tests/trailing_wake_test.cpp's
+// k = 0.3 case) a rotation of the wind would change its part along the plane, which a normal
+// downwash leaves alone: the rotation put that case's mean lift 6.5 % above the vortex-lattice
+// method's, the vector form 3.35 % (the steady offset at aspect ratio 10 is 3.1-3.3 %). a enters
+// limited smoothly below 1, as a_raw / (1 + a_raw^4)^(1/4) (under 0.04 % for |a_raw| <= 0.2):
+// where the wind vanishes (hover's stroke reversal) a strip would otherwise fly in its own
+// downwash, h -> |a|, and the equations have no unique solution. The equations and the Newton
+// iteration are the same, with K_0, the lag's gain, the limit's derivative and
+// d(h c_l)/da = -(c_l' cos phi_eff + c_l sin phi_eff) (phi_eff the effective wind's angle to
+// the plane) in the Jacobian. The quasi-steady line keeps the thesis's form (alpha_i = w / U,
+// h = 1: eqs. 3.33-3.37).
 #pragma once
 
 #include <Eigen/Dense>
@@ -96,10 +112,17 @@ class LiftingLine {
   // induced angles are those of the second start's iterate with the smallest residual.
   // Allocates nothing.
   // With the unsteady wake the solution is then recorded in the wake and the lag states.
-  int solve(const double* speed, const double* alpha_unsteady, const SectionLiftCurves& lift,
-            double tolerance, int max_iterations, double* alpha_induced);
+  // `chord_angle` (n values, rad): each strip's chord angle to the wing's plane (the wake's),
+  // nose up, so that its wind's angle to the plane is alpha_unsteady - chord_angle; used by the
+  // unsteady wake's vector downwash only.
+  int solve(const double* speed, const double* alpha_unsteady, const double* chord_angle,
+            const SectionLiftCurves& lift, double tolerance, int max_iterations,
+            double* alpha_induced);
 
   bool converged() const { return converged_; }
+  // Each strip's effective wind speed over its 2-D one, h (above), at the last solve (1 for the
+  // quasi-steady line; size n).
+  const double* speed_ratio() const { return speed_ratio_.data(); }
   // Circulation of the last solution, m^2/s.
   const Eigen::VectorXd& circulation() const { return gamma_; }
   // Influence matrix of the steady trailing sheet: induced downwash velocity (m/s) at strip n
@@ -143,7 +166,11 @@ class LiftingLine {
   std::vector<double> lag_decay_[kMaxWagnerTerms], lag_ramp_[kMaxWagnerTerms];
   Eigen::VectorXd lag_gain_, lag_offset_;
   Eigen::VectorXd chord_, gamma_, previous_, best_, residual_, step_, downwash_, slope_;
-  Eigen::VectorXd half_chord_slope_, trial_alpha_, trial_cl_;
+  Eigen::VectorXd half_chord_slope_, trial_alpha_, trial_cl_, speed_ratio_;
+  // Unsteady wake: each strip's 2-D wind's angle phi to the wake's plane, its sine and cosine
+  // (set per solve), and the effective wind's cosine and sine to the plane times the limit's
+  // derivative (per evaluation, the Jacobian's weights of c_l' and c_l).
+  Eigen::VectorXd inflow_, sin_inflow_, cos_inflow_, sin_effective_, cos_effective_;
   // The Jacobian's LU factors with partial pivoting and the row swapped with each row k (a
   // hand-written factorisation: at 20 strips Eigen's PartialPivLU took a quarter of an
   // evaluation with dynamic stall). Column-major, rows padded to whole vectors (the padding

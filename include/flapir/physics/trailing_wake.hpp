@@ -53,7 +53,9 @@
 // Prandtl's.
 //
 // Assumptions: a planar wake without roll-up or self-induction (the prescribed wake of a
-// vortex-lattice code, unrolled: the flap angle's tilt of the older wake is not modelled); no
+// vortex-lattice code, unrolled: the flap angle's tilt of the older wake is not modelled), whose
+// downwash is normal to the wing's plane (lifting_line.hpp adds it to each strip's wind as a
+// vector); no
 // spanwise convection; the shed vorticity far from the line (x >> c) as a line at distance x;
 // a convection speed constant over the cycle (with each edge's instantaneous speed instead, the
 // trailing-only wake of the flapping cases moved by under 0.7 % and 0.2 deg); the bound vortex

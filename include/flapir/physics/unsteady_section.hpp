@@ -104,8 +104,11 @@ class SectionArray final : public SectionLiftCurves {
   // Advances the shed-wake state by dt (s) to the current inputs (thesis eqs. 3.11, 3.26).
   void advance(double dt);
   // Loads with finite-span induced angles `alpha_induced` (size(), rad, reducing the angle of
-  // attack), written into loads(); returns how many effective angles left the polar.
-  int compute_loads(const double* alpha_induced);
+  // attack) and the effective wind's speed over the 2-D one, `speed_ratio` (size(), > 0; 1 for
+  // the quasi-steady lifting line, LiftingLine::speed_ratio for the unsteady wake: the
+  // circulatory loads go with its square), written into loads(); returns how many effective
+  // angles left the polar.
+  int compute_loads(const double* alpha_induced, const double* speed_ratio);
   const SectionLoadArrays& loads() const { return loads_; }
   // Circulatory c_l and slope of the first n elements at trial effective angles (rad) this
   // step: the static polar's, or dynamic stall's with its states held (the lifting line's lift
