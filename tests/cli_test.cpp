@@ -10,6 +10,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include "cli_support.hpp"
+#include "flapir/io/results_writer.hpp"
 
 namespace {
 
@@ -59,6 +60,41 @@ TEST(Cli, SimulateWritesHistorySummaryAndDesign) {
 // A Reynolds-number set whose range the elements leave (NACA 8318 at 30k and 60k; the small
 // design's elements fly at Re 55k-75k): one stderr warning with the Reynolds numbers reached and
 // the set's range, the fraction and the range in summary.yaml.
+// The terminal's summary table keeps one row per line with every column, for ordinary loads
+// and for a diverged design's (coefficients of 1e116, which in fixed notation would overflow
+// the row and swallow its line end).
+TEST(Cli, SummaryTableKeepsItsRowsForAnyMagnitude) {
+  for (const double scale : {1.0, 1e116}) {
+    flapir::Summary s;
+    for (flapir::Loads* l : {&s.mean, &s.downstroke, &s.upstroke}) {
+      l->lift = 2.5 * scale;
+      l->thrust = -0.4 * scale;
+      l->power = 10.0 * scale;
+    }
+    for (flapir::Coefficients* c : {&s.mean_coefficients, &s.downstroke_coefficients, &s.upstroke_coefficients}) {
+      c->cl = 0.6 * scale;
+      c->ct = -0.1 * scale;
+      c->cp = 0.3 * scale;
+    }
+    std::istringstream table(flapir::io::summary_table(s));
+    std::string line;
+    std::getline(table, line);  // the header
+    for (const char* row : {"mean", "downstroke", "upstroke"}) {
+      ASSERT_TRUE(std::getline(table, line)) << scale;
+      std::istringstream cells(line);
+      std::string name;
+      double values[6];
+      cells >> name;
+      EXPECT_EQ(name, row) << line;
+      for (double& v : values) EXPECT_TRUE(cells >> v) << line;
+      EXPECT_NEAR(values[3] / (0.6 * scale), 1.0, 1e-3) << line;
+      EXPECT_NEAR(values[5] / (0.3 * scale), 1.0, 1e-3) << line;
+    }
+    ASSERT_TRUE(std::getline(table, line));
+    EXPECT_EQ(line.rfind("peak lift", 0), 0u) << line;
+  }
+}
+
 TEST(Cli, LeavingTheReynoldsRangeIsWarnedWithTheReynoldsNumbersReached) {
   const fs::path dir = flapir::test::scratch_directory();
   std::string design = flapir::test::kSmallDesign;

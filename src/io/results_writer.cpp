@@ -151,9 +151,21 @@ std::string summary_table(const Summary& s) {
       std::snprintf(line, sizeof line, "%-12s %12s %12s %12s %10s %10s %10s\n", name, "n/a", "n/a",
                     "n/a", "n/a", "n/a", "n/a");
     } else {
-      std::snprintf(line, sizeof line, "%-12s %12.5g %12.5g %12.5g %10.4f %10.4f %10.4f\n", name,
-                    lc.first->lift, lc.first->thrust, lc.first->power, lc.second->cl,
-                    lc.second->ct, lc.second->cp);
+      // Coefficients to 4 decimals; a diverged design's (|c| >= 1e5) in exponent form, so that
+      // the row keeps its width and its line end.
+      char cl[24], ct[24], cp[24];
+      const auto coefficient = [](char (&out)[24], double value) {
+        if (std::abs(value) < 1e5) {
+          std::snprintf(out, sizeof out, "%10.4f", value);
+        } else {
+          std::snprintf(out, sizeof out, "%10.3e", value);
+        }
+      };
+      coefficient(cl, lc.second->cl);
+      coefficient(ct, lc.second->ct);
+      coefficient(cp, lc.second->cp);
+      std::snprintf(line, sizeof line, "%-12s %12.5g %12.5g %12.5g %s %s %s\n", name,
+                    lc.first->lift, lc.first->thrust, lc.first->power, cl, ct, cp);
     }
     os << line;
   }
