@@ -53,13 +53,6 @@ TEST(Cli, SimulateWritesHistorySummaryAndDesign) {
     EXPECT_EQ(e.path().string().find(".tmp."), std::string::npos) << "left behind " << e.path();
 }
 
-// Effective angles beyond the polar's range (the inviscid NACA 8306 covers -20 .. 20 deg;
-// pitched 22 deg nose-up the wing reaches beyond): simulate still succeeds, and says so on
-// stderr per wing, with the angles reached and the range; summary.yaml has the fraction and
-// the angles, history.csv the wing's least and greatest effective angle at every step.
-// A Reynolds-number set whose range the elements leave (NACA 8318 at 30k and 60k; the small
-// design's elements fly at Re 55k-75k): one stderr warning with the Reynolds numbers reached and
-// the set's range, the fraction and the range in summary.yaml.
 // The terminal's summary table keeps one row per line with every column, for ordinary loads
 // and for a diverged design's (coefficients of 1e116, which in fixed notation would overflow
 // the row and swallow its line end).
@@ -71,7 +64,8 @@ TEST(Cli, SummaryTableKeepsItsRowsForAnyMagnitude) {
       l->thrust = -0.4 * scale;
       l->power = 10.0 * scale;
     }
-    for (flapir::Coefficients* c : {&s.mean_coefficients, &s.downstroke_coefficients, &s.upstroke_coefficients}) {
+    for (flapir::Coefficients* c :
+         {&s.mean_coefficients, &s.downstroke_coefficients, &s.upstroke_coefficients}) {
       c->cl = 0.6 * scale;
       c->ct = -0.1 * scale;
       c->cp = 0.3 * scale;
@@ -95,6 +89,9 @@ TEST(Cli, SummaryTableKeepsItsRowsForAnyMagnitude) {
   }
 }
 
+// A Reynolds-number set whose range the elements leave (NACA 8318 at 30k and 60k; the small
+// design's elements fly at Re 55k-75k): one stderr warning with the Reynolds numbers reached and
+// the set's range, the fraction and the range in summary.yaml.
 TEST(Cli, LeavingTheReynoldsRangeIsWarnedWithTheReynoldsNumbersReached) {
   const fs::path dir = flapir::test::scratch_directory();
   std::string design = flapir::test::kSmallDesign;
@@ -117,6 +114,10 @@ TEST(Cli, LeavingTheReynoldsRangeIsWarnedWithTheReynoldsNumbersReached) {
   EXPECT_EQ(use["set_reynolds_max"].as<double>(), 6e4);
 }
 
+// Effective angles beyond the polar's range (the inviscid NACA 8306 covers -20 .. 20 deg;
+// pitched 22 deg nose-up the wing reaches beyond): simulate still succeeds, and says so on
+// stderr per wing, with the angles reached and the range; summary.yaml has the fraction and
+// the angles, history.csv the wing's least and greatest effective angle at every step.
 TEST(Cli, LeavingThePolarIsWarnedPerWingWithTheAnglesReached) {
   const fs::path dir = flapir::test::scratch_directory();
   std::string design = flapir::test::kSmallDesign;

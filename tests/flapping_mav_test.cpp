@@ -315,7 +315,8 @@ TEST(FlappingMAV, ReynoldsSetOfOnePolarGivesThatPolarsResultsBitForBit) {
     const Summary a = FlappingMAV(single).simulate(&ha), b = FlappingMAV(set).simulate(&hb);
     ASSERT_EQ(ha.values.size(), hb.values.size());
     for (std::size_t i = 0; i < ha.values.size(); ++i)
-      ASSERT_EQ(ha.values[i], hb.values[i]) << ha.columns[i % ha.columns.size()] << " stall " << dynamic_stall << " row " << i / ha.columns.size();
+      ASSERT_EQ(ha.values[i], hb.values[i]) << ha.columns[i % ha.columns.size()] << " stall "
+                                            << dynamic_stall << " row " << i / ha.columns.size();
     EXPECT_EQ(a.mean.thrust, b.mean.thrust);
   }
 }

@@ -50,7 +50,8 @@ double lift_slope(Shape shape, double ar, int n, bool mirror, int* iterations = 
   const AirfoilPolar polar = AirfoilPolar::thin_airfoil(30.0);
   const double v = 10.0, alpha = 0.05;
   std::vector<double> speed(n, v), alpha_us(n, alpha), alpha_i(n), chord_angle(n, 0.0);
-  const int it = ll.solve(speed.data(), alpha_us.data(), chord_angle.data(), PolarLiftCurves(polar), 1e-12, 50, alpha_i.data());
+  const int it = ll.solve(speed.data(), alpha_us.data(), chord_angle.data(), PolarLiftCurves(polar),
+                          1e-12, 50, alpha_i.data());
   EXPECT_TRUE(ll.converged());
   if (iterations) *iterations = it;
   double gamma_sum = 0.0;
@@ -134,12 +135,16 @@ TEST(LiftingLine, NonlinearPolarConvergesWithRefactoredJacobian) {
     rows.push_back({a, kA0 / 4.5 * std::sin(4.5 * a * kPi / 180.0), 0.01, 0.0});
   }
   const AirfoilPolar polar("smooth stall", rows);
-  std::vector<double> speed(40, 10.0), alpha_us(40, 14.0 * kPi / 180.0), alpha_i(40), chord_angle(40, 0.0);
-  const int it = ll.solve(speed.data(), alpha_us.data(), chord_angle.data(), PolarLiftCurves(polar), 1e-12, 50, alpha_i.data());
+  std::vector<double> speed(40, 10.0), alpha_us(40, 14.0 * kPi / 180.0), alpha_i(40),
+      chord_angle(40, 0.0);
+  const int it = ll.solve(speed.data(), alpha_us.data(), chord_angle.data(), PolarLiftCurves(polar),
+                          1e-12, 50, alpha_i.data());
   EXPECT_TRUE(ll.converged()) << it << " iterations";
   EXPECT_LE(it, 8);
   // Warm start: the same inputs again converge at once.
-  EXPECT_EQ(ll.solve(speed.data(), alpha_us.data(), chord_angle.data(), PolarLiftCurves(polar), 1e-12, 50, alpha_i.data()), 0);
+  EXPECT_EQ(ll.solve(speed.data(), alpha_us.data(), chord_angle.data(), PolarLiftCurves(polar),
+                     1e-12, 50, alpha_i.data()),
+            0);
 }
 
 // Deep stall on a polar with a negative post-stall slope has no unique lifting-line solution:
@@ -156,8 +161,10 @@ TEST(LiftingLine, ReportsNonConvergenceHonestlyInDeepStall) {
     rows.push_back({a, cl, 0.01, 0.0});
   }
   const AirfoilPolar polar("sharp stall", rows);
-  std::vector<double> speed(40, 10.0), alpha_us(40, 16.0 * kPi / 180.0), alpha_i(40), chord_angle(40, 0.0);
-  const int it = ll.solve(speed.data(), alpha_us.data(), chord_angle.data(), PolarLiftCurves(polar), 1e-12, 30, alpha_i.data());
+  std::vector<double> speed(40, 10.0), alpha_us(40, 16.0 * kPi / 180.0), alpha_i(40),
+      chord_angle(40, 0.0);
+  const int it = ll.solve(speed.data(), alpha_us.data(), chord_angle.data(), PolarLiftCurves(polar),
+                          1e-12, 30, alpha_i.data());
   if (!ll.converged()) {
     EXPECT_LE(it, 30);
   }

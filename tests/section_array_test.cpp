@@ -287,10 +287,15 @@ TEST(SectionArray, SpeedRatioScalesTheCirculatoryLoadsByItsSquare) {
     scaled.compute_loads(induced.data(), ratio.data());
     for (std::size_t k = 0; k < chords.size(); ++k) {
       const double h2 = ratio[k] * ratio[k];
-      EXPECT_NEAR(scaled.loads().f_n[k], h2 * plain.loads().f_n[k], 1e-12 * (1.0 + std::abs(plain.loads().f_n[k]))) << k;
-      EXPECT_NEAR(scaled.loads().f_c[k], h2 * plain.loads().f_c[k], 1e-12 * (1.0 + std::abs(plain.loads().f_c[k]))) << k;
+      EXPECT_NEAR(scaled.loads().f_n[k], h2 * plain.loads().f_n[k],
+                  1e-12 * (1.0 + std::abs(plain.loads().f_n[k])))
+          << k;
+      EXPECT_NEAR(scaled.loads().f_c[k], h2 * plain.loads().f_c[k],
+                  1e-12 * (1.0 + std::abs(plain.loads().f_c[k])))
+          << k;
       EXPECT_NEAR(scaled.loads().m_pitch_axis[k], h2 * plain.loads().m_pitch_axis[k],
-                  1e-12 * (1.0 + std::abs(plain.loads().m_pitch_axis[k]))) << k;
+                  1e-12 * (1.0 + std::abs(plain.loads().m_pitch_axis[k])))
+          << k;
       ASSERT_NE(plain.loads().f_n[k], 0.0) << k;
     }
   }

@@ -144,7 +144,8 @@ TEST(TrailingWake, ImpulsiveStartRisesFromTwoDimensionalToPrandtl) {
   const AirfoilPolar polar = AirfoilPolar::thin_airfoil(30.0);
   const PolarLiftCurves lift(polar);
   // The chord at 0.02 rad to the wing's plane: the wind at phi = 0.03 to it.
-  const double v = 10.0, alpha = 0.05, theta = 0.02, phi = alpha - theta, c = w.chords[0], dt = 2.0 * c / v;
+  const double v = 10.0, alpha = 0.05, theta = 0.02, phi = alpha - theta, c = w.chords[0],
+               dt = 2.0 * c / v;
   std::vector<double> speed(n, v), alpha_us(n, alpha), alpha_i(n), ds(n, 2.0 * v * dt / c);
   const std::vector<double> chord_angle(n, theta);
 
@@ -197,7 +198,8 @@ TEST(TrailingWake, ImpulsiveStartRisesFromTwoDimensionalToPrandtl) {
     EXPECT_NEAR(line.circulation()[i] / prandtl[i], 1.0, alpha * a_max) << i;
     off_prandtl = std::max(off_prandtl, std::abs(line.circulation()[i] / prandtl[i] - 1.0));
   }
-  std::printf("steady limit against Prandtl: %.2e (bound alpha a_max = %.2e)\n", off_prandtl, alpha * a_max);
+  std::printf("steady limit against Prandtl: %.2e (bound alpha a_max = %.2e)\n", off_prandtl,
+              alpha * a_max);
 }
 
 // First harmonic of y over one cycle sampled at `phase` (fractions of the cycle), as

@@ -154,7 +154,7 @@ std::string summary_table(const Summary& s) {
       // Coefficients to 4 decimals; a diverged design's (|c| >= 1e5) in exponent form, so that
       // the row keeps its width and its line end.
       char cl[24], ct[24], cp[24];
-      const auto coefficient = [](char (&out)[24], double value) {
+      const auto coefficient = [](char(&out)[24], double value) {
         if (std::abs(value) < 1e5) {
           std::snprintf(out, sizeof out, "%10.4f", value);
         } else {

@@ -294,8 +294,9 @@ WingStep Wing::evaluate(double t, double dt, bool first, bool finite_span, const
   // F = S_c e_c0 + S_n e_n0, M = root x F + e_s x (R_c e_c0 + R_n e_n0) + (sum m) e_s,
   // P = -sum(f . v + m omega . e_s) (model.md §4), v = v_root + r S the element's velocity in the
   // flight-path frame: with body motion P includes the work of the heave and the body's pitch.
-  out.out_of_range = sections_.compute_loads(
-      alpha_i_.data(), lifting_line_active ? lifting_line_.speed_ratio() : unit_speed_ratio_.data());
+  out.out_of_range =
+      sections_.compute_loads(alpha_i_.data(), lifting_line_active ? lifting_line_.speed_ratio()
+                                                                   : unit_speed_ratio_.data());
   if (design_.reynolds_set) {
     out.reynolds_outside = sections_.reynolds_outside();
     const auto [re_lo, re_hi] = std::minmax_element(sections_.reynolds(), sections_.reynolds() + n);

@@ -99,7 +99,8 @@ class Wing {
   LiftingLine lifting_line_;
   // Work arrays (sized once).
   std::vector<double> alpha_i_, theta_, cos_theta_, sin_theta_;
-  std::vector<double> unit_speed_ratio_;  // n ones: the effective wind's speed ratio without a lifting line
+  // n ones: the effective wind's speed ratio where no lifting line runs.
+  std::vector<double> unit_speed_ratio_;
   // The last step's unpitched section frame (force_per_span).
   Eigen::Vector3d e_c0_ = Eigen::Vector3d::UnitX(), e_n0_ = -Eigen::Vector3d::UnitZ();
 };
