@@ -143,6 +143,12 @@ FLAPIR_ALWAYS_INLINE double separation_lag_factor(double le_weight, double separ
                                                  double f_exponent) {
   return detail::exp((1.0 + le_weight * (1.5 * separating - 0.5)) * f_exponent);
 }
+// A vortex's strength, its share of a full vortex: 0 to 1 as C_n' has gone from 0 to
+// C_nalpha x kOnsetBand past the critical value (`excursion`, its farthest; see "Continuity").
+FLAPIR_ALWAYS_INLINE double vortex_strength(const LeishmanBeddoesParameters& p, double excursion) {
+  return unit_interval(excursion / (p.C_nalpha * kOnsetBand));
+}
+
 // The share of a step during which a leading edge separated at its start (C_n' = `last`,
 // beyond Cn1 or Cn2) stays separated, C_n' going on a straight line to `now`: 1 if it is still
 // beyond at the end (or C_n' did not change).
@@ -159,23 +165,34 @@ FLAPIR_ALWAYS_INLINE double share_before_reattached(const LeishmanBeddoesParamet
 // of it but the exception of [3] eq. 1.52 (the vortex past the trailing edge while the attached
 // load grows), as fractions of the step (see "Continuity"): the load's share of growth times
 // the part of the step with the clock (tau_v, 0 without a vortex) past T_VL and the vortex not
-// yet gone, times the vortex's strength (its excursion's share of a full vortex). Its end is
-// the later of the clock passing 2 T_VL and the leading edge (separated: le_separated)
-// reattaching on C_n' (`cn_prime`) extrapolated by the last increment of C_n^pot.
-FLAPIR_ALWAYS_INLINE double feed_share(const LeishmanBeddoesParameters& p, double cn_prime,
-                                       double d_cn_pot, double tau_v, double le_separated,
-                                       double excursion, double loading, double ds) {
-  const bool le_sep = le_separated > 0.5, has_clock = tau_v > 0.0;
+// yet gone, times the vortex's strength. Its end is the later of the clock passing 2 T_VL and
+// the leading edge (if separated) reattaching on C_n' extrapolated by the last increment of
+// C_n^pot.
+FLAPIR_ALWAYS_INLINE double feed_share(const LeishmanBeddoesParameters& p,
+                                       const detail::LeishmanBeddoesState& h, double ds) {
+  const double tau_v = h.tau_v, cn_prime = h.cn_pot - h.d_p;
+  const bool le_sep = h.le_separated > 0.5, has_clock = tau_v > 0.0;
   const double before_end = fraction_below(2.0 * p.T_VL, tau_v, ds);
   const double predicted_reattached =
-      le_sep ? share_before_reattached(p, cn_prime, cn_prime + d_cn_pot) : 0.0;
+      le_sep ? share_before_reattached(p, cn_prime, cn_prime + h.d_cn_pot) : 0.0;
   const double predicted_end =
       before_end > predicted_reattached ? before_end : predicted_reattached;
   const bool clock_ends = has_clock & (tau_v + ds > 2.0 * p.T_VL);
   const double tracked = clock_ends ? predicted_end : 1.0;
   const double past_edge = tracked - fraction_below(p.T_VL, tau_v, ds);
-  const double strength = unit_interval(excursion / (p.C_nalpha * kOnsetBand));
-  return 1.0 - loading * strength * (past_edge > 0.0 ? past_edge : 0.0);
+  return 1.0 - h.loading * vortex_strength(p, h.excursion) * (past_edge > 0.0 ? past_edge : 0.0);
+}
+
+// What a step takes from the held state alone, once per step (held for the lifting line's
+// trials): the separation lag's half-step factor for the step's exponent -ds / (2 T_f0), and
+// the vortex feed's share.
+struct HeldFactors {
+  double e_f, feed;
+};
+FLAPIR_ALWAYS_INLINE HeldFactors held_factors(const LeishmanBeddoesParameters& p,
+                                              const detail::LeishmanBeddoesState& h,
+                                              double f_exponent, double ds) {
+  return {separation_lag_factor(h.le_weight, h.separating, f_exponent), feed_share(p, h, ds)};
 }
 
 // Kirchhoff's factor K(f) = ((1 + sqrt f) / 2)^2 (LB eq. 19).
@@ -530,11 +547,13 @@ void LeishmanBeddoesArray::begin_step(const double* ds) {
       ds_[i] = ds[i];
       e_p_[i] = detail::exp(-0.5 / element_.T_p[i] * ds[i]);
       f_exponent_[i] = -0.5 / element_.T_f0[i] * ds[i];
-      e_f_[i] = separation_lag_factor(held_.le_weight[i], held_.separating[i], f_exponent_[i]);
       e_v_[i] = detail::exp(-0.5 / element_.T_V0[i] * ds[i]);
-      feed_[i] = feed_share(parameters(i), held_.cn_pot[i] - held_.d_p[i], held_.d_cn_pot[i],
-                            held_.tau_v[i], held_.le_separated[i], held_.excursion[i],
-                            held_.loading[i], ds[i]);
+#define FLAPIR_LB_LOAD(f) held_.f[i],
+      const detail::LeishmanBeddoesState h{FLAPIR_LB_FIELDS(FLAPIR_LB_LOAD)};
+#undef FLAPIR_LB_LOAD
+      const HeldFactors f = held_factors(parameters(i), h, f_exponent_[i], ds[i]);
+      e_f_[i] = f.e_f;
+      feed_[i] = f.feed;
     }
     return;
   }
@@ -548,24 +567,21 @@ void LeishmanBeddoesArray::begin_step(const double* ds) {
     double* __restrict e_f = e_f_.data();
     double* __restrict e_v = e_v_.data();
     double* __restrict feed = feed_.data();
-    const double* __restrict le_weight = held_.le_weight.data();
-    const double* __restrict separating = held_.separating.data();
-    const double* __restrict cn_pot = held_.cn_pot.data();
-    const double* __restrict d_p = held_.d_p.data();
-    const double* __restrict d_cn_pot = held_.d_cn_pot.data();
-    const double* __restrict tau_v = held_.tau_v.data();
-    const double* __restrict le_separated = held_.le_separated.data();
-    const double* __restrict excursion = held_.excursion.data();
-    const double* __restrict loading = held_.loading.data();
+#define FLAPIR_LB_POINTERS(f) const double* __restrict h_##f = held_.f.data();
+    FLAPIR_LB_FIELDS(FLAPIR_LB_POINTERS)
+#undef FLAPIR_LB_POINTERS
 #pragma omp simd
     for (std::size_t i = 0; i < n; ++i) {
       step[i] = ds[i];
       e_p[i] = detail::exp(kp * ds[i]);
       f_exponent[i] = kf * ds[i];
-      e_f[i] = separation_lag_factor(le_weight[i], separating[i], f_exponent[i]);
       e_v[i] = detail::exp(kv * ds[i]);
-      feed[i] = feed_share(p, cn_pot[i] - d_p[i], d_cn_pot[i], tau_v[i], le_separated[i],
-                           excursion[i], loading[i], ds[i]);
+#define FLAPIR_LB_LOAD(f) h_##f[i],
+      const detail::LeishmanBeddoesState h{FLAPIR_LB_FIELDS(FLAPIR_LB_LOAD)};
+#undef FLAPIR_LB_LOAD
+      const HeldFactors factors = held_factors(p, h, f_exponent[i], ds[i]);
+      e_f[i] = factors.e_f;
+      feed[i] = factors.feed;
     }
   });
 }
@@ -650,9 +666,8 @@ FLAPIR_ALWAYS_INLINE ElementStep element_step(const LeishmanBeddoesParameters& p
   // of the step take the rest, so that a vortex left by a tiny excursion, or one at the end of
   // its life, does not hold the clock of the next one (see "Continuity").
   const bool again = has_clock & !le_sep & le_sep_now;
-  const double strength_held = unit_interval(h.excursion / (p.C_nalpha * kOnsetBand));
   const double before_end = fraction_below(2.0 * p.T_VL, h.tau_v, ds);
-  const double carried = strength_held * before_end;
+  const double carried = vortex_strength(p, h.excursion) * before_end;
   const double clock_on = has_clock ? h.tau_v + ds : (le_sep ? ds : (onset ? theta * ds : 0.0));
   const double running = again ? carried * clock_on + (1.0 - carried) * theta * ds : clock_on;
   // The vortex has gone after twice its travel time with the leading edge reattached, at
@@ -742,7 +757,7 @@ FLAPIR_ALWAYS_INLINE ElementStep element_step(const LeishmanBeddoesParameters& p
   const double lives_on = gone ? 0.0 : time_weight;  // (not `(time_weight > 0) & !gone`,
                                                       // which keeps the loop scalar)
   n.excursion = lives_on > 0.0 ? peak : 0.0;
-  n.vortex_weight = time_weight * unit_interval(peak / (p.C_nalpha * kOnsetBand));
+  n.vortex_weight = time_weight * vortex_strength(p, peak);
   n.d_cn_pot = n.cn_pot - h.cn_pot;
   // The vortex's centre of pressure reaches the trailing edge at tau_v = T_VL; its moment
   // then fades as [3] eq. 1.57 has it, to 0 a chord downstream.
@@ -796,21 +811,19 @@ void LeishmanBeddoesArray::hold_steady(const double* alpha_e) {
 #define FLAPIR_LB_STORE(f) held_.f[i] = s.f;
     FLAPIR_LB_FIELDS(FLAPIR_LB_STORE)
 #undef FLAPIR_LB_STORE
-    e_f_[i] = separation_lag_factor(s.le_weight, s.separating, f_exponent_[i]);
-    feed_[i] = feed_share(set_ ? parameters(i) : airfoil_->parameters(), s.cn_pot - s.d_p,
-                          s.d_cn_pot, s.tau_v, s.le_separated, s.excursion, s.loading, ds_[i]);
+    const HeldFactors f = held_factors(parameters(i), s, f_exponent_[i], ds_[i]);
+    e_f_[i] = f.e_f;
+    feed_[i] = f.feed;
   }
 }
 
 PolarPoint LeishmanBeddoesArray::coefficients_at(std::size_t i, double alpha_e) const {
   const ElementState h = held(i, alpha_e);
-  // (On the first step the held state is the steady one at alpha_e, so is its lag factor.)
-  const LeishmanBeddoesParameters p = set_ ? parameters(i) : airfoil_->parameters();
-  const double eh_f =
-      first_ ? separation_lag_factor(h.le_weight, h.separating, f_exponent_[i]) : e_f_[i];
-  const double fed = first_ ? feed_share(p, h.cn_pot - h.d_p, h.d_cn_pot, h.tau_v,
-                                         h.le_separated, h.excursion, h.loading, ds_[i])
-                            : feed_[i];
+  // (On the first step the held state is the steady one at alpha_e, so are its factors.)
+  const LeishmanBeddoesParameters p = parameters(i);
+  const HeldFactors f =
+      first_ ? held_factors(p, h, f_exponent_[i], ds_[i]) : HeldFactors{e_f_[i], feed_[i]};
+  const double eh_f = f.e_f, fed = f.feed;
   if (set_)
     return element_step<true>(p, static_table(i), separation_table(i), h, alpha_e, ds_[i],
                               e_p_[i], eh_f, e_v_[i], fed)
