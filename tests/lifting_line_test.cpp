@@ -49,9 +49,10 @@ double lift_slope(Shape shape, double ar, int n, bool mirror, int* iterations = 
   LiftingLine ll(w.edges, w.points, w.chords, mirror);
   const AirfoilPolar polar = AirfoilPolar::thin_airfoil(30.0);
   const double v = 10.0, alpha = 0.05;
-  std::vector<double> speed(n, v), alpha_us(n, alpha), alpha_i(n), chord_angle(n, 0.0);
+  std::vector<double> speed(n, v), alpha_us(n, alpha), alpha_i(n), chord_angle(n, 0.0),
+      speed_ratio(n);
   const int it = ll.solve(speed.data(), alpha_us.data(), chord_angle.data(), PolarLiftCurves(polar),
-                          1e-12, 50, alpha_i.data());
+                          1e-12, 50, alpha_i.data(), speed_ratio.data());
   EXPECT_TRUE(ll.converged());
   if (iterations) *iterations = it;
   double gamma_sum = 0.0;
@@ -136,14 +137,14 @@ TEST(LiftingLine, NonlinearPolarConvergesWithRefactoredJacobian) {
   }
   const AirfoilPolar polar("smooth stall", rows);
   std::vector<double> speed(40, 10.0), alpha_us(40, 14.0 * kPi / 180.0), alpha_i(40),
-      chord_angle(40, 0.0);
+      chord_angle(40, 0.0), speed_ratio(40);
   const int it = ll.solve(speed.data(), alpha_us.data(), chord_angle.data(), PolarLiftCurves(polar),
-                          1e-12, 50, alpha_i.data());
+                          1e-12, 50, alpha_i.data(), speed_ratio.data());
   EXPECT_TRUE(ll.converged()) << it << " iterations";
   EXPECT_LE(it, 8);
   // Warm start: the same inputs again converge at once.
   EXPECT_EQ(ll.solve(speed.data(), alpha_us.data(), chord_angle.data(), PolarLiftCurves(polar),
-                     1e-12, 50, alpha_i.data()),
+                     1e-12, 50, alpha_i.data(), speed_ratio.data()),
             0);
 }
 
@@ -162,9 +163,9 @@ TEST(LiftingLine, ReportsNonConvergenceHonestlyInDeepStall) {
   }
   const AirfoilPolar polar("sharp stall", rows);
   std::vector<double> speed(40, 10.0), alpha_us(40, 16.0 * kPi / 180.0), alpha_i(40),
-      chord_angle(40, 0.0);
+      chord_angle(40, 0.0), speed_ratio(40);
   const int it = ll.solve(speed.data(), alpha_us.data(), chord_angle.data(), PolarLiftCurves(polar),
-                          1e-12, 30, alpha_i.data());
+                          1e-12, 30, alpha_i.data(), speed_ratio.data());
   if (!ll.converged()) {
     EXPECT_LE(it, 30);
   }

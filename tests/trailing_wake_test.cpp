@@ -148,9 +148,11 @@ TEST(TrailingWake, ImpulsiveStartRisesFromTwoDimensionalToPrandtl) {
                dt = 2.0 * c / v;
   std::vector<double> speed(n, v), alpha_us(n, alpha), alpha_i(n), ds(n, 2.0 * v * dt / c);
   const std::vector<double> chord_angle(n, theta);
+  std::vector<double> speed_ratio(n);
 
   LiftingLine steady(w.edges, w.points, w.chords, true);
-  steady.solve(speed.data(), alpha_us.data(), chord_angle.data(), lift, 1e-13, 50, alpha_i.data());
+  steady.solve(speed.data(), alpha_us.data(), chord_angle.data(), lift, 1e-13, 50, alpha_i.data(),
+               speed_ratio.data());
   const Eigen::VectorXd prandtl = steady.circulation();
   // The steady solution of the vector form, by chord iteration (the linear theory's Jacobian
   // I + pi c K, Eigen's LU) on the steady sheet's influence K: F(Gamma) = Gamma - 1/2 c h U
@@ -175,7 +177,8 @@ TEST(TrailingWake, ImpulsiveStartRisesFromTwoDimensionalToPrandtl) {
 
   LiftingLine line(w.edges, w.points, w.chords, true, std::vector<double>(n + 1, v));
   line.start_wake();
-  line.solve(speed.data(), alpha_us.data(), chord_angle.data(), lift, 1e-13, 50, alpha_i.data());
+  line.solve(speed.data(), alpha_us.data(), chord_angle.data(), lift, 1e-13, 50, alpha_i.data(),
+             speed_ratio.data());
   ASSERT_TRUE(line.converged());
   for (int i = 0; i < n; ++i) {
     EXPECT_NEAR(alpha_i[i], 0.0, 1e-14) << i;
@@ -186,7 +189,8 @@ TEST(TrailingWake, ImpulsiveStartRisesFromTwoDimensionalToPrandtl) {
   const int steps = static_cast<int>(80000.0 / ds[0]);
   for (int k = 1; k <= steps; ++k) {
     line.advance_wake(dt, ds.data());
-    line.solve(speed.data(), alpha_us.data(), chord_angle.data(), lift, 1e-13, 50, alpha_i.data());
+    line.solve(speed.data(), alpha_us.data(), chord_angle.data(), lift, 1e-13, 50, alpha_i.data(),
+               speed_ratio.data());
     ASSERT_TRUE(line.converged()) << k;
     monotonic = monotonic && line.circulation()[0] <= last_mid + 1e-14;
     last_mid = line.circulation()[0];

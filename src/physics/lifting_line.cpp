@@ -83,7 +83,6 @@ LiftingLine::LiftingLine(const std::vector<double>& edges, const std::vector<dou
   downwash_.resize(n);
   slope_.resize(n);
   half_chord_slope_.resize(n);
-  speed_ratio_ = Eigen::VectorXd::Ones(n);
   inflow_.resize(n);
   sin_inflow_.resize(n);
   cos_inflow_.resize(n);
@@ -263,7 +262,8 @@ void LiftingLine::compute_downwash() {
 }
 
 double LiftingLine::evaluate(const double* speed, const double* alpha_unsteady,
-                             const SectionLiftCurves& lift, double* alpha_induced) {
+                             const SectionLiftCurves& lift, double* alpha_induced,
+                             double* speed_ratio) {
   const Eigen::Index n = gamma_.size();
   compute_downwash();
   if (unsteady_) {
@@ -274,7 +274,7 @@ double LiftingLine::evaluate(const double* speed, const double* alpha_unsteady,
       const double* __restrict sin_phi = sin_inflow_.data();
       const double* __restrict cos_phi = cos_inflow_.data();
       double* __restrict induced = alpha_induced;
-      double* __restrict ratio = speed_ratio_.data();
+      double* __restrict ratio = speed_ratio;
       double* __restrict trial = trial_alpha_.data();
       double* __restrict sin_eff = sin_effective_.data();
       double* __restrict cos_eff = cos_effective_.data();
@@ -309,6 +309,7 @@ double LiftingLine::evaluate(const double* speed, const double* alpha_unsteady,
       // The downwash angle (eq. 3.33); the speed is the strip's own.
       const double u = std::max(speed[i], kSpeedFloor);
       alpha_induced[i] = downwash_[i] / u;
+      speed_ratio[i] = 1.0;
       trial_alpha_[i] = alpha_unsteady[i] - alpha_induced[i];  // eq. 3.35
     }
   }
@@ -316,7 +317,7 @@ double LiftingLine::evaluate(const double* speed, const double* alpha_unsteady,
   double norm = 0.0;
   for (Eigen::Index i = 0; i < n; ++i) {
     // eq. 3.37, with the effective wind's speed h U
-    residual_[i] = gamma_[i] - 0.5 * speed[i] * speed_ratio_[i] * chord_[i] * trial_cl_[i];
+    residual_[i] = gamma_[i] - 0.5 * speed[i] * speed_ratio[i] * chord_[i] * trial_cl_[i];
     norm = std::max(norm, std::abs(residual_[i]));
   }
   if (unsteady_) {
@@ -330,7 +331,7 @@ double LiftingLine::evaluate(const double* speed, const double* alpha_unsteady,
 
 int LiftingLine::solve(const double* speed, const double* alpha_unsteady, const double* chord_angle,
                        const SectionLiftCurves& lift, double tolerance, int max_iterations,
-                       double* alpha_induced) {
+                       double* alpha_induced, double* speed_ratio) {
   // Start from the circulation extrapolated linearly from the last two solutions; where
   // that does not converge (past stall the equations can have several solutions, and the
   // extrapolation can start near another), start again from the last solution.
@@ -349,11 +350,13 @@ int LiftingLine::solve(const double* speed, const double* alpha_unsteady, const 
   int iterations = 0;
   if (solutions_ >= 2) {
     gamma_ = 2.0 * last_solution_ - solution_before_;
-    iterations = newton(speed, alpha_unsteady, lift, tolerance, max_iterations, alpha_induced);
+    iterations =
+        newton(speed, alpha_unsteady, lift, tolerance, max_iterations, alpha_induced, speed_ratio);
   }
   if (!converged_) {
     gamma_ = last_solution_;
-    iterations += newton(speed, alpha_unsteady, lift, tolerance, max_iterations, alpha_induced);
+    iterations +=
+        newton(speed, alpha_unsteady, lift, tolerance, max_iterations, alpha_induced, speed_ratio);
   }
   solution_before_.swap(last_solution_);  // (last_solution_ is set again by the next solve)
   ++solutions_;
@@ -369,9 +372,9 @@ int LiftingLine::solve(const double* speed, const double* alpha_unsteady, const 
 
 int LiftingLine::newton(const double* speed, const double* alpha_unsteady,
                         const SectionLiftCurves& lift, double tolerance, int max_iterations,
-                        double* alpha_induced) {
+                        double* alpha_induced, double* speed_ratio) {
   converged_ = false;
-  double norm = evaluate(speed, alpha_unsteady, lift, alpha_induced);
+  double norm = evaluate(speed, alpha_unsteady, lift, alpha_induced, speed_ratio);
   double last_norm = std::numeric_limits<double>::infinity();
   double best_norm = std::numeric_limits<double>::infinity();
   int best_iteration = 0;
@@ -393,7 +396,7 @@ int LiftingLine::newton(const double* speed, const double* alpha_unsteady,
       // fallback; counted by the caller through converged()).
       if (std::isfinite(best_norm)) {
         gamma_ = best_;
-        evaluate(speed, alpha_unsteady, lift, alpha_induced);
+        evaluate(speed, alpha_unsteady, lift, alpha_induced, speed_ratio);
       }
       return iteration;
     }
@@ -406,7 +409,7 @@ int LiftingLine::newton(const double* speed, const double* alpha_unsteady,
     double lambda = 1.0;
     for (int halving = 0;; ++halving) {
       gamma_ = previous_ - lambda * step_;
-      const double trial = evaluate(speed, alpha_unsteady, lift, alpha_induced);
+      const double trial = evaluate(speed, alpha_unsteady, lift, alpha_induced, speed_ratio);
       if (trial < norm || halving == kMaxHalvings) {
         norm = trial;
         break;

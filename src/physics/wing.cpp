@@ -124,7 +124,7 @@ Wing::Wing(const WingDesign& design, const FlightCondition& flight, double frequ
     lifting_line_ = LiftingLine(eta, points, chords, mirror, wake_speed, common.wagner);
   }
   alpha_i_.assign(n, 0.0);
-  unit_speed_ratio_.assign(n, 1.0);
+  speed_ratio_.assign(n, 1.0);
   theta_.assign(n, 0.0);
   cos_theta_.assign(n, 1.0);
   sin_theta_.assign(n, 0.0);
@@ -279,14 +279,14 @@ WingStep Wing::evaluate(double t, double dt, bool first, bool finite_span, const
       lifting_line_.advance_wake(dt, sections_.reduced_time_step());
     }
   }
-  const bool lifting_line_active = (finite_span || unsteady_wake) && mode_ != FiniteSpanMode::kNone;
-  if (lifting_line_active) {
+  if ((finite_span || unsteady_wake) && mode_ != FiniteSpanMode::kNone) {
     out.lifting_line_iterations =
         lifting_line_.solve(sections_.speed(), sections_.alpha_unsteady(), theta_.data(), sections_,
-                            tolerance_, max_iterations_, alpha_i_.data());
+                            tolerance_, max_iterations_, alpha_i_.data(), speed_ratio_.data());
     out.lifting_line_converged = lifting_line_.converged();
   } else {
     std::fill(alpha_i_.begin(), alpha_i_.end(), 0.0);
+    std::fill(speed_ratio_.begin(), speed_ratio_.end(), 1.0);
   }
 
   // Loads: sums over strips (midpoint rule on the lifting line's strips) of the force in the
@@ -294,9 +294,7 @@ WingStep Wing::evaluate(double t, double dt, bool first, bool finite_span, const
   // F = S_c e_c0 + S_n e_n0, M = root x F + e_s x (R_c e_c0 + R_n e_n0) + (sum m) e_s,
   // P = -sum(f . v + m omega . e_s) (model.md §4), v = v_root + r S the element's velocity in the
   // flight-path frame: with body motion P includes the work of the heave and the body's pitch.
-  out.out_of_range =
-      sections_.compute_loads(alpha_i_.data(), lifting_line_active ? lifting_line_.speed_ratio()
-                                                                   : unit_speed_ratio_.data());
+  out.out_of_range = sections_.compute_loads(alpha_i_.data(), speed_ratio_.data());
   if (design_.reynolds_set) {
     out.reynolds_outside = sections_.reynolds_outside();
     const auto [re_lo, re_hi] = std::minmax_element(sections_.reynolds(), sections_.reynolds() + n);

@@ -110,6 +110,8 @@ class LiftingLine {
   // start capped at max_iterations, or fewer when 6 iterations in a row bring no 1 %
   // progress); converged() says whether the tolerance was met; if not, the circulation and
   // induced angles are those of the second start's iterate with the smallest residual.
+  // Writes each strip's effective wind speed over its 2-D one, h (above; 1 for the
+  // quasi-steady line), into `speed_ratio` (size n, preallocated), with the same contract.
   // Allocates nothing.
   // With the unsteady wake the solution is then recorded in the wake and the lag states.
   // `chord_angle` (n values, rad): each strip's chord angle to the wing's plane (the wake's),
@@ -117,12 +119,9 @@ class LiftingLine {
   // unsteady wake's vector downwash only.
   int solve(const double* speed, const double* alpha_unsteady, const double* chord_angle,
             const SectionLiftCurves& lift, double tolerance, int max_iterations,
-            double* alpha_induced);
+            double* alpha_induced, double* speed_ratio);
 
   bool converged() const { return converged_; }
-  // Each strip's effective wind speed over its 2-D one, h (above), at the last solve (1 for the
-  // quasi-steady line; size n).
-  const double* speed_ratio() const { return speed_ratio_.data(); }
   // Circulation of the last solution, m^2/s.
   const Eigen::VectorXd& circulation() const { return gamma_; }
   // Influence matrix of the steady trailing sheet: induced downwash velocity (m/s) at strip n
@@ -141,12 +140,13 @@ class LiftingLine {
   void solve_step();
   // Newton's iteration from the current circulation (the contract of solve, one start).
   int newton(const double* speed, const double* alpha_unsteady, const SectionLiftCurves& lift,
-             double tolerance, int max_iterations, double* alpha_induced);
+             double tolerance, int max_iterations, double* alpha_induced, double* speed_ratio);
   // downwash_ = the downwash of the current Gamma: kernel() Gamma, plus the wake's history.
   void compute_downwash();
-  // Residual F(Gamma) at the current Gamma into residual_, slopes and induced angles; max |F|.
-  double evaluate(const double* speed, const double* alpha_unsteady,
-                  const SectionLiftCurves& lift, double* alpha_induced);
+  // Residual F(Gamma) at the current Gamma into residual_, slopes, induced angles and speed
+  // ratios; max |F|.
+  double evaluate(const double* speed, const double* alpha_unsteady, const SectionLiftCurves& lift,
+                  double* alpha_induced, double* speed_ratio);
   // The downwash's dependence on the circulation in this step: k_, or the wake's K_0.
   const Eigen::MatrixXd& kernel() const { return unsteady_ ? wake_.immediate() : k_; }
   // Each strip's lag response for reduced-time steps `ds` (n values; 0 at the start).
@@ -166,7 +166,7 @@ class LiftingLine {
   std::vector<double> lag_decay_[kMaxWagnerTerms], lag_ramp_[kMaxWagnerTerms];
   Eigen::VectorXd lag_gain_, lag_offset_;
   Eigen::VectorXd chord_, gamma_, previous_, best_, residual_, step_, downwash_, slope_;
-  Eigen::VectorXd half_chord_slope_, trial_alpha_, trial_cl_, speed_ratio_;
+  Eigen::VectorXd half_chord_slope_, trial_alpha_, trial_cl_;
   // Unsteady wake: each strip's 2-D wind's angle phi to the wake's plane, its sine and cosine
   // (set per solve), and the effective wind's cosine and sine to the plane times the limit's
   // derivative (per evaluation, the Jacobian's weights of c_l' and c_l).

@@ -105,7 +105,7 @@ class SectionArray final : public SectionLiftCurves {
   void advance(double dt);
   // Loads with finite-span induced angles `alpha_induced` (size(), rad, reducing the angle of
   // attack) and the effective wind's speed over the 2-D one, `speed_ratio` (size(), > 0; 1 for
-  // the quasi-steady lifting line, LiftingLine::speed_ratio for the unsteady wake: the
+  // the quasi-steady lifting line, LiftingLine::solve's for the unsteady wake: the
   // circulatory loads go with its square), written into loads(); returns how many effective
   // angles left the polar.
   int compute_loads(const double* alpha_induced, const double* speed_ratio);

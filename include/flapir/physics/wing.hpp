@@ -98,9 +98,8 @@ class Wing {
   SectionArray sections_;
   LiftingLine lifting_line_;
   // Work arrays (sized once).
-  std::vector<double> alpha_i_, theta_, cos_theta_, sin_theta_;
-  // n ones: the effective wind's speed ratio where no lifting line runs.
-  std::vector<double> unit_speed_ratio_;
+  // (alpha_i_ and speed_ratio_: the lifting line's outputs, 0 and 1 where it does not run.)
+  std::vector<double> alpha_i_, speed_ratio_, theta_, cos_theta_, sin_theta_;
   // The last step's unpitched section frame (force_per_span).
   Eigen::Vector3d e_c0_ = Eigen::Vector3d::UnitX(), e_n0_ = -Eigen::Vector3d::UnitZ();
 };
