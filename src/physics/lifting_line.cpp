@@ -188,35 +188,71 @@ void LiftingLine::factor(const Eigen::VectorXd& slopes) {
   // then runs over whole vectors from the one holding its first row to the padded end (or from
   // row 0 up to the vector holding its last row): the extra rows see x - 0 u = x, left exactly
   // as they are (for finite u), with no scalar remainder loops.
+  // Blocked by panels of kVectorRows columns (Golub & Van Loan §3.4.4's delayed update): the
+  // panel is factored column by column, then each later column receives the panel's updates in
+  // one pass, every element its updates in the same order as the column-by-column algorithm,
+  // so the factors are the same to the last bit, with a quarter of the loads and stores.
   double* a = upper_.data();
   double* l = lower_.data();
   int* piv = pivots_.data();
   double* inverse_diagonal = inverse_diagonal_.data();
   detail::run_vectorised([&]() FLAPIR_INLINE_BODY {
-    for (int k = 0; k < n; ++k) {
-      int p = k;
-      for (int i = k + 1; i < n; ++i)
-        if (std::abs(a[i + k * ld]) > std::abs(a[p + k * ld])) p = i;
-      piv[k] = p;
-      if (p != k) {
-        for (int j = 0; j < n; ++j) std::swap(a[k + j * ld], a[p + j * ld]);
-        for (int j = 0; j < k; ++j) std::swap(l[k + j * ld], l[p + j * ld]);
-      }
-      const double inv = 1.0 / a[k + k * ld];
-      inverse_diagonal[k] = inv;
-      const int first = k & ~(kVectorRows - 1);  // the vector holding row k
-      double* __restrict pivot_column = a + k * ld;
-      double* __restrict multiplier = l + k * ld;
+    static_assert(kVectorRows == 4);
+    for (int k0 = 0; k0 < n; k0 += kVectorRows) {
+      const int panel_end = std::min(k0 + kVectorRows, n);
+      for (int k = k0; k < panel_end; ++k) {  // the panel, column by column
+        int p = k;
+        for (int i = k + 1; i < n; ++i)
+          if (std::abs(a[i + k * ld]) > std::abs(a[p + k * ld])) p = i;
+        piv[k] = p;
+        if (p != k) {
+          for (int j = 0; j < n; ++j) std::swap(a[k + j * ld], a[p + j * ld]);
+          for (int j = 0; j < k; ++j) std::swap(l[k + j * ld], l[p + j * ld]);
+        }
+        const double inv = 1.0 / a[k + k * ld];
+        inverse_diagonal[k] = inv;
+        double* __restrict pivot_column = a + k * ld;
+        double* __restrict multiplier = l + k * ld;
 #pragma omp simd
-      for (int i = first; i < ld; ++i) {
-        multiplier[i] = i > k ? pivot_column[i] * inv : 0.0;
-        pivot_column[i] = i >= k ? 0.0 : pivot_column[i];
+        for (int i = k0; i < ld; ++i) {
+          multiplier[i] = i > k ? pivot_column[i] * inv : 0.0;
+          pivot_column[i] = i >= k ? 0.0 : pivot_column[i];
+        }
+        for (int j = k + 1; j < panel_end; ++j) {
+          double* __restrict column = a + j * ld;
+          const double u = column[k];
+#pragma omp simd
+          for (int i = k0; i < ld; ++i) column[i] -= multiplier[i] * u;
+        }
       }
-      for (int j = k + 1; j < n; ++j) {
+      if (panel_end == n) break;  // (a panel short of kVectorRows columns is the last)
+      // The later columns: U's panel rows by forward substitution with the panel's unit lower
+      // triangle, then the panel's four updates of the rows below it.
+      const double* __restrict m0 = l + k0 * ld;
+      const double* __restrict m1 = m0 + ld;
+      const double* __restrict m2 = m1 + ld;
+      const double* __restrict m3 = m2 + ld;
+      for (int j = panel_end; j < n; ++j) {
         double* __restrict column = a + j * ld;
-        const double u = column[k];
+        const double u0 = column[k0];
+        column[k0 + 1] -= m0[k0 + 1] * u0;
+        column[k0 + 2] -= m0[k0 + 2] * u0;
+        column[k0 + 3] -= m0[k0 + 3] * u0;
+        const double u1 = column[k0 + 1];
+        column[k0 + 2] -= m1[k0 + 2] * u1;
+        column[k0 + 3] -= m1[k0 + 3] * u1;
+        const double u2 = column[k0 + 2];
+        column[k0 + 3] -= m2[k0 + 3] * u2;
+        const double u3 = column[k0 + 3];
 #pragma omp simd
-        for (int i = first; i < ld; ++i) column[i] -= multiplier[i] * u;
+        for (int i = panel_end; i < ld; ++i) {
+          double x = column[i];
+          x -= m0[i] * u0;
+          x -= m1[i] * u1;
+          x -= m2[i] * u2;
+          x -= m3[i] * u3;
+          column[i] = x;
+        }
       }
     }
   });
@@ -232,17 +268,50 @@ void LiftingLine::solve_step() {
   solve_work_.head(n) = residual_;
   solve_work_.tail(ld - n).setZero();
   double* x = solve_work_.data();
+  // By blocks of kVectorRows columns, as factor(): each block's triangle in scalar, then its
+  // four columns' updates of the other rows in one pass, every element its updates in the
+  // column-by-column order (the same result to the last bit); a block short of kVectorRows
+  // columns (the last rows) column by column.
   detail::run_vectorised([&]() FLAPIR_INLINE_BODY {
+    static_assert(kVectorRows == 4);
+    const int full = n & ~(kVectorRows - 1);  // rows in whole blocks
     for (int k = 0; k < n; ++k) std::swap(x[k], x[piv[k]]);
-    for (int j = 0; j < n; ++j) {  // L y = P r, by columns (L's column j: 0 at and above row j)
+    // L y = P r (L's column j: 0 at and above row j).
+    for (int j0 = 0; j0 < full; j0 += kVectorRows) {
+      const double* __restrict c0 = l + j0 * ld;
+      const double* __restrict c1 = c0 + ld;
+      const double* __restrict c2 = c1 + ld;
+      const double* __restrict c3 = c2 + ld;
+      const double y0 = x[j0];
+      x[j0 + 1] -= c0[j0 + 1] * y0;
+      x[j0 + 2] -= c0[j0 + 2] * y0;
+      x[j0 + 3] -= c0[j0 + 3] * y0;
+      const double y1 = x[j0 + 1];
+      x[j0 + 2] -= c1[j0 + 2] * y1;
+      x[j0 + 3] -= c1[j0 + 3] * y1;
+      const double y2 = x[j0 + 2];
+      x[j0 + 3] -= c2[j0 + 3] * y2;
+      const double y3 = x[j0 + 3];
+      double* __restrict rows = x;
+#pragma omp simd
+      for (int i = j0 + kVectorRows; i < ld; ++i) {
+        double r = rows[i];
+        r -= c0[i] * y0;
+        r -= c1[i] * y1;
+        r -= c2[i] * y2;
+        r -= c3[i] * y3;
+        rows[i] = r;
+      }
+    }
+    for (int j = full; j < n; ++j) {
       const double y = x[j];
-      const int first = (j + 1) & ~(kVectorRows - 1);
       const double* __restrict column = l + j * ld;
       double* __restrict rows = x;
 #pragma omp simd
-      for (int i = first; i < ld; ++i) rows[i] -= column[i] * y;
+      for (int i = full; i < ld; ++i) rows[i] -= column[i] * y;
     }
-    for (int j = n - 1; j >= 0; --j) {  // U x = y, by columns (U's column j: 0 from row j on)
+    // U x = y (U's column j: 0 from row j on).
+    for (int j = n - 1; j >= full; --j) {
       const double xj = x[j] * inverse_diagonal[j];
       const int end = (j + kVectorRows - 1) & ~(kVectorRows - 1);
       const double* __restrict column = u + j * ld;
@@ -251,6 +320,36 @@ void LiftingLine::solve_step() {
       for (int i = 0; i < end; ++i) rows[i] -= column[i] * xj;
       x[j] = xj;  // (after the loop, which leaves row j as it is: a scalar store just before
                   // the loop's vector loads would stall them)
+    }
+    for (int j0 = full - kVectorRows; j0 >= 0; j0 -= kVectorRows) {
+      const double* __restrict c0 = u + j0 * ld;
+      const double* __restrict c1 = c0 + ld;
+      const double* __restrict c2 = c1 + ld;
+      const double* __restrict c3 = c2 + ld;
+      const double x3 = x[j0 + 3] * inverse_diagonal[j0 + 3];
+      x[j0 + 2] -= c3[j0 + 2] * x3;
+      x[j0 + 1] -= c3[j0 + 1] * x3;
+      x[j0] -= c3[j0] * x3;
+      const double x2 = x[j0 + 2] * inverse_diagonal[j0 + 2];
+      x[j0 + 1] -= c2[j0 + 1] * x2;
+      x[j0] -= c2[j0] * x2;
+      const double x1 = x[j0 + 1] * inverse_diagonal[j0 + 1];
+      x[j0] -= c1[j0] * x1;
+      const double x0 = x[j0] * inverse_diagonal[j0];
+      x[j0] = x0;
+      x[j0 + 1] = x1;
+      x[j0 + 2] = x2;
+      x[j0 + 3] = x3;
+      double* __restrict rows = x;
+#pragma omp simd
+      for (int i = 0; i < j0; ++i) {
+        double r = rows[i];
+        r -= c3[i] * x3;
+        r -= c2[i] * x2;
+        r -= c1[i] * x1;
+        r -= c0[i] * x0;
+        rows[i] = r;
+      }
     }
   });
   step_ = solve_work_.head(n);
