@@ -51,7 +51,7 @@ struct PolarTable {
   // stacked table (ReynoldsPolarSet). Branch-free.
   PolarPoint at(const Segment& s, int offset = 0) const;
   // Linear interpolation at `angle` (rad): AirfoilPolar::lookup's contract, at(locate(angle)).
-  PolarPoint lookup(double angle) const { return at(locate(angle)); }
+  FLAPIR_ALWAYS_INLINE PolarPoint lookup(double angle) const { return at(locate(angle)); }
 };
 
 class AirfoilPolar {
