@@ -542,24 +542,9 @@ void LeishmanBeddoesArray::begin_step(const double* ds) {
     first_ = false;
   }
   updated_ = false;
-  if (set_) {
-    for (std::size_t i = 0; i < n_; ++i) {
-      ds_[i] = ds[i];
-      e_p_[i] = detail::exp(-0.5 / element_.T_p[i] * ds[i]);
-      f_exponent_[i] = -0.5 / element_.T_f0[i] * ds[i];
-      e_v_[i] = detail::exp(-0.5 / element_.T_V0[i] * ds[i]);
-#define FLAPIR_LB_LOAD(f) held_.f[i],
-      const detail::LeishmanBeddoesState h{FLAPIR_LB_FIELDS(FLAPIR_LB_LOAD)};
-#undef FLAPIR_LB_LOAD
-      const HeldFactors f = held_factors(parameters(i), h, f_exponent_[i], ds[i]);
-      e_f_[i] = f.e_f;
-      feed_[i] = f.feed;
-    }
-    return;
-  }
-  const LeishmanBeddoesParameters& p = airfoil_->parameters();
-  detail::run_vectorised([&]() FLAPIR_INLINE_BODY {
-    const double kp = -0.5 / p.T_p, kf = -0.5 / p.T_f0, kv = -0.5 / p.T_V0;
+  // The step's factors per element, from its parameters (`at(i)`: the airfoil's, or on a set
+  // its interpolated ones) and its held state; one vectorised loop for both.
+  const auto factors_loop = [&](const auto& at) FLAPIR_INLINE_BODY {
     const std::size_t n = n_;
     double* __restrict step = ds_.data();
     double* __restrict e_p = e_p_.data();
@@ -572,10 +557,11 @@ void LeishmanBeddoesArray::begin_step(const double* ds) {
 #undef FLAPIR_LB_POINTERS
 #pragma omp simd
     for (std::size_t i = 0; i < n; ++i) {
+      const LeishmanBeddoesParameters& p = at(i);  // (a reference: no copy for one polar)
       step[i] = ds[i];
-      e_p[i] = detail::exp(kp * ds[i]);
-      f_exponent[i] = kf * ds[i];
-      e_v[i] = detail::exp(kv * ds[i]);
+      e_p[i] = detail::exp(-0.5 / p.T_p * ds[i]);
+      f_exponent[i] = -0.5 / p.T_f0 * ds[i];
+      e_v[i] = detail::exp(-0.5 / p.T_V0 * ds[i]);
 #define FLAPIR_LB_LOAD(f) h_##f[i],
       const detail::LeishmanBeddoesState h{FLAPIR_LB_FIELDS(FLAPIR_LB_LOAD)};
 #undef FLAPIR_LB_LOAD
@@ -583,6 +569,25 @@ void LeishmanBeddoesArray::begin_step(const double* ds) {
       e_f[i] = factors.e_f;
       feed[i] = factors.feed;
     }
+  };
+  if (set_) {
+    detail::run_vectorised([&]() FLAPIR_INLINE_BODY {
+#define FLAPIR_LB_POINTER(f) const double* __restrict e_##f = element_.f.data();
+      FLAPIR_LB_INTERPOLATED(FLAPIR_LB_POINTER)
+#undef FLAPIR_LB_POINTER
+      factors_loop([&](std::size_t i) FLAPIR_INLINE_BODY {
+        LeishmanBeddoesParameters p;
+#define FLAPIR_LB_READ(f) p.f = e_##f[i];
+        FLAPIR_LB_INTERPOLATED(FLAPIR_LB_READ)
+#undef FLAPIR_LB_READ
+        return p;
+      });
+    });
+    return;
+  }
+  detail::run_vectorised([&]() FLAPIR_INLINE_BODY {
+    const LeishmanBeddoesParameters p = airfoil_->parameters();
+    factors_loop([&](std::size_t) FLAPIR_INLINE_BODY -> const LeishmanBeddoesParameters& { return p; });
   });
 }
 
