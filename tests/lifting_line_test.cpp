@@ -4,6 +4,8 @@
 
 #include <gtest/gtest.h>
 
+#include <Eigen/Dense>
+
 #include <cmath>
 #include <cstdio>
 #include <numbers>
@@ -123,6 +125,57 @@ TEST(LiftingLine, NewtonConvergesInOneIterationOnALinearPolar) {
   int iterations = 0;
   lift_slope(Shape::kRectangular, 6.0, 50, true, &iterations);
   EXPECT_EQ(iterations, 1);
+}
+
+// The Newton step's linear solve (the hand-written LU with partial pivoting, blocked by four
+// columns, and its substitutions) for every strip count from 1 to 13 (whole and partial
+// blocks) and 50: on an affine polar the equations are linear, so that Newton's method
+// converges in one step on an exact Jacobian, and the solution must equal Eigen's
+// PartialPivLU solution of (I + 1/2 c s K) Gamma = 1/2 U c (c_l0 + s alpha), to 1e-11
+// relative (the tolerance is 1e-12 on the residual). With the slope s = 2 pi the stored factorisation is exact from the start; with
+// s = -3 (a falling lift curve) the Jacobian's diagonal 1 - 1.5 c K_nn changes sign with the
+// strip count, and partial pivoting swaps rows (counted with Eigen's permutation of the same
+// matrix). (Rectangular mirror wing, AR 6.)
+TEST(LiftingLine, LinearSolveEqualsEigensForEveryStripCount) {
+  int pivoted_cases = 0;
+  for (const double slope : {kA0, -3.0}) {
+    std::vector<PolarRow> rows;
+    for (double a = -30; a <= 30; a += 1.0) rows.push_back({a, 0.3 + slope * a * kPi / 180.0, 0.0, 0.0});
+    const AirfoilPolar polar("affine", rows);
+    std::vector<int> counts;
+    for (int n = 1; n <= 13; ++n) counts.push_back(n);
+    counts.push_back(50);
+    for (const int n : counts) {
+      const Wing w = make_wing(Shape::kRectangular, 6.0, n, true);
+      LiftingLine ll(w.edges, w.points, w.chords, true);
+      const double v = 10.0, alpha = 0.05;
+      std::vector<double> speed(n, v), alpha_us(n, alpha), alpha_i(n), chord_angle(n, 0.0),
+          speed_ratio(n);
+      const int iterations = ll.solve(speed.data(), alpha_us.data(), chord_angle.data(),
+                                      PolarLiftCurves(polar), 1e-12, 50, alpha_i.data(),
+                                      speed_ratio.data());
+      ASSERT_TRUE(ll.converged()) << "n = " << n << ", slope " << slope;
+      // Exact linear solves: one Newton step on the stored factors, or one on the stale 2 pi
+      // factors and one on the refactored ones.
+      EXPECT_EQ(iterations, slope > 0.0 ? 1 : 2) << "n = " << n << ", slope " << slope;
+      Eigen::MatrixXd jacobian = Eigen::MatrixXd::Identity(n, n);
+      Eigen::VectorXd rhs(n);
+      for (int i = 0; i < n; ++i) {
+        jacobian.row(i) += 0.5 * w.chords[i] * slope * ll.influence().row(i);
+        rhs[i] = 0.5 * v * w.chords[i] * (0.3 + slope * alpha);
+        // (The effective angles stay inside the table, where it is affine.)
+        ASSERT_LT(std::abs(alpha - alpha_i[i]), 29.0 * kPi / 180.0) << "n = " << n;
+      }
+      const Eigen::PartialPivLU<Eigen::MatrixXd> lu(jacobian);
+      const Eigen::VectorXi order = lu.permutationP().indices();
+      pivoted_cases += order == Eigen::VectorXi::LinSpaced(n, 0, n - 1) ? 0 : 1;
+      const Eigen::VectorXd expected = lu.solve(rhs);
+      EXPECT_LE((ll.circulation() - expected).cwiseAbs().maxCoeff(),
+                1e-11 * expected.cwiseAbs().maxCoeff())
+          << "n = " << n << ", slope " << slope;
+    }
+  }
+  EXPECT_GT(pivoted_cases, 5);
 }
 
 // A smooth nonlinear polar c_l = (a0 / 4.5) sin(4.5 alpha) (maximum at 20 deg), sections at
