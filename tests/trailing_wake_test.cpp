@@ -295,9 +295,12 @@ void check_against_uvlm(const FlapCase c) {
   // 33 % low) and the first lift harmonic within 5 % in amplitude and 3 deg in phase, met at
   // both k; mean lift within the lifting line's steady offset at aspect ratio 10 (the steady
   // wing's C_L against the lattice's 0.426: +3.3 % with the quasi-steady line, +3.1 % with the
-  // unsteady wake's vector form). Reached: +2.4 % at k = 0.1 (tested within 3.3 %) and +3.3 %
-  // at k = 0.3 (tested within 3.5 %: 0.2 points past this model's steady offset). With the
-  // downwash rotating the wind instead of adding to it, k = 0.3 was 6.5 % high.
+  // unsteady wake's vector form). Reached: +2.4 % at k = 0.1 (tested within 3.3 %) and +3.35 %
+  // at k = 0.3 (tested within 3.5 %: past this model's steady offset). With the downwash
+  // rotating the wind instead of adding to it, k = 0.3 was 6.5 % high. (The steady wing of
+  // this case, same time step and wake age, is itself +2.98 % after 3 cycles from rest and
+  // +3.20 % after 6, its wake's slowest terms still growing; the flapping wing after 3 cycles,
+  // the lattice's own count, is +3.15 %: 0.15-0.17 points above the steady wing either way.)
   const Reference ref = read_reference(std::string("uvlm_flap_") + c.name + ".csv");
   Design d = io::load_design(std::string(FLAPIR_SOURCE_DIR) + "/configs/cases/uvlm_flap_" +
                              c.name + ".yaml").design;
