@@ -23,6 +23,40 @@ constexpr int kVectorRows = 4;
 // iterations stops (not converged).
 constexpr double kProgress = 0.99;
 constexpr int kStagnation = 6;
+
+// The four columns k0..k0+3 of a unit lower triangular L (column-major, leading dimension ld,
+// rows padded to ld) applied to x as in a column-by-column forward substitution: x's rows
+// k0+1..k0+3 by the block's triangle, then every row from k0+4 to ld by the block's four
+// columns in one pass, each element its updates in column order (the column-by-column result
+// to the last bit). factor() applies it to each later column of a panel, solve_step() to the
+// right-hand side.
+FLAPIR_ALWAYS_INLINE void apply_lower_block(const double* l, int ld, int k0, double* x) {
+  static_assert(kVectorRows == 4);
+  const double* __restrict c0 = l + k0 * ld;
+  const double* __restrict c1 = c0 + ld;
+  const double* __restrict c2 = c1 + ld;
+  const double* __restrict c3 = c2 + ld;
+  const double y0 = x[k0];
+  x[k0 + 1] -= c0[k0 + 1] * y0;
+  x[k0 + 2] -= c0[k0 + 2] * y0;
+  x[k0 + 3] -= c0[k0 + 3] * y0;
+  const double y1 = x[k0 + 1];
+  x[k0 + 2] -= c1[k0 + 2] * y1;
+  x[k0 + 3] -= c1[k0 + 3] * y1;
+  const double y2 = x[k0 + 2];
+  x[k0 + 3] -= c2[k0 + 3] * y2;
+  const double y3 = x[k0 + 3];
+  double* __restrict rows = x;
+#pragma omp simd
+  for (int i = k0 + kVectorRows; i < ld; ++i) {
+    double r = rows[i];
+    r -= c0[i] * y0;
+    r -= c1[i] * y1;
+    r -= c2[i] * y2;
+    r -= c3[i] * y3;
+    rows[i] = r;
+  }
+}
 }  // namespace
 
 void PolarLiftCurves::lift_all(std::size_t n, const double* alpha_eff, double* cl,
@@ -228,32 +262,7 @@ void LiftingLine::factor(const Eigen::VectorXd& slopes) {
       if (panel_end == n) break;  // (a panel short of kVectorRows columns is the last)
       // The later columns: U's panel rows by forward substitution with the panel's unit lower
       // triangle, then the panel's four updates of the rows below it.
-      const double* __restrict m0 = l + k0 * ld;
-      const double* __restrict m1 = m0 + ld;
-      const double* __restrict m2 = m1 + ld;
-      const double* __restrict m3 = m2 + ld;
-      for (int j = panel_end; j < n; ++j) {
-        double* __restrict column = a + j * ld;
-        const double u0 = column[k0];
-        column[k0 + 1] -= m0[k0 + 1] * u0;
-        column[k0 + 2] -= m0[k0 + 2] * u0;
-        column[k0 + 3] -= m0[k0 + 3] * u0;
-        const double u1 = column[k0 + 1];
-        column[k0 + 2] -= m1[k0 + 2] * u1;
-        column[k0 + 3] -= m1[k0 + 3] * u1;
-        const double u2 = column[k0 + 2];
-        column[k0 + 3] -= m2[k0 + 3] * u2;
-        const double u3 = column[k0 + 3];
-#pragma omp simd
-        for (int i = panel_end; i < ld; ++i) {
-          double x = column[i];
-          x -= m0[i] * u0;
-          x -= m1[i] * u1;
-          x -= m2[i] * u2;
-          x -= m3[i] * u3;
-          column[i] = x;
-        }
-      }
+      for (int j = panel_end; j < n; ++j) apply_lower_block(l, ld, k0, a + j * ld);
     }
   });
 }
@@ -277,32 +286,7 @@ void LiftingLine::solve_step() {
     const int full = n & ~(kVectorRows - 1);  // rows in whole blocks
     for (int k = 0; k < n; ++k) std::swap(x[k], x[piv[k]]);
     // L y = P r (L's column j: 0 at and above row j).
-    for (int j0 = 0; j0 < full; j0 += kVectorRows) {
-      const double* __restrict c0 = l + j0 * ld;
-      const double* __restrict c1 = c0 + ld;
-      const double* __restrict c2 = c1 + ld;
-      const double* __restrict c3 = c2 + ld;
-      const double y0 = x[j0];
-      x[j0 + 1] -= c0[j0 + 1] * y0;
-      x[j0 + 2] -= c0[j0 + 2] * y0;
-      x[j0 + 3] -= c0[j0 + 3] * y0;
-      const double y1 = x[j0 + 1];
-      x[j0 + 2] -= c1[j0 + 2] * y1;
-      x[j0 + 3] -= c1[j0 + 3] * y1;
-      const double y2 = x[j0 + 2];
-      x[j0 + 3] -= c2[j0 + 3] * y2;
-      const double y3 = x[j0 + 3];
-      double* __restrict rows = x;
-#pragma omp simd
-      for (int i = j0 + kVectorRows; i < ld; ++i) {
-        double r = rows[i];
-        r -= c0[i] * y0;
-        r -= c1[i] * y1;
-        r -= c2[i] * y2;
-        r -= c3[i] * y3;
-        rows[i] = r;
-      }
-    }
+    for (int j0 = 0; j0 < full; j0 += kVectorRows) apply_lower_block(l, ld, j0, x);
     for (int j = full; j < n; ++j) {
       const double y = x[j];
       const double* __restrict column = l + j * ld;
