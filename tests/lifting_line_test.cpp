@@ -5,7 +5,6 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Dense>
-
 #include <cmath>
 #include <cstdio>
 #include <numbers>
@@ -132,15 +131,16 @@ TEST(LiftingLine, NewtonConvergesInOneIterationOnALinearPolar) {
 // blocks) and 50: on an affine polar the equations are linear, so that Newton's method
 // converges in one step on an exact Jacobian, and the solution must equal Eigen's
 // PartialPivLU solution of (I + 1/2 c s K) Gamma = 1/2 U c (c_l0 + s alpha), to 1e-11
-// relative (the tolerance is 1e-12 on the residual). With the slope s = 2 pi the stored factorisation is exact from the start; with
-// s = -3 (a falling lift curve) the Jacobian's diagonal 1 - 1.5 c K_nn changes sign with the
-// strip count, and partial pivoting swaps rows (counted with Eigen's permutation of the same
-// matrix). (Rectangular mirror wing, AR 6.)
+// relative (the tolerance is 1e-12 on the residual). With the slope s = 2 pi the stored
+// factorisation is exact from the start; with s = -3 (a falling lift curve) the Jacobian's diagonal
+// 1 - 1.5 c K_nn changes sign with the strip count, and partial pivoting swaps rows (counted with
+// Eigen's permutation of the same matrix). (Rectangular mirror wing, AR 6.)
 TEST(LiftingLine, LinearSolveEqualsEigensForEveryStripCount) {
   int pivoted_cases = 0;
   for (const double slope : {kA0, -3.0}) {
     std::vector<PolarRow> rows;
-    for (double a = -30; a <= 30; a += 1.0) rows.push_back({a, 0.3 + slope * a * kPi / 180.0, 0.0, 0.0});
+    for (double a = -30; a <= 30; a += 1.0)
+      rows.push_back({a, 0.3 + slope * a * kPi / 180.0, 0.0, 0.0});
     const AirfoilPolar polar("affine", rows);
     std::vector<int> counts;
     for (int n = 1; n <= 13; ++n) counts.push_back(n);
@@ -151,9 +151,9 @@ TEST(LiftingLine, LinearSolveEqualsEigensForEveryStripCount) {
       const double v = 10.0, alpha = 0.05;
       std::vector<double> speed(n, v), alpha_us(n, alpha), alpha_i(n), chord_angle(n, 0.0),
           speed_ratio(n);
-      const int iterations = ll.solve(speed.data(), alpha_us.data(), chord_angle.data(),
-                                      PolarLiftCurves(polar), 1e-12, 50, alpha_i.data(),
-                                      speed_ratio.data());
+      const int iterations =
+          ll.solve(speed.data(), alpha_us.data(), chord_angle.data(), PolarLiftCurves(polar), 1e-12,
+                   50, alpha_i.data(), speed_ratio.data());
       ASSERT_TRUE(ll.converged()) << "n = " << n << ", slope " << slope;
       // Exact linear solves: one Newton step on the stored factors, or one on the stale 2 pi
       // factors and one on the refactored ones.

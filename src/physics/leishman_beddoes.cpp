@@ -587,7 +587,8 @@ void LeishmanBeddoesArray::begin_step(const double* ds) {
   }
   detail::run_vectorised([&]() FLAPIR_INLINE_BODY {
     const LeishmanBeddoesParameters p = airfoil_->parameters();
-    factors_loop([&](std::size_t) FLAPIR_INLINE_BODY -> const LeishmanBeddoesParameters& { return p; });
+    factors_loop([&](std::size_t)
+                     FLAPIR_INLINE_BODY -> const LeishmanBeddoesParameters& { return p; });
   });
 }
 
