@@ -126,19 +126,11 @@ TEST(BodyMotion, HeavingStripMeanThrustMatchesGarrick_Within2Percent) {
 // (omega_w = -Lambdadot z - betadot e_c0 about the root) on a body heaving at v_o and pitching at
 // omega_b = (0, q, 0) about the origin, Omega = omega_w + omega_b, M_o the moment about the origin.
 TEST(BodyMotion, PowerIncludesTheWorkOfHeaveAndBodyPitch) {
-  Design d = test::rectangular_design(8.0, 0.3, 0.05);
-  d.frequency_hz = 6.0;
+  Design d = test::offset_flap_sweep_design();
   d.flight.axis_angle_deg = 7.0;
   d.body.heave = {{0.02, 30.0, 1.0}, {0.005, 0.0, 2.0}};
   d.body.pitch.harmonics = {{6.0, -40.0, 1.0}};
-  WingDesign& w = d.wings[0];
-  w.geometry.root_x = 0.02;
-  w.geometry.root_y = 0.03;
-  w.geometry.root_z = -0.01;
-  w.kinematics.flap.harmonics = {{25.0, 0.0, 1.0}};
-  w.kinematics.sweep.harmonics = {{15.0, 60.0, 1.0}};
-  w.kinematics.pitch.mean_deg = 6.0;
-  w.kinematics.twist.mean_deg = -4.0;
+  const WingDesign& w = d.wings[0];
   Wing wing(w, d.flight, d.frequency_hz, d.simulation);
   const BodyKinematics body(d.body, d.frequency_hz);
   const PeriodicAngle flap(w.kinematics.flap, d.frequency_hz), sweep(w.kinematics.sweep, d.frequency_hz);

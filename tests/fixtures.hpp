@@ -28,6 +28,23 @@ inline Design rectangular_design(double v, double span, double chord) {
   return d;
 }
 
+// rectangular_design(8, 0.3, 0.05) at 6 Hz with its wing's root off the origin at
+// (0.02, 0.03, -0.01) m, flapping 25 deg and sweeping 15 deg (60 deg ahead), pitched 6 deg and
+// twisted -4 deg: the power bookkeeping's wing (every term of the element sum nonzero).
+inline Design offset_flap_sweep_design() {
+  Design d = rectangular_design(8.0, 0.3, 0.05);
+  d.frequency_hz = 6.0;
+  WingDesign& w = d.wings[0];
+  w.geometry.root_x = 0.02;
+  w.geometry.root_y = 0.03;
+  w.geometry.root_z = -0.01;
+  w.kinematics.flap.harmonics = {{25.0, 0.0, 1.0}};
+  w.kinematics.sweep.harmonics = {{15.0, 60.0, 1.0}};
+  w.kinematics.pitch.mean_deg = 6.0;
+  w.kinematics.twist.mean_deg = -4.0;
+  return d;
+}
+
 // `d` with its first wing on XFOIL's NACA 8306 Reynolds-number set (Re 30k, 60k, 100k, 200k;
 // configs/airfoils/), with dynamic stall on every polar when the wing has dynamic stall.
 inline Design on_naca8306_reynolds_set(Design d) {

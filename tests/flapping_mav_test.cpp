@@ -151,16 +151,8 @@ TEST(FlappingMAV, SweepingRightWingHasSideForceThatTheMirrorWingCancels) {
 // -omega . M_root for the rigid rotation omega = -Lambdadot z - betadot e_c0 of flap and sweep,
 // with M_root the wing's moment about its root (1e-10 relative at every step).
 TEST(FlappingMAV, PowerEqualsMinusAngularVelocityDotRootMoment) {
-  Design d = rectangular_design(8.0, 0.3, 0.05);
-  d.frequency_hz = 6.0;
-  WingDesign& w = d.wings[0];
-  w.geometry.root_x = 0.02;
-  w.geometry.root_y = 0.03;
-  w.geometry.root_z = -0.01;
-  w.kinematics.flap.harmonics = {{25.0, 0.0, 1.0}};
-  w.kinematics.sweep.harmonics = {{15.0, 60.0, 1.0}};
-  w.kinematics.pitch.mean_deg = 6.0;
-  w.kinematics.twist.mean_deg = -4.0;
+  Design d = test::offset_flap_sweep_design();
+  const WingDesign& w = d.wings[0];
   Wing wing(w, d.flight, d.frequency_hz, d.simulation);
   PeriodicAngle flap(w.kinematics.flap, d.frequency_hz), sweep(w.kinematics.sweep, d.frequency_hz);
   wing.start(true, BodyState{});
