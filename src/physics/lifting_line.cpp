@@ -236,8 +236,14 @@ void LiftingLine::factor(const Eigen::VectorXd& slopes) {
       const int panel_end = std::min(k0 + kVectorRows, n);
       for (int k = k0; k < panel_end; ++k) {  // the panel, column by column
         int p = k;
-        for (int i = k + 1; i < n; ++i)
-          if (std::abs(a[i + k * ld]) > std::abs(a[p + k * ld])) p = i;
+        double largest = std::abs(a[k + k * ld]);
+        for (int i = k + 1; i < n; ++i) {
+          const double size = std::abs(a[i + k * ld]);
+          if (size > largest) {
+            largest = size;
+            p = i;
+          }
+        }
         piv[k] = p;
         if (p != k) {
           for (int j = 0; j < n; ++j) std::swap(a[k + j * ld], a[p + j * ld]);
