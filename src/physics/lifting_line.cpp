@@ -17,8 +17,10 @@ namespace {
 // Jacobian gives quadratic convergence, a stale one linear convergence at about this rate.
 constexpr double kSlowConvergence = 0.05;
 constexpr int kMaxHalvings = 8;
-// The factorisation's columns are padded to a multiple of this many rows (an AVX2 vector).
+// The factorisation's columns are padded to a multiple of this many rows (an AVX2 vector), and
+// its loops are blocked by as many columns (written out for four).
 constexpr int kVectorRows = 4;
+static_assert(kVectorRows == 4);
 // A solve that has not reduced its smallest residual by kProgress within kStagnation
 // iterations stops (not converged).
 constexpr double kProgress = 0.99;
@@ -31,7 +33,6 @@ constexpr int kStagnation = 6;
 // to the last bit). factor() applies it to each later column of a panel, solve_step() to the
 // right-hand side.
 FLAPIR_ALWAYS_INLINE void apply_lower_block(const double* l, int ld, int k0, double* x) {
-  static_assert(kVectorRows == 4);
   const double* __restrict c0 = l + k0 * ld;
   const double* __restrict c1 = c0 + ld;
   const double* __restrict c2 = c1 + ld;
@@ -231,7 +232,6 @@ void LiftingLine::factor(const Eigen::VectorXd& slopes) {
   int* piv = pivots_.data();
   double* inverse_diagonal = inverse_diagonal_.data();
   detail::run_vectorised([&]() FLAPIR_INLINE_BODY {
-    static_assert(kVectorRows == 4);
     for (int k0 = 0; k0 < n; k0 += kVectorRows) {
       const int panel_end = std::min(k0 + kVectorRows, n);
       for (int k = k0; k < panel_end; ++k) {  // the panel, column by column
@@ -288,7 +288,6 @@ void LiftingLine::solve_step() {
   // column-by-column order (the same result to the last bit); a block short of kVectorRows
   // columns (the last rows) column by column.
   detail::run_vectorised([&]() FLAPIR_INLINE_BODY {
-    static_assert(kVectorRows == 4);
     const int full = n & ~(kVectorRows - 1);  // rows in whole blocks
     for (int k = 0; k < n; ++k) std::swap(x[k], x[piv[k]]);
     // L y = P r (L's column j: 0 at and above row j).
@@ -398,7 +397,6 @@ double LiftingLine::evaluate(const double* speed, const double* alpha_unsteady,
       // The downwash angle (eq. 3.33); the speed is the strip's own.
       const double u = std::max(speed[i], kSpeedFloor);
       alpha_induced[i] = downwash_[i] / u;
-      speed_ratio[i] = 1.0;
       trial_alpha_[i] = alpha_unsteady[i] - alpha_induced[i];  // eq. 3.35
     }
   }
@@ -434,6 +432,9 @@ int LiftingLine::solve(const double* speed, const double* alpha_unsteady, const 
       for (std::size_t i = 0; i < n; ++i) phi[i] = alpha_unsteady[i] - chord_angle[i];
       detail::sincos_each(n, phi, sin_inflow_.data(), cos_inflow_.data());
     });
+  } else {
+    // The quasi-steady line's h = 1, once per solve (each evaluation reads it).
+    std::fill(speed_ratio, speed_ratio + gamma_.size(), 1.0);
   }
   last_solution_ = gamma_;
   int iterations = 0;

@@ -284,9 +284,8 @@ WingStep Wing::evaluate(double t, double dt, bool first, bool finite_span, const
         lifting_line_.solve(sections_.speed(), sections_.alpha_unsteady(), theta_.data(), sections_,
                             tolerance_, max_iterations_, alpha_i_.data(), speed_ratio_.data());
     out.lifting_line_converged = lifting_line_.converged();
-  } else {
+  } else {  // (speed_ratio_ stays 1: only the unsteady wake's line, solved every step, moves it)
     std::fill(alpha_i_.begin(), alpha_i_.end(), 0.0);
-    std::fill(speed_ratio_.begin(), speed_ratio_.end(), 1.0);
   }
 
   // Loads: sums over strips (midpoint rule on the lifting line's strips) of the force in the

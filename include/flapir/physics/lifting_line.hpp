@@ -143,8 +143,9 @@ class LiftingLine {
              double tolerance, int max_iterations, double* alpha_induced, double* speed_ratio);
   // downwash_ = the downwash of the current Gamma: kernel() Gamma, plus the wake's history.
   void compute_downwash();
-  // Residual F(Gamma) at the current Gamma into residual_, slopes, induced angles and speed
-  // ratios; max |F|.
+  // Residual F(Gamma) at the current Gamma into residual_, slopes, induced angles and (with
+  // the unsteady wake) speed ratios; max |F|. The quasi-steady line reads the ratios solve()
+  // set to 1.
   double evaluate(const double* speed, const double* alpha_unsteady, const SectionLiftCurves& lift,
                   double* alpha_induced, double* speed_ratio);
   // The downwash's dependence on the circulation in this step: k_, or the wake's K_0.

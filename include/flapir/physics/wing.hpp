@@ -98,7 +98,9 @@ class Wing {
   SectionArray sections_;
   LiftingLine lifting_line_;
   // Work arrays (sized once).
-  // (alpha_i_ and speed_ratio_: the lifting line's outputs, 0 and 1 where it does not run.)
+  // (alpha_i_ and speed_ratio_: the lifting line's outputs; alpha_i_ 0 where it does not run,
+  // speed_ratio_ 1 from construction, moved only by the unsteady wake's line, which runs at
+  // every step.)
   std::vector<double> alpha_i_, speed_ratio_, theta_, cos_theta_, sin_theta_;
   // The last step's unpitched section frame (force_per_span).
   Eigen::Vector3d e_c0_ = Eigen::Vector3d::UnitX(), e_n0_ = -Eigen::Vector3d::UnitZ();
