@@ -536,62 +536,6 @@ void LeishmanBeddoesArray::start() {
   std::fill(feed_.begin(), feed_.end(), 1.0);
 }
 
-void LeishmanBeddoesArray::begin_step(const double* ds) {
-  if (updated_) {
-    std::swap(held_, next_);
-    first_ = false;
-  }
-  updated_ = false;
-  // The step's factors per element, from its parameters (`at(i)`: the airfoil's, or on a set
-  // its interpolated ones) and its held state; one vectorised loop for both.
-  const auto factors_loop = [&](const auto& at) FLAPIR_INLINE_BODY {
-    const std::size_t n = n_;
-    double* __restrict step = ds_.data();
-    double* __restrict e_p = e_p_.data();
-    double* __restrict f_exponent = f_exponent_.data();
-    double* __restrict e_f = e_f_.data();
-    double* __restrict e_v = e_v_.data();
-    double* __restrict feed = feed_.data();
-#define FLAPIR_LB_POINTERS(f) const double* __restrict h_##f = held_.f.data();
-    FLAPIR_LB_FIELDS(FLAPIR_LB_POINTERS)
-#undef FLAPIR_LB_POINTERS
-#pragma omp simd
-    for (std::size_t i = 0; i < n; ++i) {
-      const LeishmanBeddoesParameters& p = at(i);  // (a reference: no copy for one polar)
-      step[i] = ds[i];
-      e_p[i] = detail::exp(-0.5 / p.T_p * ds[i]);
-      f_exponent[i] = -0.5 / p.T_f0 * ds[i];
-      e_v[i] = detail::exp(-0.5 / p.T_V0 * ds[i]);
-#define FLAPIR_LB_LOAD(f) h_##f[i],
-      const detail::LeishmanBeddoesState h{FLAPIR_LB_FIELDS(FLAPIR_LB_LOAD)};
-#undef FLAPIR_LB_LOAD
-      const HeldFactors factors = held_factors(p, h, f_exponent[i], ds[i]);
-      e_f[i] = factors.e_f;
-      feed[i] = factors.feed;
-    }
-  };
-  if (set_) {
-    detail::run_vectorised([&]() FLAPIR_INLINE_BODY {
-#define FLAPIR_LB_POINTER(f) const double* __restrict e_##f = element_.f.data();
-      FLAPIR_LB_INTERPOLATED(FLAPIR_LB_POINTER)
-#undef FLAPIR_LB_POINTER
-      factors_loop([&](std::size_t i) FLAPIR_INLINE_BODY {
-        LeishmanBeddoesParameters p;
-#define FLAPIR_LB_READ(f) p.f = e_##f[i];
-        FLAPIR_LB_INTERPOLATED(FLAPIR_LB_READ)
-#undef FLAPIR_LB_READ
-        return p;
-      });
-    });
-    return;
-  }
-  detail::run_vectorised([&]() FLAPIR_INLINE_BODY {
-    const LeishmanBeddoesParameters p = airfoil_->parameters();
-    factors_loop([&](std::size_t)
-                     FLAPIR_INLINE_BODY -> const LeishmanBeddoesParameters& { return p; });
-  });
-}
-
 namespace {
 // One element's states (one step's worth) and its step.
 // The flags of a state are the step's flow regime, decided at its end and used by the next
@@ -847,6 +791,7 @@ namespace {
 struct OnePolar {
   LeishmanBeddoesParameters p;
   PolarTable polar, separation;
+  FLAPIR_ALWAYS_INLINE const LeishmanBeddoesParameters& parameters(std::size_t) const { return p; }
   template <bool kTrial>
   FLAPIR_ALWAYS_INLINE ElementStep step(std::size_t, const ElementState& h, double alpha,
                                         double ds, double eh_p, double eh_f, double eh_v,
@@ -862,14 +807,18 @@ struct OnReynoldsSet {
 #undef FLAPIR_LB_POINTER
   const double *__restrict w, *__restrict alpha_min, *__restrict alpha_max;
   const int *__restrict lo, *__restrict hi;
-  template <bool kTrial>
-  FLAPIR_ALWAYS_INLINE ElementStep step(std::size_t i, const ElementState& h, double alpha,
-                                        double ds, double eh_p, double eh_f, double eh_v,
-                                        double fed) const {
+  FLAPIR_ALWAYS_INLINE LeishmanBeddoesParameters parameters(std::size_t i) const {
     LeishmanBeddoesParameters p;
 #define FLAPIR_LB_READ(f) p.f = f[i];
     FLAPIR_LB_INTERPOLATED(FLAPIR_LB_READ)
 #undef FLAPIR_LB_READ
+    return p;
+  }
+  template <bool kTrial>
+  FLAPIR_ALWAYS_INLINE ElementStep step(std::size_t i, const ElementState& h, double alpha,
+                                        double ds, double eh_p, double eh_f, double eh_v,
+                                        double fed) const {
+    const LeishmanBeddoesParameters p = parameters(i);
     const BracketTable at_polar{polar, lo[i], hi[i], w[i], alpha_min[i], alpha_max[i]};
     const BracketTable at_separation{separation, lo[i], hi[i], w[i], alpha_min[i], alpha_max[i]};
     return element_step<kTrial>(p, at_polar, at_separation, h, alpha, ds, eh_p, eh_f, eh_v,
@@ -927,15 +876,14 @@ FLAPIR_ALWAYS_INLINE int LeishmanBeddoesArray::element_loop(const Airfoil& airfo
   return outside;
 }
 
-template <bool kTrial>
-int LeishmanBeddoesArray::step_elements(const double* alpha_e, double* cl, double* slope,
-                                        double* cd, double* cm, States* next) const {
+template <class Body>
+auto LeishmanBeddoesArray::on_airfoil(const Body& body) const {
   // (One vectorised body per case: with both loops in one body GCC vectorised the one-polar
   // loop poorly, 23 us against 14 us per 50-element step.)
   if (!set_) {
     return detail::run_vectorised([&]() FLAPIR_INLINE_BODY {
       const OnePolar airfoil{airfoil_->parameters(), polar_table_, separation_table_};
-      return element_loop<kTrial>(airfoil, alpha_e, cl, slope, cd, cm, next);
+      return body(airfoil);
     });
   }
   return detail::run_vectorised([&]() FLAPIR_INLINE_BODY {
@@ -945,6 +893,49 @@ int LeishmanBeddoesArray::step_elements(const double* alpha_e, double* cl, doubl
                                 FLAPIR_LB_INTERPOLATED(FLAPIR_LB_DATA) b.w.data(),
                                 b.alpha_min.data(), b.alpha_max.data(), b.lo.data(), b.hi.data()};
 #undef FLAPIR_LB_DATA
+    return body(airfoil);
+  });
+}
+
+void LeishmanBeddoesArray::begin_step(const double* ds) {
+  if (updated_) {
+    std::swap(held_, next_);
+    first_ = false;
+  }
+  updated_ = false;
+  // The step's factors per element, from its parameters and its held state.
+  on_airfoil([&](const auto& airfoil) FLAPIR_INLINE_BODY {
+    const std::size_t n = n_;
+    double* __restrict step = ds_.data();
+    double* __restrict e_p = e_p_.data();
+    double* __restrict f_exponent = f_exponent_.data();
+    double* __restrict e_f = e_f_.data();
+    double* __restrict e_v = e_v_.data();
+    double* __restrict feed = feed_.data();
+#define FLAPIR_LB_POINTERS(f) const double* __restrict h_##f = held_.f.data();
+    FLAPIR_LB_FIELDS(FLAPIR_LB_POINTERS)
+#undef FLAPIR_LB_POINTERS
+#pragma omp simd
+    for (std::size_t i = 0; i < n; ++i) {
+      const LeishmanBeddoesParameters& p = airfoil.parameters(i);
+      step[i] = ds[i];
+      e_p[i] = detail::exp(-0.5 / p.T_p * ds[i]);
+      f_exponent[i] = -0.5 / p.T_f0 * ds[i];
+      e_v[i] = detail::exp(-0.5 / p.T_V0 * ds[i]);
+#define FLAPIR_LB_LOAD(f) h_##f[i],
+      const detail::LeishmanBeddoesState h{FLAPIR_LB_FIELDS(FLAPIR_LB_LOAD)};
+#undef FLAPIR_LB_LOAD
+      const HeldFactors factors = held_factors(p, h, f_exponent[i], ds[i]);
+      e_f[i] = factors.e_f;
+      feed[i] = factors.feed;
+    }
+  });
+}
+
+template <bool kTrial>
+int LeishmanBeddoesArray::step_elements(const double* alpha_e, double* cl, double* slope,
+                                        double* cd, double* cm, States* next) const {
+  return on_airfoil([&](const auto& airfoil) FLAPIR_INLINE_BODY {
     return element_loop<kTrial>(airfoil, alpha_e, cl, slope, cd, cm, next);
   });
 }

@@ -296,6 +296,11 @@ class LeishmanBeddoesArray {
   detail::LeishmanBeddoesState held(std::size_t i, double alpha_e) const;
   // The first step: holds the steady state at each element's angle alpha_e (and its T_f factor).
   void hold_steady(const double* alpha_e);
+  // Runs body(airfoil) as a vectorised body (detail::run_vectorised), `airfoil` the elements'
+  // view of the polar (see the .cpp): one polar's parameters and tables, or on a set each
+  // element's interpolated parameters and its bracket (set_reynolds()'s). Returns body's value.
+  template <class Body>
+  auto on_airfoil(const Body& body) const;
   // The element loop of lift_all (kTrial) and update (see the .cpp).
   template <bool kTrial>
   int step_elements(const double* alpha_e, double* cl, double* slope, double* cd, double* cm,
