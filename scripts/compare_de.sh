@@ -5,9 +5,8 @@
 # libpagmo-dev and python3-scipy when missing, builds tests/benchmarks/de_comparison and the
 # Python module, runs them and writes results/de_comparison/d<D>_b<budget>.csv (FlapIR and
 # pagmo: about 90 minutes on one core, most of it the 30-variable, 300,000-evaluation set),
-# d<D>_b<budget>_scipy.csv at the short budgets only (tests/benchmarks/scipy_comparison.py; SciPy's
-# loop is Python, 0.2-0.3 ms per evaluation: about 2 hours on one core for the two short sets, and
-# the long ones would take over a day) and table.md.
+# d<D>_b<budget>_scipy.csv (tests/benchmarks/scipy_comparison.py, vectorized: 10-30 us per
+# evaluation, about 35 minutes on one core, 33 of them the two long sets) and table.md.
 # Usage: scripts/compare_de.sh [seeds] [all|scipy|table]   (default 11 all; scipy: only SciPy's
 #        runs, table: only the table from the CSV files there)
 set -euo pipefail
@@ -30,7 +29,7 @@ for case in "${cases[@]}"; do
     build/tests/benchmarks/de_comparison "$1" "$2" "$seeds" > "$file.tmp"
     mv "$file.tmp" "$file"
   fi
-  if { [ "$part" = all ] || [ "$part" = scipy ]; } && [ "$2" -le $(( 1000 * $1 )) ]; then
+  if [ "$part" = all ] || [ "$part" = scipy ]; then
     PYTHONPATH=build/python /usr/bin/python3 tests/benchmarks/scipy_comparison.py "$1" "$2" "$seeds" \
       > "$out/d$1_b$2_scipy.csv.tmp"
     mv "$out/d$1_b$2_scipy.csv.tmp" "$out/d$1_b$2_scipy.csv"
