@@ -16,6 +16,9 @@
 #   FLAPIR                     the executable (default: flapir on PATH)
 #   FLAPIR_MPIRUN_ARGS         extra mpirun options (e.g. --allow-run-as-root, --mca ...)
 #   FLAPIR_MAX_REQUEUES        requeues at most (default 20)
+#   FLAPIR_RANK0_THREADS       rank 0's own evaluation threads (default: --cpus-per-task like the
+#                              others); --cpus-per-task - 1 leaves its dispatching thread a core,
+#                              0 makes it dispatch only (for one CPU per task; README "Cluster runs")
 # The resource lines below are an example; sbatch's own options override them.
 #SBATCH --job-name=flapir
 #SBATCH --nodes=2
@@ -35,11 +38,13 @@ read -r -a mpirun_args <<< "${FLAPIR_MPIRUN_ARGS:-}"
 requeues=${SLURM_RESTART_COUNT:-0}
 max_requeues=${FLAPIR_MAX_REQUEUES:-20}
 threads=${SLURM_CPUS_PER_TASK:-1}
+rank0=()
+[ -n "${FLAPIR_RANK0_THREADS:-}" ] && rank0=(--rank0-threads "$FLAPIR_RANK0_THREADS")
 
 if [ -e "$run_dir/run.yaml" ]; then
-  command=(resume "$run_dir" --threads "$threads")
+  command=(resume "$run_dir" --threads "$threads" "${rank0[@]}")
 else
-  command=(optimize "$run_file" -o "$run_dir" --threads "$threads")
+  command=(optimize "$run_file" -o "$run_dir" --threads "$threads" "${rank0[@]}")
 fi
 echo "flapir job $SLURM_JOB_ID (requeued $requeues times): ${command[*]} on $SLURM_NTASKS ranks x $threads threads"
 

@@ -87,6 +87,32 @@ TEST(Cluster, ThreeRanksGiveTheResultsOfOneProcess) {
   EXPECT_EQ(occurrences(r.out, "wrote "), 1) << r.out;  // rank 0 alone speaks
 }
 
+// Rank 0 dispatching only (--rank0-threads 0): the workers evaluate every design, with the
+// results of one process; a resume with rank 0 evaluating again continues them.
+TEST(Cluster, ADispatchingRankZeroGivesTheResultsOfOneProcess) {
+  const std::string file = small_run(8, 12);
+  const fs::path one = scratch_directory() / "one", ranks = scratch_directory() / "ranks";
+  ASSERT_EQ(flapir("optimize " + file + " -o " + one.string() + " --threads 1").code, 0);
+  const CommandResult r = flapir_on_ranks(
+      3, "optimize " + file + " -o " + ranks.string() + " --threads 2 --rank0-threads 0");
+  ASSERT_EQ(r.code, 0) << r.err;
+  expect_same_results(one, ranks);
+  EXPECT_NE(
+      r.err.find(
+          "evaluating on 3 MPI ranks on 1 host, 4 evaluation threads (per rank: 0, 2, 2); rank 0 "
+          "dispatches only"),
+      std::string::npos)
+      << r.err;
+  std::smatch designs;
+  ASSERT_TRUE(std::regex_search(r.err, designs, std::regex("cluster: (\\d+) designs")));
+  EXPECT_EQ(designs_by_workers(r.err), std::stoll(designs[1])) << r.err;
+  const CommandResult more =
+      flapir_on_ranks(2, "resume " + ranks.string() + " --generations 2 --rank0-threads 1");
+  ASSERT_EQ(more.code, 0) << more.err;
+  ASSERT_EQ(flapir("resume " + one.string() + " --generations 2").code, 0);
+  expect_same_results(one, ranks);
+}
+
 TEST(Cluster, AParetoRunOnTwoRanksGivesTheResultsOfOneProcess) {
   const fs::path dir = scratch_directory();
   std::ofstream(dir / "design.yaml") << kSmallDesign;

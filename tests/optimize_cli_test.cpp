@@ -79,6 +79,28 @@ TEST(Optimize, ResultsAreIdenticalForOneAndTwoThreads) {
   expect_same_results(one, two);
 }
 
+// --rank0-threads sets the threads of rank 0, which a single process is; 0 (a dispatcher
+// only) needs MPI workers, and is refused before anything is written.
+TEST(Optimize, RankZeroThreadsAreTheThreadsOfOneProcessAndZeroNeedsWorkers) {
+  const std::string file = small_run(8, 12);
+  const fs::path one = scratch_directory() / "one", two = scratch_directory() / "two";
+  ASSERT_EQ(flapir("optimize " + file + " -o " + one.string() + " --threads 1").code, 0);
+  const CommandResult r =
+      flapir("optimize " + file + " -o " + two.string() + " --threads 1 --rank0-threads 2");
+  ASSERT_EQ(r.code, 0) << r.err;
+  expect_same_results(one, two);
+  const fs::path none = scratch_directory() / "none";
+  const CommandResult refused =
+      flapir("optimize " + file + " -o " + none.string() + " --rank0-threads 0");
+  EXPECT_EQ(refused.code, 2);
+  EXPECT_NE(refused.err.find("--rank0-threads 0 (rank 0 dispatching only) needs MPI workers"),
+            std::string::npos)
+      << refused.err;
+  EXPECT_FALSE(fs::exists(none));
+  EXPECT_EQ(flapir("resume " + one.string() + " --rank0-threads 0").code, 2);
+  EXPECT_EQ(flapir("optimize " + file + " -o " + none.string() + " --rank0-threads -1").code, 2);
+}
+
 TEST(Optimize, ARunKilledMidGenerationResumesToTheUninterruptedResult) {
   const std::string file = default_run(40);
   const fs::path whole = scratch_directory() / "whole", killed = scratch_directory() / "killed";

@@ -126,10 +126,19 @@ void print_progress(const flapir::run::RunProgress& p) {
 // Runs `launch` or `resume` with the stop handlers, progress and messages of the terminal,
 // its batches spread over `cluster`.
 template <typename Start>
-int run_optimization(const std::string& run_dir, int threads, flapir::run::Cluster& cluster, Start start) {
+int run_optimization(const std::string& run_dir, int threads, int rank0_threads,
+                     flapir::run::Cluster& cluster, Start start) {
+  if (rank0_threads == 0 && cluster.size() == 1) {
+    std::fprintf(
+        stderr,
+        "flapir: --rank0-threads 0 (rank 0 dispatching only) needs MPI workers: start this "
+        "command with mpirun -n 2 or more, or leave the option out\n");
+    return kExitBadInput;
+  }
   install_stop_handlers();
   flapir::run::RunOptions options;
   options.threads = threads;
+  options.rank0_threads = rank0_threads;
   options.cluster = &cluster;
   options.stop_requested = &g_stop_signal;
   options.on_generation = print_progress;
@@ -208,13 +217,17 @@ int main(int argc, char** argv) {
       ->check(CLI::PositiveNumber)->capture_default_str();
 
   std::string run_file, run_dir;
-  int threads = 0, extra_generations = 0;
+  int threads = 0, rank0_threads = -1, extra_generations = 0;
+  const char* rank0_help =
+      "rank 0's own evaluation threads (default: as --threads); 0 (under mpirun): rank 0 "
+      "only dispatches (best with one core per rank; with C cores per rank, C - 1 leaves it one)";
   bool overwrite = false, use_previous = false;
   CLI::App* optimize = app.add_subcommand("optimize", "launch an optimisation run from a YAML run file");
   optimize->add_option("config", run_file, "run file (YAML)")->required();
   optimize->add_option("-o,--output", run_dir, "run directory (default results/<run file name>)");
   optimize->add_option("--threads", threads, "evaluation threads per process (default: the run file's, else the CPUs it may use)")
       ->check(CLI::Range(1, 1024));
+  optimize->add_option("--rank0-threads", rank0_threads, rank0_help)->check(CLI::Range(0, 1024));
   optimize->add_flag("--overwrite", overwrite, "replace an existing run directory");
   CLI::App* resume = app.add_subcommand("resume", "continue a stopped, killed or finished run");
   resume->add_option("run_dir", run_dir, "run directory")->required();
@@ -222,6 +235,7 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(1, 1000000));
   resume->add_option("--threads", threads, "evaluation threads per process (default: the run file's, else the CPUs it may use)")
       ->check(CLI::Range(1, 1024));
+  resume->add_option("--rank0-threads", rank0_threads, rank0_help)->check(CLI::Range(0, 1024));
   resume->add_flag("--use-previous-checkpoint", use_previous,
                    "resume from checkpoint.prev (when the latest checkpoint is damaged)");
   int point = -1;
@@ -250,14 +264,17 @@ int main(int argc, char** argv) {
     if (*simulate) return run_simulate(config, out_dir, max_memory_mib, max_output_mib);
     if (*optimize) {
       if (run_dir.empty()) run_dir = (fs::path("results") / fs::path(run_file).stem()).string();
-      return run_optimization(run_dir, threads, *cluster, [&](const flapir::run::RunOptions& options) {
-        return flapir::run::launch_optimization(run_file, run_dir, overwrite, options);
-      });
+      return run_optimization(
+          run_dir, threads, rank0_threads, *cluster, [&](const flapir::run::RunOptions& options) {
+            return flapir::run::launch_optimization(run_file, run_dir, overwrite, options);
+          });
     }
     if (*resume)
-      return run_optimization(run_dir, threads, *cluster, [&](const flapir::run::RunOptions& options) {
-        return flapir::run::resume_optimization(run_dir, options, extra_generations, use_previous);
-      });
+      return run_optimization(run_dir, threads, rank0_threads, *cluster,
+                              [&](const flapir::run::RunOptions& options) {
+                                return flapir::run::resume_optimization(
+                                    run_dir, options, extra_generations, use_previous);
+                              });
     if (*report) {
       flapir::run::ReportOptions options;
       options.point = point;

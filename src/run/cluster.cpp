@@ -1,12 +1,13 @@
 // The cluster of an MPI job (see cluster.hpp): joining it, the workers' serve loop and rank
 // 0's evaluator that spreads each batch over the ranks. Only the main thread of a process
 // calls MPI (MPI_THREAD_FUNNELED); rank 0 evaluates its own chunks on a runner thread of its
-// own meanwhile. Waiting polls (MPI_Iprobe), since Open MPI's blocking receive spins a core
-// for as long as it waits: rank 0 sleeps between polls (at most kMaxPollSleep) while its
-// runner evaluates and spins once the runner is idle; a worker spins for kWorkerSpin after
-// each message, then sleeps. Each worker has up to kChunksInFlight chunks sent to it at a
-// time, so that its next chunk is there when it finishes one: the polls' delays then fall at
-// a batch's start and end only.
+// own meanwhile (none with --rank0-threads 0). Waiting polls (MPI_Iprobe), since Open MPI's
+// blocking receive spins a core for as long as it waits: rank 0 sleeps between polls (at most
+// kMaxPollSleep) while its runner evaluates and spins once the runner is idle (always, when it
+// has none); a worker spins for kWorkerSpin after each message it sent or received, then
+// sleeps. Each worker has up to kChunksInFlight chunks sent to it at a time, so that its next
+// chunk is there when it finishes one: the polls' delays then fall at a batch's start and end
+// only.
 //
 // Built without MPI (FLAPIR_WITH_MPI 0), the cluster is always this process alone.
 #include "flapir/run/cluster.hpp"
@@ -70,8 +71,10 @@ namespace {
 
 constexpr auto kMaxPollSleep = std::chrono::microseconds(200);
 constexpr int kChunksInFlight = 2;
-// A worker spins this long after each message: its threads are idle, and its next chunk or
-// the next batch usually follows within rank 0's work between batches (about 0.5 ms).
+// A worker spins this long after each message it sent or received: its threads are idle, and
+// its next chunk or the next batch usually follows within rank 0's work between batches
+// (about 0.5 ms). (Counted from the results it sent, not from the chunk it received: a chunk
+// longer than this had left the worker sleeping at every batch's end.)
 constexpr auto kWorkerSpin = std::chrono::microseconds(2000);
 
 enum Tag : int { kStart = 1, kReady, kFailed, kWork, kResult, kStopRequest, kEnd };
@@ -220,14 +223,19 @@ Packer result_message(std::uint64_t first, const std::vector<opt::Evaluation>& r
 }  // namespace
 
 // Rank 0's evaluator: each batch is cut into chunks taken by the idle ranks (the workers by
-// message, rank 0 by its runner thread) until none is left.
+// message, rank 0 by its runner thread when it has threads) until none is left.
 class ClusterEvaluator final : public opt::Evaluator {
  public:
-  ClusterEvaluator(Cluster& cluster, const opt::Problem& problem, int threads, int requested_threads,
-                   const std::string& run_dir, const std::string& config_hash)
-      : cluster_(cluster), problem_(problem), local_(problem, threads),
-        threads_(static_cast<std::size_t>(cluster.size()), 0), awaiting_first_(threads_.size(), false),
-        sent_at_(threads_.size()), work_in_flight_(threads_.size()) {
+  ClusterEvaluator(Cluster& cluster, const opt::Problem& problem, int threads,
+                   int requested_threads, const std::string& run_dir,
+                   const std::string& config_hash)
+      : cluster_(cluster),
+        problem_(problem),
+        local_(problem, std::max(threads, 1)),
+        threads_(static_cast<std::size_t>(cluster.size()), 0),
+        awaiting_first_(threads_.size(), false),
+        sent_at_(threads_.size()),
+        work_in_flight_(threads_.size()) {
     threads_[0] = threads;
     start_workers(requested_threads, run_dir, config_hash);
     for (int t : threads_) total_threads_ += t;
@@ -267,13 +275,13 @@ class ClusterEvaluator final : public opt::Evaluator {
     }
     stats.dispatch_seconds += seconds_since(started);
     stats.dispatch_cpu_seconds += thread_cpu_seconds() - cpu_started;
-    runner_.start([this, &out, &times] { evaluate_local_chunks(out, times); });
+    if (threads_[0] > 0) runner_.start([this, &out, &times] { evaluate_local_chunks(out, times); });
     PollSleep poll;
     Message m;
     while (outstanding > 0 && failure.empty()) {
       const auto polled = std::chrono::steady_clock::now();
       if (!receive_if_any(MPI_ANY_SOURCE, &m)) {
-        poll.sleep(runner_.idle());  // spinning once the runner's core is free
+        poll.sleep(runner_.idle());  // spinning once the runner's core is free (always without one)
         continue;
       }
       const double cpu_polled = thread_cpu_seconds();
@@ -368,9 +376,10 @@ class ClusterEvaluator final : public opt::Evaluator {
       per_rank += std::to_string(threads_[r]);
       total += threads_[r];
     }
-    cluster_.layout_ = std::to_string(cluster_.size()) + " MPI ranks on " + std::to_string(hosts.size()) +
-                       (hosts.size() == 1 ? " host, " : " hosts, ") + std::to_string(total) +
-                       " evaluation threads (per rank: " + per_rank + ")";
+    cluster_.layout_ = std::to_string(cluster_.size()) + " MPI ranks on " +
+                       std::to_string(hosts.size()) + (hosts.size() == 1 ? " host, " : " hosts, ") +
+                       std::to_string(total) + " evaluation threads (per rank: " + per_rank + ")" +
+                       (threads_[0] == 0 ? "; rank 0 dispatches only" : "");
   }
 
   // The next chunk for a rank with `threads` threads: [first, first + count), count 0 when
@@ -469,7 +478,7 @@ class ClusterEvaluator final : public opt::Evaluator {
 
   Cluster& cluster_;
   const opt::Problem& problem_;
-  opt::BatchEvaluator local_;
+  opt::BatchEvaluator local_;  // rank 0's threads (unused when it has none)
   std::vector<int> threads_;  // per rank
   int total_threads_ = 0;
   mutable std::vector<bool> awaiting_first_;  // per rank: no result of this batch has come yet
@@ -540,6 +549,7 @@ int Cluster::serve() {
         ready.put(static_cast<std::int32_t>(threads));
         ready.put_text(host_name());
         send(0, kReady, ready);
+        poll.reset();
         idle_since = std::chrono::steady_clock::now();
       } catch (const std::exception& e) {
         Packer failed;
@@ -555,6 +565,7 @@ int Cluster::serve() {
       std::vector<double> seconds;
       const std::vector<opt::Evaluation> results = evaluator->evaluate(xs, &seconds);
       send(0, kResult, result_message(first, results, seconds, waited));
+      poll.reset();  // the next chunk, or the next batch, follows soon
       idle_since = std::chrono::steady_clock::now();
     }
   }

@@ -366,7 +366,9 @@ class Session {
   void open_logs_and_optimizer() {
     const io::RunConfig& cfg = files_.config();
     de_ = std::make_unique<opt::DifferentialEvolution>(files_.problem(), files_.settings(ck_));
-    const int threads = evaluation_threads(options_.threads, cfg.threads);
+    const int threads = options_.rank0_threads >= 0
+                            ? options_.rank0_threads
+                            : evaluation_threads(options_.threads, cfg.threads);
     if (options_.cluster) {
       evaluator_ = options_.cluster->evaluator(files_.problem(), threads, options_.threads, dir_.string(),
                                                files_.config_hash());

@@ -1,6 +1,7 @@
 // The processes of one `flapir optimize` or `flapir resume` started by an MPI launcher
 // (mpirun, srun): rank 0 runs the optimiser and writes every file of the run directory; every
-// rank, rank 0 included, evaluates designs on its own threads. Without a launcher, or in a
+// rank, rank 0 included unless it was given no threads (--rank0-threads 0: it only
+// dispatches), evaluates designs on its own threads. Without a launcher, or in a
 // build without MPI, the cluster is this process alone and nothing here communicates.
 //
 // Protocol (rank 0 to the workers, ranks >= 1):
@@ -81,8 +82,9 @@ class Cluster {
   bool is_worker() const { return rank_ > 0; }
 
   // Rank 0: the evaluator of a run's batches. In a cluster of one, a BatchEvaluator with
-  // `threads`; otherwise the workers are started on `run_dir` (their replies awaited) and
-  // batches are spread over every rank, `threads` being rank 0's own. `requested_threads` is
+  // `threads` (>= 1); otherwise the workers are started on `run_dir` (their replies awaited)
+  // and batches are spread over every rank, `threads` being rank 0's own (0: the workers
+  // evaluate everything, rank 0 only dispatches). `requested_threads` is
   // the --threads option (0: none), which each worker applies as rank 0 did. Throws
   // std::runtime_error naming the rank and host when a worker cannot read the run or sees
   // different run files (`config_hash` differs).

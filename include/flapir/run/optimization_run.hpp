@@ -46,6 +46,9 @@ struct RunOptions {
   // The MPI job whose ranks evaluate the batches (rank 0 runs the run); null: this process's
   // threads alone.
   Cluster* cluster = nullptr;
+  // >= 0: rank 0's own evaluation threads (this process's, in a cluster of one), 0 making it
+  // a dispatcher only (a cluster of several ranks only); -1: as every rank's (`threads`).
+  int rank0_threads = -1;
   // Checked after every generation: non-zero stops the run there, checkpointed.
   const std::atomic<int>* stop_requested = nullptr;
   std::function<void(const RunProgress&)> on_generation;  // may be empty
