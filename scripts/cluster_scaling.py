@@ -4,7 +4,8 @@
 Runs the shipped default study (configs/default.yaml, its budget cut to --evaluations, no
 refinement: the refinement is serial on rank 0, see the README) in one process on one and two
 threads and under mpirun on 1, 2 and 4 ranks of one thread (4 oversubscribed on a 2-core
-machine), checks that every run gives the same pareto.csv, and writes
+machine), and on 2 ranks with rank 0 dispatching only (--rank0-threads 0: one worker
+evaluates), checks that every run gives the same pareto.csv, and writes
 results/cluster/scaling.md: wall times, efficiency, bytes per design and per generation, and
 a model of the efficiency at 64, 256 and 1024 ranks from the measured costs.
 
@@ -13,6 +14,10 @@ a model of the efficiency at 64, 256 and 1024 ranks from the measured costs.
 The model of one generation of N designs on R ranks of T threads, every design taking t:
     T_gen = sigma(N) + M + (lambda + L_net) + 2 C tau
     E     = (N t / (R T)) / T_gen
+in three arrangements of rank 0: evaluating on T threads like every rank; dispatching only
+(its T cores evaluate nothing); evaluating on T - 1 threads (T > 1), its main thread having
+the last core, for which lambda, tau and w are taken from the dispatching run (an assumption:
+this machine has no core to spare for it).
 M: the batch's makespan, simulated as src/run/cluster.cpp spreads it (schedule() below: the
 chunk rule, two chunks in flight per worker, a chunk taking ceil(size / T) t plus w), C: the
 chunks sent to workers.
@@ -22,8 +27,9 @@ evaluation time of one design, tau: rank 0's CPU time per message (send, or rece
 lambda: a batch's first chunk's round trip beyond its evaluation (the polls' delays at the
 batch's start and end), w: a worker's wait for each further chunk (which was sent while it
 evaluated the one before: the network round trip is hidden while a chunk lasts longer than it).
-sigma, t, tau, lambda and w are measured here (one host: shared memory); for a cluster one
-network round trip L_net per batch is added (assumed below).
+sigma, t, tau, lambda and w are measured here (one host: shared memory), the last three for
+rank 0 evaluating and for rank 0 dispatching; for a cluster one network round trip L_net per
+batch is added (assumed below).
 """
 import argparse
 import heapq
@@ -87,20 +93,21 @@ def measure(label, command, run_dir, cores):
     return row
 
 
-def schedule(n, ranks, threads, cost, wait):
-    """One batch of n designs of `cost` seconds on `ranks` ranks of `threads` threads as
-    src/run/cluster.cpp spreads it: the chunk rule, a second chunk in flight per worker while
-    designs remain for every thread (each further chunk started `wait` after the one before),
-    rank 0 taking its own as its runner frees. Returns the chunks sent to workers and the time
-    the last rank ends."""
-    total, remaining, messages = ranks * threads, n, 0
+def schedule(n, ranks, threads, cost, wait, rank0_threads):
+    """One batch of n designs of `cost` seconds on `ranks` ranks of `threads` threads (rank 0:
+    `rank0_threads`, possibly none) as src/run/cluster.cpp spreads it: the chunk rule, a second
+    chunk in flight per worker while designs remain for every thread (each further chunk
+    started `wait` after the one before), rank 0 taking its own as its runner frees. Returns the
+    chunks sent to workers and the time the last rank ends."""
+    total, remaining, messages = (ranks - 1) * threads + rank0_threads, n, 0
 
     def take(worker):
         nonlocal remaining, messages
-        if remaining == 0:
+        t = threads if worker else rank0_threads
+        if remaining == 0 or t == 0:
             return 0
-        share = -(-remaining * threads // (2 * total))
-        count = min(remaining, -(-share // threads) * threads)
+        share = -(-remaining * t // (2 * total))
+        count = min(remaining, -(-share // t) * t)
         remaining -= count
         messages += 1 if worker else 0
         return count
@@ -116,7 +123,7 @@ def schedule(n, ranks, threads, cost, wait):
     busy, last = [], 0.0  # (end of the chunk in hand, rank)
     first = take(False)
     if first:
-        heapq.heappush(busy, (math.ceil(first / threads) * cost, 0))
+        heapq.heappush(busy, (math.ceil(first / rank0_threads) * cost, 0))
     for r in range(1, ranks):
         if queued[r]:
             heapq.heappush(busy, (math.ceil(queued[r][0] / threads) * cost, r))
@@ -126,7 +133,7 @@ def schedule(n, ranks, threads, cost, wait):
         if r == 0:
             count = take(False)
             if count:
-                heapq.heappush(busy, (now + math.ceil(count / threads) * cost, 0))
+                heapq.heappush(busy, (now + math.ceil(count / rank0_threads) * cost, 0))
             continue
         queued[r].pop(0)
         if not queued[r] or remaining >= total:
@@ -152,7 +159,7 @@ def main():
     rf = work / "run.yaml"
     run_file(rf, args.evaluations)
     large = work / "run_population.yaml"  # sigma's growth with the population
-    run_file(large, 0, LARGE_POPULATION, 6)
+    run_file(large, 0, LARGE_POPULATION, 20)
     mpirun = ["mpirun", "--oversubscribe"]
     cases = [("1 process, 1 thread", [str(binary), "optimize", str(rf), "--threads", "1"], 1),
              ("1 process, 2 threads", [str(binary), "optimize", str(rf), "--threads", "2"], 2),
@@ -160,17 +167,25 @@ def main():
              ("mpirun -np 2, 1 thread each", mpirun + ["-np", "2", str(binary), "optimize", str(rf), "--threads", "1"], 2),
              ("mpirun -np 4, 1 thread each (oversubscribed)",
               mpirun + ["-np", "4", str(binary), "optimize", str(rf), "--threads", "1"], 2),
-             (f"mpirun -np 2, 1 thread each, classic DE, population {LARGE_POPULATION}, 6 generations",
-              mpirun + ["-np", "2", str(binary), "optimize", str(large), "--threads", "1"], 2)]
+             (f"mpirun -np 2, 1 thread each, classic DE, population {LARGE_POPULATION}, 20 generations",
+              mpirun + ["-np", "2", str(binary), "optimize", str(large), "--threads", "1"], 2),
+             ("mpirun -np 2, rank 0 dispatching only, 1 worker of 1 thread",
+              mpirun + ["-np", "2", str(binary), "optimize", str(rf), "--threads", "1", "--rank0-threads", "0"], 1)]
+    # The cases interleaved, repetition by repetition: this machine's speed drifts by 20 % over
+    # minutes, which would otherwise favour the cases measured first.
+    repeats = [[] for _ in cases]
+    for _ in range(args.repetitions):
+        for i, (label, command, cores) in enumerate(cases):
+            run_dir = work / f"run{i}"
+            repeats[i].append(measure(label, command + ["-o", str(run_dir)], run_dir, cores))
+            print(f"{label}: {repeats[i][-1]['wall']:.2f} s", file=sys.stderr)
     rows = []
-    for i, (label, command, cores) in enumerate(cases):
-        run_dir = work / f"run{i}"
-        repeats = sorted((measure(label, command + ["-o", str(run_dir)], run_dir, cores)
-                          for _ in range(args.repetitions)), key=lambda r: r["wall"])
-        rows.append(repeats[len(repeats) // 2])
-        rows[-1]["range"] = (repeats[0]["wall"], repeats[-1]["wall"])
-        print(f"{label}: {rows[-1]['wall']:.2f} s", file=sys.stderr)
-    identical = all(r["pareto"] == rows[0]["pareto"] for r in rows[:5])
+    for runs in repeats:
+        runs.sort(key=lambda r: r["wall"])
+        rows.append(runs[len(runs) // 2])
+        rows[-1]["range"] = (runs[0]["wall"], runs[-1]["wall"])
+    default_study = [0, 1, 2, 3, 4, 6]  # the rows of the default study (5: the population-256 one)
+    identical = all(rows[i]["pareto"] == rows[0]["pareto"] for i in default_study)
     base = rows[0]["wall"]
     t = base / rows[0]["evaluations"]  # one design, one thread (with the serial part: an upper bound)
     two = rows[3]
@@ -181,14 +196,16 @@ def main():
     n_small, n_big = two["designs"] / two["batches"], big["designs"] / big["batches"]
     sigma_1 = max(0.0, (sigma_big - sigma) / (n_big - n_small))
     sigma_0 = max(0.0, sigma - sigma_1 * n_small)
-    tau = two["dispatch_cpu_s"] / (2 * two["chunks"])
-    latency, wait = two["first_round_trip_s"], two["wait_s"]
+    dispatching = rows[6]
+    # tau, lambda and w with rank 0 evaluating and with rank 0 dispatching only
+    costs = {run_key: (r["dispatch_cpu_s"] / (2 * r["chunks"]), r["first_round_trip_s"], r["wait_s"])
+             for run_key, r in (("evaluating", two), ("dispatching", dispatching))}
     out = ["# Cluster runs: parallel efficiency, measured and modelled", "",
            f"Generated by `scripts/cluster_scaling.py --evaluations {args.evaluations}` on this 2-core machine "
            f"(Open MPI 4.1, shared memory). The default study (`configs/default.yaml`) with a budget of "
            f"{args.evaluations} evaluations and no refinement. Results identical in every run: "
            f"**{'yes' if identical else 'NO'}** (pareto.csv compared).", "",
-           f"Median of {args.repetitions} runs each (range in brackets).", "",
+           f"Median of {args.repetitions} runs each, the cases interleaved (range in brackets).", "",
            "| run | wall (s) | speed-up | efficiency per core | the run's own clock (s) | efficiency per core by it "
            "| bytes per design | bytes per generation |",
            "|---|---|---|---|---|---|---|---|"]
@@ -198,37 +215,57 @@ def main():
             total = r["sent"] + r["received"]
             per_design, per_gen = f"{total / r['designs']:.0f}", f"{total / r['batches']:.0f}"
         speedup = efficiency = own = "-"
-        if i < 5:  # the default study's runs
+        if i in default_study:
             speedup = f"{base / r['wall']:.2f}"
             efficiency = f"{100 * base / r['wall'] / r['cores']:.0f} %"
             own = f"{100 * rows[0]['run_wall'] / r['run_wall'] / r['cores']:.0f} %"
         out.append(f"| {r['label']} | {r['wall']:.2f} ({r['range'][0]:.2f}-{r['range'][1]:.2f}) | {speedup} | {efficiency} "
                    f"| {r['run_wall']:.2f} | {own} | {per_design} | {per_gen} |")
-    out += ["", "Efficiency per core: speed-up over one process on one thread, divided by the cores used "
-            "(at most 2 here). The run's own clock (fitness.csv's wall_time_s at the last generation) leaves out "
+    out += ["", "Efficiency per core: speed-up over one process on one thread, divided by the cores evaluating "
+            "(at most 2 here; 1 with rank 0 dispatching, whose core is left out). The run's own clock (fitness.csv's wall_time_s at the last generation) leaves out "
             "the start (mpirun starting the ranks, MPI_Init, reading the run) and the end. Bytes: what rank 0 sent and received (design vectors out; objectives, "
             "constraints, status and timing back).", "",
             "## Model", "",
             f"Measured (2 ranks): t = {1e3 * t:.2f} ms per design; sigma = {1e3 * sigma:.2f} ms per generation "
             f"at {n_small:.1f} designs per batch and {1e3 * sigma_big:.2f} ms at {n_big:.0f}, so sigma(N) = "
-            f"{1e3 * sigma_0:.2f} ms + {1e6 * sigma_1:.2f} us x N; "
-            f"tau = {1e6 * tau:.1f} us of rank 0's CPU time per message "
-            f"({1e6 * two['dispatch_s'] / (2 * two['chunks']):.1f} us of wall time, preemption included), "
-            f"a batch's first chunk's round trip beyond its evaluation lambda = {1e6 * latency:.0f} us (the polls' "
-            f"delays: sleeps of up to 200 us at each end), then w = {1e6 * wait:.0f} us of waiting per further chunk "
-            f"(two in flight); assumed network round trip between nodes L_net = {1e6 * NETWORK_ROUND_TRIP_S:.0f} us "
-            f"per batch.", "",
-            "| design | ranks x threads | population N | chunks sent per batch | efficiency |", "|---|---|---|---|---|"]
+            f"{1e3 * sigma_0:.2f} ms + {1e6 * sigma_1:.2f} us x N. "
+            + " ".join(f"Rank 0 {key}: tau = {1e6 * tau:.1f} us of rank 0's CPU time per message, a batch's first "
+                       f"chunk's round trip beyond its evaluation lambda = {1e6 * latency:.0f} us (the polls' delays at "
+                       f"each end), then w = {1e6 * wait:.0f} us of waiting per further chunk (two in flight)."
+                       for key, (tau, latency, wait) in costs.items())
+            + f" Assumed network round trip between nodes L_net = {1e6 * NETWORK_ROUND_TRIP_S:.0f} us per batch. "
+            "Efficiency counts every core of the job, rank 0's included.", "",
+            "Each arrangement is shown at its own populations: 34 (the default study's), and one and four designs "
+            "per thread that evaluates (N in brackets).", "",
+            "| design | ranks x threads | population | rank 0 evaluating: N, chunks sent, efficiency "
+            "| rank 0 dispatching only: N, efficiency | rank 0 on T - 1 threads (assumed): N, efficiency |",
+            "|---|---|---|---|---|---|"]
+
+    def efficiency(n, ranks, threads, cost, rank0_threads, key):
+        """The chunks sent and the cell: the efficiency, marked (idle threads) when N is below
+        the threads evaluating, (met) when every thread is busy and it is >= 90 %."""
+        tau, latency, wait = costs[key]
+        chunks, makespan = schedule(n, ranks, threads, cost, wait, rank0_threads)
+        t_gen = sigma_0 + sigma_1 * n + makespan + latency + NETWORK_ROUND_TRIP_S + 2 * chunks * tau
+        e = n * cost / (ranks * threads) / t_gen
+        idle = n < (ranks - 1) * threads + rank0_threads
+        return chunks, f"{100 * e:.0f} %" + (" (idle threads)" if idle else " (met)" if e >= 0.9 else "")
+
     for name, cost in (("default", t), ("10 ms", 10e-3)):
         for ranks, threads in LAYOUTS:
-            cores = ranks * threads
-            for n in sorted({34, cores, 4 * cores}):
-                chunks, makespan = schedule(n, ranks, threads, cost, wait)
-                t_gen = sigma_0 + sigma_1 * n + makespan + latency + NETWORK_ROUND_TRIP_S + 2 * chunks * tau
-                e = n * cost / cores / t_gen
-                busy = (" (N < threads: idle threads)" if n < cores
-                        else " (goal >= 90 %: met)" if e >= 0.9 else " (goal >= 90 %: not met)")
-                out.append(f"| {name} | {ranks} x {threads} | {n} | {chunks} | {100 * e:.0f} %{busy} |")
+            arrangements = [(threads, "evaluating"), (0, "dispatching")] + ([(threads - 1, "dispatching")]
+                                                                            if threads > 1 else [])
+            for label, per_thread in (("34", 0), ("1 per thread", 1), ("4 per thread", 4)):
+                cells = []
+                for rank0_threads, key in arrangements:
+                    n = 34 if per_thread == 0 else per_thread * ((ranks - 1) * threads + rank0_threads)
+                    chunks, cell = efficiency(n, ranks, threads, cost, rank0_threads, key)
+                    cells.append(f"[{n}] {chunks}, {cell}" if key == "evaluating" and rank0_threads == threads
+                                 else f"[{n}] {cell}")
+                cells += ["-"] * (3 - len(cells))
+                out.append(f"| {name} | {ranks} x {threads} | {label} | " + " | ".join(cells) + " |")
+    out += ["", "(met): every thread busy (N at least the threads evaluating) and an efficiency of 90 % or more, "
+            "the goal."]
     Path(args.output).parent.mkdir(parents=True, exist_ok=True)
     Path(args.output).write_text("\n".join(out) + "\n")
     print("\n".join(out))
