@@ -128,8 +128,8 @@ TEST(Cluster, AParetoRunOnTwoRanksGivesTheResultsOfOneProcess) {
 
 // SIGUSR1, which mpirun forwards to every rank (SIGINT and SIGTERM it answers by ending the
 // job), stops the run after the generation in flight with exit 128 + 10; the run resumes on
-// two ranks, is stopped again, and finishes in one process without MPI, with the results of
-// an uninterrupted run.
+// two ranks (rank 0 dispatching only), is stopped again, and finishes in one process without
+// MPI, with the results of an uninterrupted run.
 TEST(Cluster, AStoppedRunResumesOnOtherRankCountsAndWithoutMpi) {
   const std::string file = default_run(40);
   const fs::path whole = scratch_directory() / "whole", run = scratch_directory() / "run";
@@ -141,7 +141,8 @@ TEST(Cluster, AStoppedRunResumesOnOtherRankCountsAndWithoutMpi) {
   EXPECT_NE(slurp(run / "status.yaml").find("state: interrupted"), std::string::npos);
   const int first_stop = count_lines(run / "fitness.csv") - 1;
 
-  status = run_then_signal(mpirun(2, {"resume", run.string()}), run, first_stop + 8, SIGUSR1);
+  status = run_then_signal(mpirun(2, {"resume", run.string(), "--rank0-threads", "0"}), run,
+                           first_stop + 8, SIGUSR1);
   ASSERT_TRUE(WIFEXITED(status));
   EXPECT_EQ(WEXITSTATUS(status), 128 + SIGUSR1);
   EXPECT_GT(count_lines(run / "fitness.csv") - 1, first_stop);
