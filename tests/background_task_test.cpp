@@ -1,8 +1,10 @@
 // The run layer's background task: tasks in order, one at a time, failures rethrown once,
-// idle() while no task is in hand.
+// idle() while no task is in hand, the thread's scheduling policy.
 #include "background_task.hpp"
 
 #include <gtest/gtest.h>
+#include <pthread.h>
+#include <sched.h>
 
 #include <atomic>
 #include <chrono>
@@ -33,6 +35,23 @@ TEST(BackgroundTask, RunsTasksInOrderOneAtATimeOffTheCallingThread) {
   EXPECT_EQ(order, (std::vector<int>{0, 1, 2, 3, 4}));
   EXPECT_FALSE(overlapped);
   EXPECT_FALSE(on_caller);
+}
+
+// The policy of the thread a task runs on (the writer's: SCHED_BATCH; by default the
+// caller's normal one).
+TEST(BackgroundTask, ABatchTaskRunsOnASchedBatchThread) {
+  const auto policy_of_task = [](BackgroundTask& task) {
+    int policy = -1;
+    task.start([&] {
+      sched_param param{};
+      pthread_getschedparam(pthread_self(), &policy, &param);
+    });
+    task.wait();
+    return policy;
+  };
+  BackgroundTask batch(BackgroundTask::Scheduling::kBatch), normal;
+  EXPECT_EQ(policy_of_task(batch), SCHED_BATCH);
+  EXPECT_EQ(policy_of_task(normal), SCHED_OTHER);
 }
 
 TEST(BackgroundTask, AFailureIsRethrownOnceAndTheNextTaskIsNotStartedOnIt) {

@@ -1,11 +1,15 @@
 // The run layer's background task (see background_task.hpp).
 #include "background_task.hpp"
 
+#include <pthread.h>
+#include <sched.h>
+
 #include <utility>
 
 namespace flapir::run::detail {
 
-BackgroundTask::BackgroundTask() : thread_([this] { loop(); }) {}
+BackgroundTask::BackgroundTask(Scheduling scheduling)
+    : thread_([this, scheduling] { loop(scheduling); }) {}
 
 BackgroundTask::~BackgroundTask() {
   {
@@ -36,7 +40,13 @@ bool BackgroundTask::idle() {
   return !task_;
 }
 
-void BackgroundTask::loop() {
+void BackgroundTask::loop(Scheduling scheduling) {
+  if (scheduling == Scheduling::kBatch) {
+    // A hint: if it is refused, the thread runs as kNormal and nothing else changes.
+    sched_param param{};
+    param.sched_priority = 0;  // the only priority SCHED_BATCH has
+    pthread_setschedparam(pthread_self(), SCHED_BATCH, &param);
+  }
   for (;;) {
     {
       std::unique_lock<std::mutex> lock(mutex_);

@@ -13,8 +13,17 @@ namespace flapir::run::detail {
 
 class BackgroundTask {
  public:
+  // How the thread is scheduled. kBatch: Linux's SCHED_BATCH (sched(7)), a fair share of the
+  // CPU like any thread, but its wake-ups do not preempt the thread running on its core, so
+  // that start() does not hand the core to the task at once. For the run's writer: rank 0 of a
+  // cluster run, bound to its cores, lost 0.48-0.77 ms per generation of 256 designs in
+  // starting its writer (woken, it took the core) before it could send the next batch;
+  // 0.19-0.43 ms with kBatch (3 runs each of the population-256 scaling study on 2 ranks).
+  // Best effort: if the system refuses it, the thread stays kNormal.
+  enum class Scheduling { kNormal, kBatch };
+
   // Starts the thread, idle.
-  BackgroundTask();
+  explicit BackgroundTask(Scheduling scheduling = Scheduling::kNormal);
   // Lets the task in hand end, then ends the thread; an exception it threw is dropped.
   ~BackgroundTask();
   BackgroundTask(const BackgroundTask&) = delete;
@@ -29,7 +38,7 @@ class BackgroundTask {
   bool idle();
 
  private:
-  void loop();
+  void loop(Scheduling scheduling);
 
   std::mutex mutex_;
   std::condition_variable wake_, done_;

@@ -10,12 +10,14 @@
 // are rewritten then too. (Syncing every generation cost 13 % of the default run's time.)
 //
 // A generation's progress is reported as it ends; its files are written on a thread of their
-// own (BackgroundTask) while the next generation evaluates, from a copy of the checkpoint
-// taken when the generation ended (assigned over the previous one, so its vectors' memory is
-// reused): one generation in flight, its writing waited for before the next one's starts,
-// before the refinement, at a stop and at the end. A writing that fails ends the run when it
-// is waited for, with the checkpoint of the generation before it on disk. (Written in line, a
-// generation's files cost rank 0 of a cluster run 12 us per design while every rank waited.)
+// own (BackgroundTask, SCHED_BATCH: woken, it waits for its turn on the core instead of taking
+// it from the thread that woke it) while the next generation evaluates, from a copy of the
+// checkpoint taken when the generation ended (assigned over the previous one, so its vectors'
+// memory is reused): one generation in flight, its writing waited for before the next one's
+// starts, before the refinement, at a stop and at the end. A writing that fails ends the run
+// when it is waited for, with the checkpoint of the generation before it on disk. (Written in
+// line, a generation's files cost rank 0 of a cluster run 12 us per design while every rank
+// waited.)
 #include "flapir/run/optimization_run.hpp"
 
 #include <yaml-cpp/yaml.h>
@@ -557,7 +559,8 @@ class Session {
   std::unique_ptr<opt::Evaluator> evaluator_;
   std::unique_ptr<AppendLog> fitness_, evaluations_;
   Checkpoint written_;  // the writer's copy of the generation it writes (and the logs' sizes after it)
-  BackgroundTask writer_;  // after what it writes with: it ends first
+  // After what it writes with: it ends first.
+  BackgroundTask writer_{BackgroundTask::Scheduling::kBatch};
   std::chrono::steady_clock::time_point started_;
   double wall_before_ = 0.0, last_durable_ = -1e300;
   long long session_evaluations_ = 0;
