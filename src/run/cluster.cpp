@@ -231,7 +231,7 @@ class ClusterEvaluator final : public opt::Evaluator {
                    const std::string& config_hash)
       : cluster_(cluster),
         problem_(problem),
-        local_(problem, std::max(threads, 1)),
+        local_(threads > 0 ? std::make_unique<opt::BatchEvaluator>(problem, threads) : nullptr),
         threads_(static_cast<std::size_t>(cluster.size()), 0),
         awaiting_first_(threads_.size(), false),
         sent_at_(threads_.size()),
@@ -275,7 +275,7 @@ class ClusterEvaluator final : public opt::Evaluator {
     }
     stats.dispatch_seconds += seconds_since(started);
     stats.dispatch_cpu_seconds += thread_cpu_seconds() - cpu_started;
-    if (threads_[0] > 0) runner_.start([this, &out, &times] { evaluate_local_chunks(out, times); });
+    if (local_) runner_.start([this, &out, &times] { evaluate_local_chunks(out, times); });
     PollSleep poll;
     Message m;
     while (outstanding > 0 && failure.empty()) {
@@ -468,7 +468,7 @@ class ClusterEvaluator final : public opt::Evaluator {
       const auto begin = xs_->begin() + static_cast<std::ptrdiff_t>(chunk.first);
       const std::vector<std::vector<double>> xs(begin, begin + static_cast<std::ptrdiff_t>(chunk.second));
       std::vector<double> seconds;
-      std::vector<opt::Evaluation> results = local_.evaluate(xs, &seconds);
+      std::vector<opt::Evaluation> results = local_->evaluate(xs, &seconds);
       for (std::size_t i = 0; i < chunk.second; ++i) {
         out[chunk.first + i] = std::move(results[i]);
         times[chunk.first + i] = seconds[i];
@@ -478,7 +478,7 @@ class ClusterEvaluator final : public opt::Evaluator {
 
   Cluster& cluster_;
   const opt::Problem& problem_;
-  opt::BatchEvaluator local_;  // rank 0's threads (unused when it has none)
+  std::unique_ptr<opt::BatchEvaluator> local_;  // rank 0's threads; null when it only dispatches
   std::vector<int> threads_;  // per rank
   int total_threads_ = 0;
   mutable std::vector<bool> awaiting_first_;  // per rank: no result of this batch has come yet
