@@ -260,8 +260,7 @@ def main():
                 for rank0_threads, key in arrangements:
                     n = 34 if per_thread == 0 else per_thread * ((ranks - 1) * threads + rank0_threads)
                     chunks, cell = efficiency(n, ranks, threads, cost, rank0_threads, key)
-                    cells.append(f"[{n}] {chunks}, {cell}" if key == "evaluating" and rank0_threads == threads
-                                 else f"[{n}] {cell}")
+                    cells.append(f"[{n}] {chunks}, {cell}" if key == "evaluating" else f"[{n}] {cell}")
                 cells += ["-"] * (3 - len(cells))
                 out.append(f"| {name} | {ranks} x {threads} | {label} | " + " | ".join(cells) + " |")
     out += ["", "(met): every thread busy (N at least the threads evaluating) and an efficiency of 90 % or more, "
