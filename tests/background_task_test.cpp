@@ -95,3 +95,27 @@ TEST(BackgroundTask, IsIdleUntilATaskIsGivenAndOnceItHasEnded) {
   task.wait();
   EXPECT_TRUE(task.idle());
 }
+
+// A task given kOnRelease does not start until release(), wait() or the destructor starts
+// it; release() without such a task does nothing.
+TEST(BackgroundTask, AHeldTaskStartsAtReleaseOrWaitOrTheDestructor) {
+  std::atomic<int> runs{0};
+  BackgroundTask task;
+  task.release();  // nothing held: nothing happens
+  task.start([&] { runs.fetch_add(1); }, BackgroundTask::Start::kOnRelease);
+  std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  EXPECT_EQ(runs.load(), 0);  // held for 50 ms
+  EXPECT_FALSE(task.idle());
+  task.release();
+  for (int i = 0; i < 5000 && runs.load() == 0; ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  EXPECT_EQ(runs.load(), 1);  // released: ran without a wait()
+  task.start([&] { runs.fetch_add(1); }, BackgroundTask::Start::kOnRelease);
+  task.wait();  // releases it
+  EXPECT_EQ(runs.load(), 2);
+  {
+    BackgroundTask last;
+    last.start([&] { runs.fetch_add(1); }, BackgroundTask::Start::kOnRelease);
+  }
+  EXPECT_EQ(runs.load(), 3);
+}

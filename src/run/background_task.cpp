@@ -20,16 +20,27 @@ BackgroundTask::~BackgroundTask() {
   thread_.join();
 }
 
-void BackgroundTask::start(std::function<void()> task) {
+void BackgroundTask::start(std::function<void()> task, Start when) {
   wait();
   {
     const std::lock_guard<std::mutex> lock(mutex_);
     task_ = std::move(task);
+    held_ = when == Start::kOnRelease;
+  }
+  if (when == Start::kNow) wake_.notify_all();
+}
+
+void BackgroundTask::release() {
+  {
+    const std::lock_guard<std::mutex> lock(mutex_);
+    if (!held_) return;
+    held_ = false;
   }
   wake_.notify_all();
 }
 
 void BackgroundTask::wait() {
+  release();
   std::unique_lock<std::mutex> lock(mutex_);
   done_.wait(lock, [&] { return !task_; });
   if (failure_) std::rethrow_exception(std::exchange(failure_, nullptr));
@@ -50,7 +61,7 @@ void BackgroundTask::loop(Scheduling scheduling) {
   for (;;) {
     {
       std::unique_lock<std::mutex> lock(mutex_);
-      wake_.wait(lock, [&] { return stopping_ || task_; });
+      wake_.wait(lock, [&] { return stopping_ || (task_ && !held_); });
       if (!task_) return;  // stopping, nothing in hand
     }
     // Called outside the lock: start() waits for it to end before replacing it, and the

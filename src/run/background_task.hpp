@@ -29,10 +29,20 @@ class BackgroundTask {
   BackgroundTask(const BackgroundTask&) = delete;
   BackgroundTask& operator=(const BackgroundTask&) = delete;
 
+  // When a task given starts. kOnRelease: at release() (or wait(), or the destructor), so
+  // that the thread that gave it keeps its core until then. For the run's writer on rank 0
+  // of a cluster run: woken as the generation ends, even a SCHED_BATCH writer now and then
+  // took rank 0's core for 0.5-1 ms (the rest of its slice) before the next batch was sent;
+  // it is released once the batch is dispatched.
+  enum class Start { kNow, kOnRelease };
+
   // Waits for the task given before, then gives `task` to the thread and returns. When the
   // task before threw, rethrows that (as wait()) and `task` is not started.
-  void start(std::function<void()> task);
-  // Returns once the last task given has ended; rethrows the exception it ended with (once).
+  void start(std::function<void()> task, Start when = Start::kNow);
+  // Starts a task given with Start::kOnRelease; does nothing otherwise.
+  void release();
+  // Releases the last task given, returns once it has ended; rethrows the exception it ended
+  // with (once).
   void wait();
   // True when no task is in hand (the last one given has ended).
   bool idle();
@@ -43,6 +53,7 @@ class BackgroundTask {
   std::mutex mutex_;
   std::condition_variable wake_, done_;
   std::function<void()> task_;  // set from start() until the task has ended (run in place)
+  bool held_ = false;           // task_ waits for release()
   std::exception_ptr failure_;
   bool stopping_ = false;
   std::thread thread_;  // last: started once the members above exist

@@ -13,7 +13,6 @@
 #include "flapir/run/cluster.hpp"
 
 #include <sched.h>
-#include <time.h>
 
 #include <algorithm>
 #include <chrono>
@@ -188,13 +187,6 @@ class PollSleep {
   std::chrono::steady_clock::time_point last_ = std::chrono::steady_clock::now();
 };
 
-// The CPU time this thread has used, in seconds.
-double thread_cpu_seconds() {
-  timespec t{};
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
-  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
-}
-
 std::string host_name() {
   char name[MPI_MAX_PROCESSOR_NAME];
   int length = 0;
@@ -228,9 +220,10 @@ class ClusterEvaluator final : public opt::Evaluator {
  public:
   ClusterEvaluator(Cluster& cluster, const opt::Problem& problem, int threads,
                    int requested_threads, const std::string& run_dir,
-                   const std::string& config_hash)
+                   const std::string& config_hash, std::function<void()> on_dispatched)
       : cluster_(cluster),
         problem_(problem),
+        on_dispatched_(std::move(on_dispatched)),
         local_(threads > 0 ? std::make_unique<opt::BatchEvaluator>(problem, threads) : nullptr),
         threads_(static_cast<std::size_t>(cluster.size()), 0),
         awaiting_first_(threads_.size(), false),
@@ -262,7 +255,6 @@ class ClusterEvaluator final : public opt::Evaluator {
     };
     std::string failure;
     int outstanding = 0;
-    const double cpu_started = thread_cpu_seconds();
     try {
       std::fill(awaiting_first_.begin(), awaiting_first_.end(), true);
       for (int round = 0; round < kChunksInFlight; ++round)
@@ -274,8 +266,8 @@ class ClusterEvaluator final : public opt::Evaluator {
       failure = e.what();
     }
     stats.dispatch_seconds += seconds_since(started);
-    stats.dispatch_cpu_seconds += thread_cpu_seconds() - cpu_started;
     if (local_) runner_.start([this, &out, &times] { evaluate_local_chunks(out, times); });
+    if (on_dispatched_) on_dispatched_();
     PollSleep poll;
     Message m;
     while (outstanding > 0 && failure.empty()) {
@@ -284,7 +276,6 @@ class ClusterEvaluator final : public opt::Evaluator {
         poll.sleep(runner_.idle());  // spinning once the runner's core is free (always without one)
         continue;
       }
-      const double cpu_polled = thread_cpu_seconds();
       poll.reset();
       stats.bytes_received += static_cast<long long>(m.bytes.size());
       try {
@@ -313,7 +304,6 @@ class ClusterEvaluator final : public opt::Evaluator {
         failure = e.what();
       }
       stats.dispatch_seconds += seconds_since(polled);  // the receive, the unpacking, the next send
-      stats.dispatch_cpu_seconds += thread_cpu_seconds() - cpu_polled;
     }
     runner_.wait();  // it holds pointers into this batch until it has left it
     xs_ = nullptr;
@@ -478,6 +468,7 @@ class ClusterEvaluator final : public opt::Evaluator {
 
   Cluster& cluster_;
   const opt::Problem& problem_;
+  const std::function<void()> on_dispatched_;   // called once each batch's first chunks are out
   std::unique_ptr<opt::BatchEvaluator> local_;  // rank 0's threads; null when it only dispatches
   std::vector<int> threads_;  // per rank
   int total_threads_ = 0;
@@ -508,10 +499,13 @@ Cluster::~Cluster() {
 }
 
 std::unique_ptr<opt::Evaluator> Cluster::evaluator(const opt::Problem& problem, int threads,
-                                                   int requested_threads, const std::string& run_dir,
-                                                   const std::string& config_hash) {
+                                                   int requested_threads,
+                                                   const std::string& run_dir,
+                                                   const std::string& config_hash,
+                                                   std::function<void()> on_dispatched) {
   if (size_ == 1) return std::make_unique<opt::BatchEvaluator>(problem, threads);
-  return std::make_unique<ClusterEvaluator>(*this, problem, threads, requested_threads, run_dir, config_hash);
+  return std::make_unique<ClusterEvaluator>(*this, problem, threads, requested_threads, run_dir,
+                                            config_hash, std::move(on_dispatched));
 }
 
 int Cluster::serve() {
@@ -592,7 +586,8 @@ Cluster::Cluster(int*, char***, std::atomic<int>* stop_signal) : stop_signal_(st
 Cluster::~Cluster() = default;
 
 std::unique_ptr<opt::Evaluator> Cluster::evaluator(const opt::Problem& problem, int threads, int,
-                                                   const std::string&, const std::string&) {
+                                                   const std::string&, const std::string&,
+                                                   std::function<void()>) {
   return std::make_unique<opt::BatchEvaluator>(problem, threads);
 }
 

@@ -372,8 +372,13 @@ class Session {
                             ? options_.rank0_threads
                             : evaluation_threads(options_.threads, cfg.threads);
     if (options_.cluster) {
-      evaluator_ = options_.cluster->evaluator(files_.problem(), threads, options_.threads, dir_.string(),
-                                               files_.config_hash());
+      // The writer of each generation starts once the next batch is dispatched (see
+      // commit_generation()).
+      evaluator_ =
+          options_.cluster->evaluator(files_.problem(), threads, options_.threads, dir_.string(),
+                                      files_.config_hash(), [this] { writer_.release(); });
+      writer_start_ = options_.cluster->size() > 1 ? BackgroundTask::Start::kOnRelease
+                                                   : BackgroundTask::Start::kNow;
       if (!options_.cluster->layout().empty()) say("evaluating on " + options_.cluster->layout());
     } else {
       evaluator_ = std::make_unique<opt::BatchEvaluator>(files_.problem(), threads);
@@ -410,7 +415,9 @@ class Session {
   };
 
   // Reports a generation's progress (here, so that a stop it asks for comes before the next
-  // generation) and hands its logs, checkpoint and (at durable points) results to the writer.
+  // generation) and hands its logs, checkpoint and (at durable points) results to the writer,
+  // which starts on them at once or, on rank 0 of a cluster run, once the next batch is
+  // dispatched.
   void commit_generation(opt::GenerationRecord record) {
     const double now = elapsed();
     ck_.wall_time_s = wall_before_ + now;
@@ -426,7 +433,8 @@ class Session {
     report_progress(generation->stats, static_cast<double>(session_evaluations_) / std::max(now, 1e-9));
     settle_files();
     written_ = ck_;  // assigned over the last copy, reusing its vectors' memory
-    writer_.start([this, generation, durable] { write_generation(written_, *generation, durable); });
+    writer_.start([this, generation, durable] { write_generation(written_, *generation, durable); },
+                  writer_start_);
   }
 
   // On the writer: the files of generation `c` (its log sizes set here, which settle_files()
@@ -561,6 +569,9 @@ class Session {
   Checkpoint written_;  // the writer's copy of the generation it writes (and the logs' sizes after it)
   // After what it writes with: it ends first.
   BackgroundTask writer_{BackgroundTask::Scheduling::kBatch};
+  // kOnRelease on rank 0 of a cluster run: the writer waits until the next batch's first
+  // chunks are sent (or until the files are settled), not to delay them.
+  BackgroundTask::Start writer_start_ = BackgroundTask::Start::kNow;
   std::chrono::steady_clock::time_point started_;
   double wall_before_ = 0.0, last_durable_ = -1e300;
   long long session_evaluations_ = 0;

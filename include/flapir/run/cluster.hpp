@@ -33,6 +33,7 @@
 #pragma once
 
 #include <atomic>
+#include <functional>
 #include <memory>
 #include <string>
 
@@ -51,10 +52,10 @@ struct ClusterStatistics {
   double batch_seconds = 0.0;     // wall time inside batches
   double between_batches_seconds = 0.0;  // from the end of each batch to the start of the next
                                          // (rank 0's own work: the DE step, logs, checkpoint)
-  double dispatch_seconds = 0.0;  // of which rank 0's main thread spent sending chunks and
-                                  // receiving and unpacking results (not waiting)
-  double dispatch_cpu_seconds = 0.0;  // the CPU time of that (less than dispatch_seconds when
-                                      // the thread was preempted meanwhile)
+  double dispatch_seconds = 0.0;         // of which rank 0's main thread spent sending chunks and
+                                         // receiving and unpacking results (not waiting; wall time,
+                                  // by the steady clock: the thread's CPU clock cost 1.6 us a
+                                  // reading here, two per message, more than a message's work)
   long long first_chunks = 0;              // each worker's first chunk of each batch
   double first_round_trip_seconds = 0.0;   // over them: from sending to receiving the results,
                                            // less the evaluations' own time (the polls' delays)
@@ -87,10 +88,13 @@ class Cluster {
   // evaluate everything, rank 0 only dispatches). `requested_threads` is
   // the --threads option (0: none), which each worker applies as rank 0 did. Throws
   // std::runtime_error naming the rank and host when a worker cannot read the run or sees
-  // different run files (`config_hash` differs).
+  // different run files (`config_hash` differs). With workers, `on_dispatched` (may be
+  // empty) is called on rank 0's main thread in every batch once its first chunks are sent;
+  // in a cluster of one, never.
   std::unique_ptr<opt::Evaluator> evaluator(const opt::Problem& problem, int threads,
                                             int requested_threads, const std::string& run_dir,
-                                            const std::string& config_hash);
+                                            const std::string& config_hash,
+                                            std::function<void()> on_dispatched = {});
 
   // Workers: serves rank 0 (start, work) until it ends the job; returns the exit code it sent.
   int serve();
