@@ -76,7 +76,8 @@ def measure(label, command, run_dir, cores):
     status = (run_dir / "status.yaml").read_text()
     evaluations = int(re.search(r"\bevaluations: (\d+)", status).group(1))
     stats = re.search(r"cluster: (\d+) designs in (\d+) batches over (\d+) ranks \((\d+) by the workers, in (\d+) "
-                      r"chunks\); rank 0 sent (\d+) and received (\d+) bytes .*; ([\d.]+) s between batches; "
+                      r"chunks\); rank 0 sent (\d+) and received (\d+) bytes .*; ([\d.]+) s between batches \(([\d.]+) s of it after "
+                      r"the first batch\); "
                       r"batches ([\d.]+) s, of which "
                       r"dispatching ([\d.]+) s; ([\d.]+) us per first chunk's round trip "
                       r"beyond its evaluations, then ([\d.]+) us of waiting per chunk", done.stderr)
@@ -87,61 +88,86 @@ def measure(label, command, run_dir, cores):
     if stats:
         keys = ["designs", "batches", "ranks", "remote", "chunks", "sent", "received"]
         row.update({k: int(v) for k, v in zip(keys, stats.groups()[:7])})
-        row["between_s"], row["batch_s"], row["dispatch_s"] = (float(stats.group(i)) for i in (8, 9, 10))
-        row["first_round_trip_s"], row["wait_s"] = 1e-6 * float(stats.group(11)), 1e-6 * float(stats.group(12))
+        row["between_s"], row["first_between_s"], row["batch_s"], row["dispatch_s"] = (
+            float(stats.group(i)) for i in (8, 9, 10, 11))
+        row["first_round_trip_s"], row["wait_s"] = 1e-6 * float(stats.group(12)), 1e-6 * float(stats.group(13))
     return row
 
 
-def schedule(n, ranks, threads, cost, wait, rank0_threads):
+def schedule(n, ranks, threads, cost, rank0_threads, tau, latency, wait):
     """One batch of n designs of `cost` seconds on `ranks` ranks of `threads` threads (rank 0:
-    `rank0_threads`, possibly none) as src/run/cluster.cpp spreads it: the chunk rule, a second
-    chunk in flight per worker while designs remain for every thread (each further chunk
-    started `wait` after the one before), rank 0 taking its own as its runner frees. Returns the
-    chunks sent to workers and the time the last rank ends."""
+    `rank0_threads`, possibly none), simulated event by event as src/run/cluster.cpp runs it.
+    Rank 0's main thread is one server that does one thing at a time, each taking `tau`:
+    it sends every worker its first chunk, then a second one while designs remain for every
+    thread, starts its runner on its own chunks, then handles each worker's results in the
+    order they arrive (a receive) and answers with the worker's next chunk (a send) while
+    designs remain. A chunk reaches its worker `latency` / 2 after its send and results
+    reach rank 0 `latency` / 2 after the chunk ends (`latency`: a first chunk's round trip
+    beyond its evaluation, the polls and the network); a worker whose next chunk is already
+    there starts it `wait` after finishing the one before. The chunk rule is the code's:
+    the rank's share of the threads of the remaining designs, halved, rounded up to whole
+    rounds of its threads. Returns the chunks sent to workers and the time the batch ends
+    (the last results handled and rank 0's runner done)."""
     total, remaining, messages = (ranks - 1) * threads + rank0_threads, n, 0
 
-    def take(worker):
-        nonlocal remaining, messages
-        t = threads if worker else rank0_threads
+    def take(t):
+        nonlocal remaining
         if remaining == 0 or t == 0:
             return 0
         share = -(-remaining * t // (2 * total))
         count = min(remaining, -(-share // t) * t)
         remaining -= count
-        messages += 1 if worker else 0
         return count
 
-    queued = {r: [] for r in range(1, ranks)}  # a worker's chunks sent, the one in hand first
+    clock = 0.0  # rank 0's main thread: when it is next free
+    events = []  # (time, order, kind, rank, count): a chunk arriving at a worker or results at rank 0
+    order = 0
+
+    def send(r, count):
+        nonlocal clock, messages, order
+        clock += tau
+        messages += 1
+        heapq.heappush(events, (clock + latency / 2, order, "chunk", r, count))
+        order += 1
+
     for r in range(1, ranks):
-        count = take(True)
+        count = take(threads)
         if count:
-            queued[r].append(count)
+            send(r, count)
     for r in range(1, ranks):  # a second chunk in flight while designs remain for every thread
-        if queued[r] and remaining >= total:
-            queued[r].append(take(True))
-    busy, last = [], 0.0  # (end of the chunk in hand, rank)
-    first = take(False)
-    if first:
-        heapq.heappush(busy, (math.ceil(first / rank0_threads) * cost, 0))
-    for r in range(1, ranks):
-        if queued[r]:
-            heapq.heappush(busy, (math.ceil(queued[r][0] / threads) * cost, r))
-    while busy:
-        now, r = heapq.heappop(busy)
-        last = max(last, now)
-        if r == 0:
-            count = take(False)
+        if remaining >= total:
+            send(r, take(threads))
+    free_at = {r: 0.0 for r in range(1, ranks)}  # when each worker finishes what it has
+    in_hand = {r: 0 for r in range(1, ranks)}  # chunks sent to it and not yet answered
+    for _, _, _, r, _ in events:
+        in_hand[r] += 1
+    runner_end = clock  # rank 0's runner takes a chunk whenever its threads are free
+    if rank0_threads:
+        heapq.heappush(events, (clock, order, "runner", 0, 0))
+        order += 1
+    while events:
+        at, _, kind, r, count = heapq.heappop(events)
+        if kind == "runner":
+            count = take(rank0_threads)
             if count:
-                heapq.heappush(busy, (now + math.ceil(count / rank0_threads) * cost, 0))
+                runner_end = at + math.ceil(count / rank0_threads) * cost
+                heapq.heappush(events, (runner_end, order, "runner", 0, 0))
+                order += 1
             continue
-        queued[r].pop(0)
-        if not queued[r] or remaining >= total:
-            count = take(True)
+        if kind == "chunk":  # evaluated after what the worker has in hand
+            begin = at if free_at[r] <= at else free_at[r] + wait
+            free_at[r] = begin + math.ceil(count / threads) * cost
+            heapq.heappush(events, (free_at[r] + latency / 2, order, "results", r, 0))
+            order += 1
+            continue
+        clock = max(clock, at) + tau  # the receive and unpacking
+        in_hand[r] -= 1
+        if in_hand[r] == 0 or remaining >= total:
+            count = take(threads)
             if count:
-                queued[r].append(count)
-        if queued[r]:
-            heapq.heappush(busy, (now + wait + math.ceil(queued[r][0] / threads) * cost, r))
-    return messages, last
+                send(r, count)
+                in_hand[r] += 1
+    return messages, max(clock, runner_end)
 
 
 def main():
@@ -188,9 +214,10 @@ def main():
     base = rows[0]["wall"]
     t = base / rows[0]["evaluations"]  # one design, one thread (with the serial part: an upper bound)
     two = rows[3]
-    sigma = two["between_s"] / (two["batches"] - 1)
+    # per generation, leaving out the interval after the first batch (the session's one-off setup)
+    sigma = (two["between_s"] - two["first_between_s"]) / (two["batches"] - 2)
     big = rows[5]
-    sigma_big = big["between_s"] / (big["batches"] - 1)
+    sigma_big = (big["between_s"] - big["first_between_s"]) / (big["batches"] - 2)
     # sigma(N) = sigma_0 + sigma_1 N through the two runs' mean batch sizes
     n_small, n_big = two["designs"] / two["batches"], big["designs"] / big["batches"]
     sigma_1 = max(0.0, (sigma_big - sigma) / (n_big - n_small))
@@ -244,8 +271,8 @@ def main():
         """The chunks sent and the cell: the efficiency, marked (idle threads) when N is below
         the threads evaluating, (met) when every thread is busy and it is >= 90 %."""
         tau, latency, wait = costs[key]
-        chunks, makespan = schedule(n, ranks, threads, cost, wait, rank0_threads)
-        t_gen = sigma_0 + sigma_1 * n + makespan + latency + NETWORK_ROUND_TRIP_S + 2 * chunks * tau
+        chunks, batch = schedule(n, ranks, threads, cost, rank0_threads, tau, latency + NETWORK_ROUND_TRIP_S, wait)
+        t_gen = sigma_0 + sigma_1 * n + batch
         e = n * cost / (ranks * threads) / t_gen
         idle = n < (ranks - 1) * threads + rank0_threads
         return chunks, f"{100 * e:.0f} %" + (" (idle threads)" if idle else " (met)" if e >= 0.9 else "")

@@ -182,12 +182,13 @@ void print_cluster_statistics(const flapir::run::Cluster& cluster) {
       stderr,
       "cluster: %lld designs in %lld batches over %d ranks (%lld by the workers, in %lld chunks); "
       "rank 0 sent %lld and received %lld bytes (%.0f per design, %.0f per batch); %.4f s between "
-      "batches; batches %.3f s, of which dispatching %.4f s; %.1f us per first chunk's round trip "
-      "beyond its evaluations, then %.1f us of waiting per chunk\n",
+      "batches (%.4f s of it after the first batch); batches %.3f s, of which dispatching %.4f s; "
+      "%.1f us per first chunk's round trip beyond its evaluations, then %.1f us of waiting per "
+      "chunk\n",
       s.designs, s.batches, cluster.size(), s.designs_remote, s.chunks, s.bytes_sent,
       s.bytes_received, bytes / static_cast<double>(s.designs),
-      bytes / static_cast<double>(s.batches), s.between_batches_seconds, s.batch_seconds,
-      s.dispatch_seconds,
+      bytes / static_cast<double>(s.batches), s.between_batches_seconds, s.first_between_seconds,
+      s.batch_seconds, s.dispatch_seconds,
       s.first_chunks > 0 ? 1e6 * s.first_round_trip_seconds / static_cast<double>(s.first_chunks)
                          : 0.0,
       s.chunks > s.first_chunks

@@ -241,8 +241,12 @@ class ClusterEvaluator final : public opt::Evaluator {
     const std::lock_guard<std::mutex> one_batch(serial_);
     const auto started = std::chrono::steady_clock::now();
     ClusterStatistics& stats = cluster_.statistics_;
-    if (stats.batches > 0)
-      stats.between_batches_seconds += std::chrono::duration<double>(started - last_batch_end_).count();
+    if (batches_ > 0) {
+      const double between = std::chrono::duration<double>(started - last_batch_end_).count();
+      stats.between_batches_seconds += between;
+      if (batches_ == 1) stats.first_between_seconds += between;
+    }
+    ++batches_;
     std::vector<opt::Evaluation> out(xs.size());
     std::vector<double> times(xs.size(), 0.0);
     {
@@ -475,6 +479,7 @@ class ClusterEvaluator final : public opt::Evaluator {
   mutable std::vector<bool> awaiting_first_;  // per rank: no result of this batch has come yet
   mutable std::vector<std::chrono::steady_clock::time_point> sent_at_;  // per rank: its first chunk's sending
   mutable std::chrono::steady_clock::time_point last_batch_end_;
+  mutable long long batches_ = 0;  // evaluated by this evaluator (one session)
   mutable std::vector<std::deque<std::vector<char>>> work_in_flight_;  // per rank: its chunks' messages
   mutable std::mutex serial_;  // one batch at a time
   mutable std::mutex mutex_;   // guards the batch's designs and the next one to take

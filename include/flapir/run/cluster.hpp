@@ -52,6 +52,9 @@ struct ClusterStatistics {
   double batch_seconds = 0.0;     // wall time inside batches
   double between_batches_seconds = 0.0;  // from the end of each batch to the start of the next
                                          // (rank 0's own work: the DE step, logs, checkpoint)
+  double first_between_seconds = 0.0;    // of which after a session's first batch (its one-off
+                                         // setup: the first copy of a generation for the
+                                         // writer allocates; about 3 ms at 1024 designs)
   double dispatch_seconds = 0.0;         // of which rank 0's main thread spent sending chunks and
                                          // receiving and unpacking results (not waiting; wall time,
                                   // by the steady clock: the thread's CPU clock cost 1.6 us a
