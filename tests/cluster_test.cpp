@@ -81,8 +81,10 @@ TEST(Cluster, ThreeRanksGiveTheResultsOfOneProcess) {
   const CommandResult r = flapir_on_ranks(3, "optimize " + file + " -o " + ranks.string() + " --threads 2");
   ASSERT_EQ(r.code, 0) << r.err;
   expect_same_results(one, ranks);
-  EXPECT_NE(r.err.find("evaluating on 3 MPI ranks on 1 host, 6 evaluation threads (per rank: 2, 2, 2)"),
-            std::string::npos) << r.err;
+  EXPECT_NE(
+      r.err.find("evaluating on 3 MPI ranks on 1 host, 6 evaluation threads (per rank: 3 x 2)"),
+      std::string::npos)
+      << r.err;
   EXPECT_GT(designs_by_workers(r.err), 0) << r.err;
   EXPECT_EQ(occurrences(r.out, "wrote "), 1) << r.out;  // rank 0 alone speaks
 }
@@ -111,6 +113,63 @@ TEST(Cluster, ADispatchingRankZeroGivesTheResultsOfOneProcess) {
   ASSERT_EQ(more.code, 0) << more.err;
   ASSERT_EQ(flapir("resume " + one.string() + " --generations 2").code, 0);
   expect_same_results(one, ranks);
+}
+
+// Node groups forced on one host (--node-leaders on): rank 1 leads ranks 2 and 3 and spreads
+// the chunks rank 0 gives it over them; the results are one process's, with rank 0
+// evaluating and with rank 0 dispatching only, and a run stopped by SIGUSR1 mid-run under
+// them resumes in one process to the uninterrupted result.
+TEST(Cluster, NodeLeadersGiveTheResultsOfOneProcessAndStopCleanly) {
+  const std::string file = small_run(8, 12);
+  const fs::path one = scratch_directory() / "one", led = scratch_directory() / "led",
+                 dispatched = scratch_directory() / "dispatched";
+  ASSERT_EQ(flapir("optimize " + file + " -o " + one.string() + " --threads 1").code, 0);
+  const CommandResult r = flapir_on_ranks(
+      4, "optimize " + file + " -o " + led.string() + " --threads 1 --node-leaders on");
+  ASSERT_EQ(r.code, 0) << r.err;
+  expect_same_results(one, led);
+  EXPECT_NE(
+      r.err.find("evaluating on 4 MPI ranks on 1 host, 4 evaluation threads (per rank: 4 x 1); "
+                 "node leaders, each spreading its node's chunks: 1"),
+      std::string::npos)
+      << r.err;
+  const CommandResult d =
+      flapir_on_ranks(4, "optimize " + file + " -o " + dispatched.string() +
+                             " --threads 1 --rank0-threads 0 --node-leaders on");
+  ASSERT_EQ(d.code, 0) << d.err;
+  expect_same_results(one, dispatched);
+  std::smatch designs;
+  ASSERT_TRUE(std::regex_search(d.err, designs, std::regex("cluster: (\\d+) designs")));
+  EXPECT_EQ(designs_by_workers(d.err), std::stoll(designs[1])) << d.err;  // all through the leader
+
+  const std::string longer = default_run(40);
+  const fs::path whole = scratch_directory() / "whole", run = scratch_directory() / "run";
+  ASSERT_EQ(flapir("optimize " + longer + " -o " + whole.string()).code, 0);
+  const int status = run_then_signal(
+      mpirun(4, {"optimize", longer, "-o", run.string(), "--threads", "1", "--node-leaders", "on"}),
+      run, 5, SIGUSR1);
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 128 + SIGUSR1);
+  const CommandResult rest = flapir("resume " + run.string());
+  ASSERT_EQ(rest.code, 0) << rest.err;
+  expect_same_results(whole, run);
+}
+
+// By default (--node-leaders auto) the workers are grouped beyond 64 of them: 66 ranks on this
+// host make one group of 65 under rank 1, with one process's results.
+TEST(Cluster, MoreThanSixtyFourWorkersAreGroupedByNode) {
+  const std::string file = small_run(8, 12);
+  const fs::path one = scratch_directory() / "one", many = scratch_directory() / "many";
+  ASSERT_EQ(flapir("optimize " + file + " -o " + one.string() + " --threads 1").code, 0);
+  const CommandResult r =
+      flapir_on_ranks(66, "optimize " + file + " -o " + many.string() + " --threads 1");
+  ASSERT_EQ(r.code, 0) << r.err;
+  expect_same_results(one, many);
+  EXPECT_NE(
+      r.err.find("evaluating on 66 MPI ranks on 1 host, 66 evaluation threads (per rank: 66 x 1); "
+                 "node leaders, each spreading its node's chunks: 1"),
+      std::string::npos)
+      << r.err;
 }
 
 TEST(Cluster, AParetoRunOnTwoRanksGivesTheResultsOfOneProcess) {

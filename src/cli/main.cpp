@@ -226,6 +226,10 @@ int main(int argc, char** argv) {
   const char* rank0_help =
       "rank 0's own evaluation threads (default: as --threads); 0 (under mpirun): rank 0 "
       "only dispatches (best with one core per rank; with C cores per rank, C - 1 leaves it one)";
+  std::string node_leaders = "auto";
+  const char* node_leaders_help =
+      "under mpirun: group the workers by node, each group's lowest rank spreading the group's "
+      "chunks over it (auto: with more than 64 workers)";
   bool overwrite = false, use_previous = false;
   CLI::App* optimize = app.add_subcommand("optimize", "launch an optimisation run from a YAML run file");
   optimize->add_option("config", run_file, "run file (YAML)")->required();
@@ -233,6 +237,9 @@ int main(int argc, char** argv) {
   optimize->add_option("--threads", threads, "evaluation threads per process (default: the run file's, else the CPUs it may use)")
       ->check(CLI::Range(1, 1024));
   optimize->add_option("--rank0-threads", rank0_threads, rank0_help)->check(CLI::Range(0, 1024));
+  optimize->add_option("--node-leaders", node_leaders, node_leaders_help)
+      ->check(CLI::IsMember({"auto", "on", "off"}))
+      ->capture_default_str();
   optimize->add_flag("--overwrite", overwrite, "replace an existing run directory");
   CLI::App* resume = app.add_subcommand("resume", "continue a stopped, killed or finished run");
   resume->add_option("run_dir", run_dir, "run directory")->required();
@@ -241,6 +248,9 @@ int main(int argc, char** argv) {
   resume->add_option("--threads", threads, "evaluation threads per process (default: the run file's, else the CPUs it may use)")
       ->check(CLI::Range(1, 1024));
   resume->add_option("--rank0-threads", rank0_threads, rank0_help)->check(CLI::Range(0, 1024));
+  resume->add_option("--node-leaders", node_leaders, node_leaders_help)
+      ->check(CLI::IsMember({"auto", "on", "off"}))
+      ->capture_default_str();
   resume->add_flag("--use-previous-checkpoint", use_previous,
                    "resume from checkpoint.prev (when the latest checkpoint is damaged)");
   int point = -1;
@@ -265,6 +275,9 @@ int main(int argc, char** argv) {
     install_stop_handlers();
     return cluster->serve();
   }
+  cluster->set_grouping(node_leaders == "on"    ? flapir::run::Cluster::Grouping::kByNode
+                        : node_leaders == "off" ? flapir::run::Cluster::Grouping::kNone
+                                                : flapir::run::Cluster::Grouping::kAuto);
   const int code = exit_code_of([&]() -> int {
     if (*simulate) return run_simulate(config, out_dir, max_memory_mib, max_output_mib);
     if (*optimize) {

@@ -1,7 +1,8 @@
 // The cluster of an MPI job (see cluster.hpp): joining it, the workers' serve loop and rank
-// 0's evaluator that spreads each batch over the ranks. Only the main thread of a process
-// calls MPI (MPI_THREAD_FUNNELED); rank 0 evaluates its own chunks on a runner thread of its
-// own meanwhile (none with --rank0-threads 0). Waiting polls (MPI_Iprobe), since Open MPI's
+// 0's evaluator that spreads each batch over the ranks (a ChunkDispatcher, which a node
+// leader also has over its group). Only the main thread of a process calls MPI
+// (MPI_THREAD_FUNNELED); a dispatcher's process evaluates its own chunks on a runner thread
+// meanwhile (none on rank 0 with --rank0-threads 0). Waiting polls (MPI_Iprobe), since Open MPI's
 // blocking receive spins a core for as long as it waits: rank 0 sleeps between polls (at most
 // kMaxPollSleep) while its runner evaluates and spins once the runner is idle (always, when it
 // has none); a worker spins for kWorkerSpin after each message it sent or received, then
@@ -21,7 +22,9 @@
 #include <cstring>
 #include <deque>
 #include <filesystem>
+#include <map>
 #include <mutex>
+#include <optional>
 #include <set>
 #include <stdexcept>
 #include <thread>
@@ -76,7 +79,10 @@ constexpr int kChunksInFlight = 2;
 // longer than this had left the worker sleeping at every batch's end.)
 constexpr auto kWorkerSpin = std::chrono::microseconds(2000);
 
-enum Tag : int { kStart = 1, kReady, kFailed, kWork, kResult, kStopRequest, kEnd };
+enum Tag : int { kStart = 1, kReady, kFailed, kWork, kResult, kStopRequest, kEnd, kLead };
+// With Cluster::Grouping::kAuto, workers are grouped by node beyond this many: rank 0
+// handles two messages per chunk, each about 1.5 us of its time (see the README's model).
+constexpr int kMostWorkersUngrouped = 64;
 
 // A message's bytes, written field by field (the ranks run the same binary on the same
 // architecture: values travel as their bytes, doubles bit for bit).
@@ -147,11 +153,12 @@ void send(int destination, Tag tag, const Packer& packer, long long* bytes_sent 
   if (bytes_sent) *bytes_sent += static_cast<long long>(b.size());
 }
 
-// Receives a message from `source` (MPI_ANY_SOURCE: any) if one has arrived.
-bool receive_if_any(int source, Message* m) {
+// Receives a message from `source` (MPI_ANY_SOURCE: any) with `tag` (MPI_ANY_TAG: any) if
+// one has arrived.
+bool receive_if_any(int source, Message* m, int tag = MPI_ANY_TAG) {
   int arrived = 0;
   MPI_Status status;
-  MPI_Iprobe(source, MPI_ANY_TAG, MPI_COMM_WORLD, &arrived, &status);
+  MPI_Iprobe(source, tag, MPI_COMM_WORLD, &arrived, &status);
   if (!arrived) return false;
   int count = 0;
   MPI_Get_count(&status, MPI_BYTE, &count);
@@ -195,11 +202,14 @@ std::string host_name() {
 }
 
 // The results of designs [first, first + n) of a chunk, as a result message, with how long
-// the worker had waited for the chunk since it sent its previous results.
+// the worker had waited for the chunk since it sent its previous results and how long it took
+// to evaluate it (wall time).
 Packer result_message(std::uint64_t first, const std::vector<opt::Evaluation>& results,
-                      const std::vector<double>& seconds, double waited_seconds) {
+                      const std::vector<double>& seconds, double waited_seconds,
+                      double evaluating_seconds) {
   Packer p;
   p.put(waited_seconds);
+  p.put(evaluating_seconds);
   p.put(first);
   p.put(static_cast<std::uint64_t>(results.size()));
   for (std::size_t i = 0; i < results.size(); ++i) {
@@ -214,39 +224,52 @@ Packer result_message(std::uint64_t first, const std::vector<opt::Evaluation>& r
 
 }  // namespace
 
-// Rank 0's evaluator: each batch is cut into chunks taken by the idle ranks (the workers by
-// message, rank 0 by its runner thread when it has threads) until none is left.
-class ClusterEvaluator final : public opt::Evaluator {
+// One rank a dispatcher talks to: its world rank and the threads it evaluates a chunk on
+// (a node leader: its node's workers' threads together).
+struct DispatchTarget {
+  int rank = 0;
+  int threads = 0;
+};
+
+// Spreads each batch it is given over its targets (chunks by message) and this process's own
+// threads (a runner thread taking chunks from the same batch) until none is left: the guided
+// self-scheduling of cluster.hpp. Rank 0 has one over the workers it talks to (node leaders
+// and workers outside a group); a node leader has one over the other workers of its node.
+// Only the calling thread uses MPI.
+class ChunkDispatcher {
  public:
-  ClusterEvaluator(Cluster& cluster, const opt::Problem& problem, int threads,
-                   int requested_threads, const std::string& run_dir,
-                   const std::string& config_hash, std::function<void()> on_dispatched)
-      : cluster_(cluster),
-        problem_(problem),
+  // `local`: this process's evaluator (null: it evaluates nothing, only dispatches).
+  // `stats`: where the batches' figures add up (rank 0's; a leader's own are not reported).
+  // `on_message`: called on any message other than results during a batch (rank 0: stop
+  // requests); null when only results are received (a leader).
+  ChunkDispatcher(std::vector<DispatchTarget> targets, std::unique_ptr<opt::BatchEvaluator> local,
+                  int local_threads, int world_size, ClusterStatistics* stats,
+                  std::function<void(const Message&)> on_message,
+                  std::function<void()> on_dispatched)
+      : targets_(std::move(targets)),
+        local_(std::move(local)),
+        local_threads_(local_ ? local_threads : 0),
+        stats_(stats),
+        on_message_(std::move(on_message)),
         on_dispatched_(std::move(on_dispatched)),
-        local_(threads > 0 ? std::make_unique<opt::BatchEvaluator>(problem, threads) : nullptr),
-        threads_(static_cast<std::size_t>(cluster.size()), 0),
-        awaiting_first_(threads_.size(), false),
-        sent_at_(threads_.size()),
-        work_in_flight_(threads_.size()) {
-    threads_[0] = threads;
-    start_workers(requested_threads, run_dir, config_hash);
-    for (int t : threads_) total_threads_ += t;
+        index_of_(static_cast<std::size_t>(world_size), -1),
+        awaiting_first_(targets_.size(), false),
+        sent_at_(targets_.size()),
+        work_in_flight_(targets_.size()) {
+    total_threads_ = local_threads_;
+    for (std::size_t i = 0; i < targets_.size(); ++i) {
+      index_of_[static_cast<std::size_t>(targets_[i].rank)] = static_cast<int>(i);
+      total_threads_ += targets_[i].threads;
+    }
   }
 
-  const opt::Problem& problem() const override { return problem_; }
-
+  // The evaluations of `xs` in order (and each one's evaluation time in `seconds` when not
+  // null), whichever rank evaluated them. Throws std::runtime_error on a malformed or
+  // unexpected message, or what `on_message` throws, once every chunk sent has come back
+  // or the failure ends the wait.
   std::vector<opt::Evaluation> evaluate(const std::vector<std::vector<double>>& xs,
-                                        std::vector<double>* seconds) const override {
-    const std::lock_guard<std::mutex> one_batch(serial_);
+                                        std::vector<double>* seconds) {
     const auto started = std::chrono::steady_clock::now();
-    ClusterStatistics& stats = cluster_.statistics_;
-    if (batches_ > 0) {
-      const double between = std::chrono::duration<double>(started - last_batch_end_).count();
-      stats.between_batches_seconds += between;
-      if (batches_ == 1) stats.first_between_seconds += between;
-    }
-    ++batches_;
     std::vector<opt::Evaluation> out(xs.size());
     std::vector<double> times(xs.size(), 0.0);
     {
@@ -262,124 +285,68 @@ class ClusterEvaluator final : public opt::Evaluator {
     try {
       std::fill(awaiting_first_.begin(), awaiting_first_.end(), true);
       for (int round = 0; round < kChunksInFlight; ++round)
-        for (int w = 1; w < cluster_.size(); ++w) {
-          if (round == 0) sent_at_[static_cast<std::size_t>(w)] = std::chrono::steady_clock::now();
+        for (std::size_t w = 0; w < targets_.size(); ++w) {
+          if (round == 0) sent_at_[w] = std::chrono::steady_clock::now();
           outstanding += send_chunk(w) ? 1 : 0;
         }
     } catch (const std::exception& e) {
       failure = e.what();
     }
-    stats.dispatch_seconds += seconds_since(started);
+    stats_->dispatch_seconds += seconds_since(started);
     if (local_) runner_.start([this, &out, &times] { evaluate_local_chunks(out, times); });
     if (on_dispatched_) on_dispatched_();
     PollSleep poll;
     Message m;
+    // A leader listens for results only: what rank 0 sends it meanwhile waits for its serve loop.
+    const int tag = on_message_ ? MPI_ANY_TAG : kResult;
     while (outstanding > 0 && failure.empty()) {
       const auto polled = std::chrono::steady_clock::now();
-      if (!receive_if_any(MPI_ANY_SOURCE, &m)) {
+      if (!receive_if_any(MPI_ANY_SOURCE, &m, tag)) {
         poll.sleep(runner_.idle());  // spinning once the runner's core is free (always without one)
         continue;
       }
       poll.reset();
-      stats.bytes_received += static_cast<long long>(m.bytes.size());
+      stats_->bytes_received += static_cast<long long>(m.bytes.size());
       try {
         if (m.tag == kResult) {
           --outstanding;
+          const int index = index_of_[static_cast<std::size_t>(m.source)];
+          if (index < 0)
+            throw std::runtime_error("rank " + std::to_string(m.source) +
+                                     " sent results it was not given");
+          const auto w = static_cast<std::size_t>(index);
           const StoredChunk chunk = store_results(m, out, times);
-          const auto source = static_cast<std::size_t>(m.source);
-          work_in_flight_[source].pop_front();
-          if (awaiting_first_[source]) {
-            double evaluating = 0.0;
-            for (std::size_t i = chunk.first; i < chunk.first + chunk.count; ++i) evaluating += times[i];
-            stats.first_round_trip_seconds += seconds_since(sent_at_[source]) - evaluating;
-            ++stats.first_chunks;
-            awaiting_first_[source] = false;
+          work_in_flight_[w].pop_front();
+          if (awaiting_first_[w]) {
+            stats_->first_round_trip_seconds +=
+                seconds_since(sent_at_[w]) - chunk.evaluating_seconds;
+            ++stats_->first_chunks;
+            awaiting_first_[w] = false;
           } else {
-            stats.worker_wait_seconds += chunk.waited_seconds;
+            stats_->worker_wait_seconds += chunk.waited_seconds;
           }
-          outstanding += send_chunk(m.source) ? 1 : 0;
-        } else if (m.tag == kStopRequest) {
-          note_stop_request(m);
+          outstanding += send_chunk(w) ? 1 : 0;
         } else {
-          throw std::runtime_error("rank " + std::to_string(m.source) + " sent an unexpected message (tag " +
-                                   std::to_string(m.tag) + ") during a batch");
+          on_message_(m);
         }
       } catch (const std::exception& e) {
         failure = e.what();
       }
-      stats.dispatch_seconds += seconds_since(polled);  // the receive, the unpacking, the next send
+      stats_->dispatch_seconds +=
+          seconds_since(polled);  // the receive, the unpacking, the next send
     }
     runner_.wait();  // it holds pointers into this batch until it has left it
     xs_ = nullptr;
     if (!failure.empty()) throw std::runtime_error(failure);
-    while (receive_if_any(MPI_ANY_SOURCE, &m)) {  // stop requests sent since the last result
-      stats.bytes_received += static_cast<long long>(m.bytes.size());
-      if (m.tag != kStopRequest)
-        throw std::runtime_error("rank " + std::to_string(m.source) + " sent an unexpected message between batches");
-      note_stop_request(m);
-    }
-    ++stats.batches;
-    stats.designs += static_cast<long long>(xs.size());
-    stats.batch_seconds += seconds_since(started);
-    last_batch_end_ = std::chrono::steady_clock::now();
     if (seconds) *seconds = std::move(times);
     return out;
   }
 
  private:
-  // Sends `start` to every worker and waits for all their answers.
-  void start_workers(int requested_threads, const std::string& run_dir, const std::string& config_hash) {
-    Packer start;
-    start.put_text(std::filesystem::absolute(run_dir).string());
-    start.put_text(config_hash);
-    start.put(static_cast<std::int32_t>(requested_threads));
-    ClusterStatistics& stats = cluster_.statistics_;
-    for (int w = 1; w < cluster_.size(); ++w) send(w, kStart, start, &stats.bytes_sent);
-    std::string failures;
-    std::set<std::string> hosts = {host_name()};
-    int answers = 0;
-    PollSleep poll;
-    Message m;
-    while (answers < cluster_.size() - 1) {
-      if (!receive_if_any(MPI_ANY_SOURCE, &m)) {
-        poll.sleep();
-        continue;
-      }
-      poll.reset();
-      stats.bytes_received += static_cast<long long>(m.bytes.size());
-      Unpacker in(m.bytes);
-      if (m.tag == kReady) {
-        threads_[static_cast<std::size_t>(m.source)] = in.get<std::int32_t>();
-        hosts.insert(in.get_text());
-        ++answers;
-      } else if (m.tag == kFailed) {
-        const std::string host = in.get_text();
-        failures += "\n  rank " + std::to_string(m.source) + " on " + host + ": " + in.get_text();
-        ++answers;
-      } else if (m.tag == kStopRequest) {
-        note_stop_request(m);
-      }
-    }
-    if (!failures.empty())
-      throw std::runtime_error("workers could not join the run (the run directory must be on a filesystem "
-                               "every node sees):" + failures);
-    std::string per_rank;
-    int total = 0;
-    for (std::size_t r = 0; r < threads_.size(); ++r) {
-      if (r > 0) per_rank += ", ";
-      per_rank += std::to_string(threads_[r]);
-      total += threads_[r];
-    }
-    cluster_.layout_ = std::to_string(cluster_.size()) + " MPI ranks on " +
-                       std::to_string(hosts.size()) + (hosts.size() == 1 ? " host, " : " hosts, ") +
-                       std::to_string(total) + " evaluation threads (per rank: " + per_rank + ")" +
-                       (threads_[0] == 0 ? "; rank 0 dispatches only" : "");
-  }
-
   // The next chunk for a rank with `threads` threads: [first, first + count), count 0 when
   // the batch is taken; a multiple of `threads` designs while that many remain (the rank
   // evaluates a chunk on its threads at once). Called with mutex_ held.
-  std::pair<std::size_t, std::size_t> take_chunk(int threads) const {
+  std::pair<std::size_t, std::size_t> take_chunk(int threads) {
     const std::size_t remaining = xs_->size() - next_;
     if (remaining == 0) return {next_, 0};
     const auto t = static_cast<std::size_t>(threads), total = static_cast<std::size_t>(total_threads_);
@@ -390,16 +357,16 @@ class ClusterEvaluator final : public opt::Evaluator {
     return {first, count};
   }
 
-  // Sends worker `w` its next chunk; false when none was sent: the batch is taken, or `w`
-  // has a chunk in flight and fewer designs remain than the cluster has threads (queued behind
-  // a busy worker they could keep another rank idle).
-  bool send_chunk(int w) const {
+  // Sends target `w` its next chunk; false when none was sent: the batch is taken, or `w`
+  // has a chunk in flight and fewer designs remain than the dispatcher has threads (queued
+  // behind a busy worker they could keep another rank idle).
+  bool send_chunk(std::size_t w) {
     std::pair<std::size_t, std::size_t> chunk;
     {
       const std::lock_guard<std::mutex> lock(mutex_);
-      const bool busy = !work_in_flight_[static_cast<std::size_t>(w)].empty();
+      const bool busy = !work_in_flight_[w].empty();
       if (busy && xs_->size() - next_ < static_cast<std::size_t>(total_threads_)) return false;
-      chunk = take_chunk(threads_[static_cast<std::size_t>(w)]);
+      chunk = take_chunk(targets_[w].threads);
     }
     if (chunk.second == 0) return false;
     Packer work;
@@ -409,27 +376,29 @@ class ClusterEvaluator final : public opt::Evaluator {
     // Sent without waiting (a large chunk waits for its worker to finish the one before); the
     // buffer is kept until the chunk's results arrive, which says the send is complete
     // (MPI_Request_free, MPI 3.1 section 3.7.3).
-    std::deque<std::vector<char>>& queued = work_in_flight_[static_cast<std::size_t>(w)];
+    std::deque<std::vector<char>>& queued = work_in_flight_[w];
     queued.push_back(work.take());
     MPI_Request request;
-    MPI_Isend(queued.back().data(), static_cast<int>(queued.back().size()), MPI_BYTE, w, kWork, MPI_COMM_WORLD,
-              &request);
+    MPI_Isend(queued.back().data(), static_cast<int>(queued.back().size()), MPI_BYTE,
+              targets_[w].rank, kWork, MPI_COMM_WORLD, &request);
     MPI_Request_free(&request);
-    cluster_.statistics_.bytes_sent += static_cast<long long>(queued.back().size());
-    ++cluster_.statistics_.chunks;
-    cluster_.statistics_.designs_remote += static_cast<long long>(chunk.second);
+    stats_->bytes_sent += static_cast<long long>(queued.back().size());
+    ++stats_->chunks;
+    stats_->designs_remote += static_cast<long long>(chunk.second);
     return true;
   }
 
   struct StoredChunk {
     std::size_t first = 0, count = 0;
-    double waited_seconds = 0.0;  // by the worker, for the chunk
+    double waited_seconds = 0.0;      // by the worker, for the chunk
+    double evaluating_seconds = 0.0;  // the worker's wall time on it
   };
 
   // Places a result message's evaluations at their indices.
-  StoredChunk store_results(const Message& m, std::vector<opt::Evaluation>& out, std::vector<double>& times) const {
+  static StoredChunk store_results(const Message& m, std::vector<opt::Evaluation>& out,
+                                   std::vector<double>& times) {
     Unpacker in(m.bytes);
-    const auto waited = in.get<double>();
+    const auto waited = in.get<double>(), evaluating = in.get<double>();
     const auto first = in.get<std::uint64_t>(), count = in.get<std::uint64_t>();
     if (first + count > out.size()) throw std::runtime_error("a result message beyond its batch");
     for (std::uint64_t i = first; i < first + count; ++i) {
@@ -440,23 +409,17 @@ class ClusterEvaluator final : public opt::Evaluator {
       e.constraints = in.get_doubles();
       e.failure = in.get_text();
     }
-    return {first, count, waited};
+    return {first, count, waited, evaluating};
   }
 
-  void note_stop_request(const Message& m) const {
-    Unpacker in(m.bytes);
-    int expected = 0;
-    cluster_.stop_signal_->compare_exchange_strong(expected, in.get<std::int32_t>());
-  }
-
-  // Rank 0's share of the batch in flight, on the runner (it calls no MPI): chunks until
-  // none is left, their results placed in `out` and `times`.
-  void evaluate_local_chunks(std::vector<opt::Evaluation>& out, std::vector<double>& times) const {
+  // This process's share of the batch in flight, on the runner (it calls no MPI): chunks
+  // until none is left, their results placed in `out` and `times`.
+  void evaluate_local_chunks(std::vector<opt::Evaluation>& out, std::vector<double>& times) {
     for (;;) {
       std::pair<std::size_t, std::size_t> chunk;
       {
         const std::lock_guard<std::mutex> lock(mutex_);
-        chunk = take_chunk(threads_[0]);
+        chunk = take_chunk(local_threads_);
       }
       if (chunk.second == 0) return;
       const auto begin = xs_->begin() + static_cast<std::ptrdiff_t>(chunk.first);
@@ -470,22 +433,200 @@ class ClusterEvaluator final : public opt::Evaluator {
     }
   }
 
+  const std::vector<DispatchTarget> targets_;
+  const std::unique_ptr<opt::BatchEvaluator> local_;
+  const int local_threads_;
+  int total_threads_ = 0;
+  ClusterStatistics* const stats_;
+  const std::function<void(const Message&)> on_message_;
+  const std::function<void()> on_dispatched_;  // called once each batch's first chunks are out
+  std::vector<int> index_of_;                  // per world rank: its index in targets_, or -1
+  std::vector<bool> awaiting_first_;           // per target: no result of this batch has come yet
+  std::vector<std::chrono::steady_clock::time_point>
+      sent_at_;  // per target: its first chunk's sending
+  std::vector<std::deque<std::vector<char>>> work_in_flight_;  // per target: its chunks' messages
+  std::mutex mutex_;  // guards the batch's designs and the next one to take (the runner takes too)
+  const std::vector<std::vector<double>>* xs_ = nullptr;
+  std::size_t next_ = 0;           // the first design not yet taken
+  detail::BackgroundTask runner_;  // this process's share of each batch; last: it ends first
+};
+
+// Rank 0's evaluator: starts the workers on the run, forms the node groups, and spreads each
+// batch with a ChunkDispatcher over the workers it talks to and its own threads.
+class ClusterEvaluator final : public opt::Evaluator {
+ public:
+  ClusterEvaluator(Cluster& cluster, const opt::Problem& problem, int threads,
+                   int requested_threads, const std::string& run_dir,
+                   const std::string& config_hash, std::function<void()> on_dispatched)
+      : cluster_(cluster), problem_(problem) {
+    std::vector<int> threads_per_rank(static_cast<std::size_t>(cluster.size()), 0);
+    std::vector<std::string> hosts(threads_per_rank.size());
+    threads_per_rank[0] = threads;
+    hosts[0] = host_name();
+    start_workers(requested_threads, run_dir, config_hash, threads_per_rank, hosts);
+    std::vector<DispatchTarget> targets = form_groups(threads_per_rank, hosts);
+    dispatcher_.emplace(
+        std::move(targets),
+        threads > 0 ? std::make_unique<opt::BatchEvaluator>(problem, threads) : nullptr, threads,
+        cluster.size(), &cluster.statistics_, [this](const Message& m) { on_message(m); },
+        std::move(on_dispatched));
+  }
+
+  const opt::Problem& problem() const override { return problem_; }
+
+  std::vector<opt::Evaluation> evaluate(const std::vector<std::vector<double>>& xs,
+                                        std::vector<double>* seconds) const override {
+    const std::lock_guard<std::mutex> one_batch(serial_);
+    const auto started = std::chrono::steady_clock::now();
+    ClusterStatistics& stats = cluster_.statistics_;
+    if (batches_ > 0) {
+      const double between = std::chrono::duration<double>(started - last_batch_end_).count();
+      stats.between_batches_seconds += between;
+      if (batches_ == 1) stats.first_between_seconds += between;
+    }
+    ++batches_;
+    std::vector<opt::Evaluation> out = dispatcher_->evaluate(xs, seconds);
+    Message m;
+    while (receive_if_any(MPI_ANY_SOURCE, &m)) {  // stop requests sent since the last result
+      stats.bytes_received += static_cast<long long>(m.bytes.size());
+      if (m.tag != kStopRequest)
+        throw std::runtime_error("rank " + std::to_string(m.source) +
+                                 " sent an unexpected message between batches");
+      note_stop_request(m);
+    }
+    ++stats.batches;
+    stats.designs += static_cast<long long>(xs.size());
+    stats.batch_seconds +=
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+    last_batch_end_ = std::chrono::steady_clock::now();
+    return out;
+  }
+
+ private:
+  // Sends `start` to every worker and waits for all their answers: each one's threads and
+  // host (`threads_per_rank`, `hosts`, indexed by rank).
+  void start_workers(int requested_threads, const std::string& run_dir,
+                     const std::string& config_hash, std::vector<int>& threads_per_rank,
+                     std::vector<std::string>& hosts) {
+    Packer start;
+    start.put_text(std::filesystem::absolute(run_dir).string());
+    start.put_text(config_hash);
+    start.put(static_cast<std::int32_t>(requested_threads));
+    ClusterStatistics& stats = cluster_.statistics_;
+    for (int w = 1; w < cluster_.size(); ++w) send(w, kStart, start, &stats.bytes_sent);
+    std::string failures;
+    int answers = 0;
+    PollSleep poll;
+    Message m;
+    while (answers < cluster_.size() - 1) {
+      if (!receive_if_any(MPI_ANY_SOURCE, &m)) {
+        poll.sleep();
+        continue;
+      }
+      poll.reset();
+      stats.bytes_received += static_cast<long long>(m.bytes.size());
+      Unpacker in(m.bytes);
+      if (m.tag == kReady) {
+        threads_per_rank[static_cast<std::size_t>(m.source)] = in.get<std::int32_t>();
+        hosts[static_cast<std::size_t>(m.source)] = in.get_text();
+        ++answers;
+      } else if (m.tag == kFailed) {
+        const std::string host = in.get_text();
+        failures += "\n  rank " + std::to_string(m.source) + " on " + host + ": " + in.get_text();
+        ++answers;
+      } else if (m.tag == kStopRequest) {
+        note_stop_request(m);
+      }
+    }
+    if (!failures.empty())
+      throw std::runtime_error(
+          "workers could not join the run (the run directory must be on a filesystem "
+          "every node sees):" +
+          failures);
+  }
+
+  // The workers rank 0 talks to. With node groups (Cluster::Grouping), the workers of each
+  // host with two or more of them are one group: its lowest rank leads it (a lead message
+  // gives it the others and their threads) and takes the group's chunks, which it spreads
+  // over them; rank 0 talks to the leaders and to the workers alone on their host. Sets the
+  // layout.
+  std::vector<DispatchTarget> form_groups(const std::vector<int>& threads_per_rank,
+                                          const std::vector<std::string>& hosts) {
+    const int workers = cluster_.size() - 1;
+    const bool grouped =
+        cluster_.grouping_ == Cluster::Grouping::kByNode ||
+        (cluster_.grouping_ == Cluster::Grouping::kAuto && workers > kMostWorkersUngrouped);
+    std::map<std::string, std::vector<int>> by_host;  // worker ranks, ascending
+    for (int w = 1; w < cluster_.size(); ++w)
+      by_host[hosts[static_cast<std::size_t>(w)]].push_back(w);
+    std::vector<DispatchTarget> targets;
+    int leaders = 0;
+    for (int w = 1; w < cluster_.size(); ++w) {
+      const std::vector<int>& group = by_host[hosts[static_cast<std::size_t>(w)]];
+      if (!grouped || group.size() == 1) {
+        targets.push_back({w, threads_per_rank[static_cast<std::size_t>(w)]});
+        continue;
+      }
+      if (group.front() != w) continue;  // a member: its leader takes its chunks
+      Packer lead;
+      lead.put(static_cast<std::uint32_t>(group.size() - 1));
+      int group_threads = threads_per_rank[static_cast<std::size_t>(w)];
+      for (std::size_t k = 1; k < group.size(); ++k) {
+        const int t = threads_per_rank[static_cast<std::size_t>(group[k])];
+        lead.put(static_cast<std::int32_t>(group[k]));
+        lead.put(static_cast<std::int32_t>(t));
+        group_threads += t;
+      }
+      send(w, kLead, lead, &cluster_.statistics_.bytes_sent);
+      targets.push_back({w, group_threads});
+      ++leaders;
+    }
+    std::set<std::string> distinct(hosts.begin(), hosts.end());
+    // Per rank, runs of three or more equal counts as "N x T".
+    std::string per_rank;
+    int total = 0;
+    for (std::size_t r = 0; r < threads_per_rank.size();) {
+      std::size_t run = 1;
+      while (r + run < threads_per_rank.size() && threads_per_rank[r + run] == threads_per_rank[r])
+        ++run;
+      const std::string t = std::to_string(threads_per_rank[r]);
+      for (std::size_t k = 0; k < (run >= 3 ? 1 : run); ++k)
+        per_rank +=
+            (per_rank.empty() ? "" : ", ") + (run >= 3 ? std::to_string(run) + " x " + t : t);
+      total += threads_per_rank[r] * static_cast<int>(run);
+      r += run;
+    }
+    cluster_.layout_ =
+        std::to_string(cluster_.size()) + " MPI ranks on " + std::to_string(distinct.size()) +
+        (distinct.size() == 1 ? " host, " : " hosts, ") + std::to_string(total) +
+        " evaluation threads (per rank: " + per_rank + ")" +
+        (threads_per_rank[0] == 0 ? "; rank 0 dispatches only" : "") +
+        (leaders > 0
+             ? "; node leaders, each spreading its node's chunks: " + std::to_string(leaders)
+             : "");
+    return targets;
+  }
+
+  void on_message(const Message& m) const {
+    if (m.tag != kStopRequest)
+      throw std::runtime_error("rank " + std::to_string(m.source) +
+                               " sent an unexpected message (tag " + std::to_string(m.tag) +
+                               ") during a batch");
+    note_stop_request(m);
+  }
+
+  void note_stop_request(const Message& m) const {
+    Unpacker in(m.bytes);
+    int expected = 0;
+    cluster_.stop_signal_->compare_exchange_strong(expected, in.get<std::int32_t>());
+  }
+
   Cluster& cluster_;
   const opt::Problem& problem_;
-  const std::function<void()> on_dispatched_;   // called once each batch's first chunks are out
-  std::unique_ptr<opt::BatchEvaluator> local_;  // rank 0's threads; null when it only dispatches
-  std::vector<int> threads_;  // per rank
-  int total_threads_ = 0;
-  mutable std::vector<bool> awaiting_first_;  // per rank: no result of this batch has come yet
-  mutable std::vector<std::chrono::steady_clock::time_point> sent_at_;  // per rank: its first chunk's sending
+  mutable std::optional<ChunkDispatcher> dispatcher_;
+  mutable std::mutex serial_;  // one batch at a time
   mutable std::chrono::steady_clock::time_point last_batch_end_;
   mutable long long batches_ = 0;  // evaluated by this evaluator (one session)
-  mutable std::vector<std::deque<std::vector<char>>> work_in_flight_;  // per rank: its chunks' messages
-  mutable std::mutex serial_;  // one batch at a time
-  mutable std::mutex mutex_;   // guards the batch's designs and the next one to take
-  mutable const std::vector<std::vector<double>>* xs_ = nullptr;
-  mutable std::size_t next_ = 0;  // the first design not yet taken
-  mutable detail::BackgroundTask runner_;  // rank 0's share of each batch; last: it ends first
 };
 
 Cluster::Cluster(int* argc, char*** argv, std::atomic<int>* stop_signal) : stop_signal_(stop_signal) {
@@ -515,11 +656,16 @@ std::unique_ptr<opt::Evaluator> Cluster::evaluator(const opt::Problem& problem, 
 
 int Cluster::serve() {
   std::unique_ptr<detail::RunFiles> files;
-  std::unique_ptr<opt::BatchEvaluator> evaluator;  // over files->problem(); destroyed first
+  // Over files->problem(), destroyed first: this worker's threads, and as a node leader the
+  // dispatcher over its group that holds them instead.
+  std::unique_ptr<opt::BatchEvaluator> evaluator;
+  ClusterStatistics group_statistics;  // a leader's own figures: not reported
+  std::optional<ChunkDispatcher> group;
+  int threads = 0;
   bool forwarded = false;
   PollSleep poll(kWorkerSpin);
   Message m;
-  auto idle_since = std::chrono::steady_clock::now();  // when this worker last sent rank 0 anything
+  auto idle_since = std::chrono::steady_clock::now();  // when this worker last sent anything
   for (;;) {
     if (!forwarded && stop_signal_->load() != 0) {
       Packer stop;
@@ -527,7 +673,8 @@ int Cluster::serve() {
       send(0, kStopRequest, stop);
       forwarded = true;
     }
-    if (!receive_if_any(0, &m)) {
+    // From rank 0 (start, lead, work, end) or, for a group's member, work from its leader.
+    if (!receive_if_any(MPI_ANY_SOURCE, &m)) {
       poll.sleep();
       continue;
     }
@@ -538,11 +685,12 @@ int Cluster::serve() {
       const std::string dir = in.get_text(), hash = in.get_text();
       const int requested = in.get<std::int32_t>();
       try {
+        group.reset();
         evaluator.reset();
         files = std::make_unique<detail::RunFiles>(dir);
         if (files->config_hash() != hash)
           throw std::runtime_error(dir + "/run.yaml and base_design.yaml differ from rank 0's");
-        const int threads = evaluation_threads(requested, files->config().threads);
+        threads = evaluation_threads(requested, files->config().threads);
         evaluator = std::make_unique<opt::BatchEvaluator>(files->problem(), threads);
         Packer ready;
         ready.put(static_cast<std::int32_t>(threads));
@@ -556,14 +704,26 @@ int Cluster::serve() {
         failed.put_text(e.what());
         send(0, kFailed, failed);
       }
-    } else if (m.tag == kWork && evaluator) {
+    } else if (m.tag == kLead && evaluator) {
+      std::vector<DispatchTarget> members(in.get<std::uint32_t>());
+      for (DispatchTarget& member : members) {
+        member.rank = in.get<std::int32_t>();
+        member.threads = in.get<std::int32_t>();
+      }
+      group.emplace(std::move(members), std::move(evaluator), threads, size_, &group_statistics,
+                    nullptr, nullptr);
+    } else if (m.tag == kWork && (evaluator || group)) {
       const double waited = std::chrono::duration<double>(std::chrono::steady_clock::now() - idle_since).count();
       const auto first = in.get<std::uint64_t>(), count = in.get<std::uint64_t>();
       std::vector<std::vector<double>> xs(count);
       for (auto& x : xs) x = in.get_doubles();
       std::vector<double> seconds;
-      const std::vector<opt::Evaluation> results = evaluator->evaluate(xs, &seconds);
-      send(0, kResult, result_message(first, results, seconds, waited));
+      const auto evaluating_from = std::chrono::steady_clock::now();
+      const std::vector<opt::Evaluation> results =
+          group ? group->evaluate(xs, &seconds) : evaluator->evaluate(xs, &seconds);
+      const double evaluating =
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - evaluating_from).count();
+      send(m.source, kResult, result_message(first, results, seconds, waited, evaluating));
       poll.reset();  // the next chunk, or the next batch, follows soon
       idle_since = std::chrono::steady_clock::now();
     }

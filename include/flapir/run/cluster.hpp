@@ -14,9 +14,16 @@
 //          placed by index, so they do not depend on which rank evaluated which design), with
 //          how long it waited for the chunk. Rank 0 answers each result with the worker's
 //          next chunk (see below: a worker may have two in flight).
+//   lead   (node groups only) to the lowest worker rank of each host with two or more: the
+//          other workers of its host and their threads. It becomes their leader: it takes
+//          the chunks for the group's threads together from rank 0 and spreads each over
+//          itself and them as rank 0 spreads a batch (work messages from the leader, results
+//          back to it), then answers rank 0 with the whole chunk's results. Rank 0 then
+//          handles two messages per group chunk instead of two per worker chunk.
 //   end    the exit code every rank exits with.
 // A worker that receives SIGINT, SIGTERM, SIGUSR1 or SIGUSR2 forwards it to rank 0 as a stop
-// request; rank 0 stops the run after the generation in flight, as for its own signals.
+// request (a group's member too, directly); rank 0 stops the run after the generation in
+// flight, as for its own signals.
 //
 // Load balancing is dynamic (guided self-scheduling): each idle rank takes the next chunk of
 // the batch, sized to its share of the threads of the remaining designs, halved, and rounded
@@ -61,7 +68,9 @@ struct ClusterStatistics {
                                   // reading here, two per message, more than a message's work)
   long long first_chunks = 0;              // each worker's first chunk of each batch
   double first_round_trip_seconds = 0.0;   // over them: from sending to receiving the results,
-                                           // less the evaluations' own time (the polls' delays)
+                                           // less the worker's wall time on the chunk (the
+                                           // polls' delays at both ends; a node leader's
+                                           // spreading of the chunk is in its time)
   double worker_wait_seconds = 0.0;  // over the other chunks: their workers' idle time before
                                      // them, from sending the previous results to receiving
                                      // the chunk (zero when it had already arrived)
@@ -80,6 +89,13 @@ class Cluster {
   ~Cluster();
   Cluster(const Cluster&) = delete;
   Cluster& operator=(const Cluster&) = delete;
+
+  // Whether rank 0 groups the workers by node (the protocol's lead message): kAuto when there
+  // are more than 64 workers (where rank 0's messages start to limit the efficiency, by the
+  // README's model), kByNode always (hosts with two or more workers), kNone never.
+  enum class Grouping { kAuto, kByNode, kNone };
+  // Rank 0, before evaluator(): how the next evaluator groups the workers (kAuto until set).
+  void set_grouping(Grouping grouping) { grouping_ = grouping; }
 
   int rank() const { return rank_; }
   int size() const { return size_; }
@@ -116,6 +132,7 @@ class Cluster {
   int rank_ = 0, size_ = 1;
   bool joined_ = false;    // MPI_Init was called
   bool released_ = false;  // the end was sent
+  Grouping grouping_ = Grouping::kAuto;
   std::atomic<int>* stop_signal_;
   ClusterStatistics statistics_;
   std::string layout_;
