@@ -3,6 +3,8 @@
 // one process for any number of ranks and threads, a stop forwarded by mpirun, resumes on
 // other rank counts and without MPI, a lost rank, bad input answered once with exit 2 from
 // every rank, and the commands that run on rank 0 alone.
+#include "flapir/run/cluster.hpp"
+
 #include <gtest/gtest.h>
 #include <signal.h>
 #include <sys/wait.h>
@@ -155,9 +157,19 @@ TEST(Cluster, NodeLeadersGiveTheResultsOfOneProcessAndStopCleanly) {
   expect_same_results(whole, run);
 }
 
-// By default (--node-leaders auto) the workers are grouped beyond 64 of them: 66 ranks on this
-// host make one group of 65 under rank 1, with one process's results.
-TEST(Cluster, MoreThanSixtyFourWorkersAreGroupedByNode) {
+// --node-leaders auto groups beyond 512 workers (this host cannot start that many ranks; the
+// grouping itself is tested with --node-leaders on above); on and off regardless of the count.
+TEST(Cluster, AutoGroupsByNodeBeyond512Workers) {
+  using G = run::Cluster::Grouping;
+  EXPECT_FALSE(run::groups_by_node(G::kAuto, 1));
+  EXPECT_FALSE(run::groups_by_node(G::kAuto, 512));
+  EXPECT_TRUE(run::groups_by_node(G::kAuto, 513));
+  EXPECT_TRUE(run::groups_by_node(G::kByNode, 2));
+  EXPECT_FALSE(run::groups_by_node(G::kNone, 4095));
+}
+
+// 66 ranks under the default grouping: rank 0 talks to every worker, with one process's results.
+TEST(Cluster, SixtySixRanksGiveTheResultsOfOneProcess) {
   const std::string file = small_run(8, 12);
   const fs::path one = scratch_directory() / "one", many = scratch_directory() / "many";
   ASSERT_EQ(flapir("optimize " + file + " -o " + one.string() + " --threads 1").code, 0);
@@ -165,10 +177,9 @@ TEST(Cluster, MoreThanSixtyFourWorkersAreGroupedByNode) {
       flapir_on_ranks(66, "optimize " + file + " -o " + many.string() + " --threads 1");
   ASSERT_EQ(r.code, 0) << r.err;
   expect_same_results(one, many);
-  EXPECT_NE(
-      r.err.find("evaluating on 66 MPI ranks on 1 host, 66 evaluation threads (per rank: 66 x 1); "
-                 "node leaders, each spreading its node's chunks: 1"),
-      std::string::npos)
+  EXPECT_NE(r.err.find(
+                "evaluating on 66 MPI ranks on 1 host, 66 evaluation threads (per rank: 66 x 1)\n"),
+            std::string::npos)
       << r.err;
 }
 

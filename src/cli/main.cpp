@@ -229,7 +229,7 @@ int main(int argc, char** argv) {
   std::string node_leaders = "auto";
   const char* node_leaders_help =
       "under mpirun: group the workers by node, each group's lowest rank spreading the group's "
-      "chunks over it (auto: with more than 64 workers)";
+      "chunks over it (auto: with more than 512 workers)";
   bool overwrite = false, use_previous = false;
   CLI::App* optimize = app.add_subcommand("optimize", "launch an optimisation run from a YAML run file");
   optimize->add_option("config", run_file, "run file (YAML)")->required();

@@ -50,6 +50,11 @@ int evaluation_threads(int requested, int run_file_threads) {
   return static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
 }
 
+bool groups_by_node(Cluster::Grouping grouping, int workers) {
+  return grouping == Cluster::Grouping::kByNode ||
+         (grouping == Cluster::Grouping::kAuto && workers > kMostWorkersUngrouped);
+}
+
 namespace {
 
 // The value of the first of `names` set in the environment as a number; -1 when none is.
@@ -80,9 +85,6 @@ constexpr int kChunksInFlight = 2;
 constexpr auto kWorkerSpin = std::chrono::microseconds(2000);
 
 enum Tag : int { kStart = 1, kReady, kFailed, kWork, kResult, kStopRequest, kEnd, kLead };
-// With Cluster::Grouping::kAuto, workers are grouped by node beyond this many: rank 0
-// handles two messages per chunk, each about 1.5 us of its time (see the README's model).
-constexpr int kMostWorkersUngrouped = 64;
 
 // A message's bytes, written field by field (the ranks run the same binary on the same
 // architecture: values travel as their bytes, doubles bit for bit).
@@ -553,9 +555,7 @@ class ClusterEvaluator final : public opt::Evaluator {
   std::vector<DispatchTarget> form_groups(const std::vector<int>& threads_per_rank,
                                           const std::vector<std::string>& hosts) {
     const int workers = cluster_.size() - 1;
-    const bool grouped =
-        cluster_.grouping_ == Cluster::Grouping::kByNode ||
-        (cluster_.grouping_ == Cluster::Grouping::kAuto && workers > kMostWorkersUngrouped);
+    const bool grouped = groups_by_node(cluster_.grouping_, workers);
     std::map<std::string, std::vector<int>> by_host;  // worker ranks, ascending
     for (int w = 1; w < cluster_.size(); ++w)
       by_host[hosts[static_cast<std::size_t>(w)]].push_back(w);

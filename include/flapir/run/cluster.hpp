@@ -90,9 +90,8 @@ class Cluster {
   Cluster(const Cluster&) = delete;
   Cluster& operator=(const Cluster&) = delete;
 
-  // Whether rank 0 groups the workers by node (the protocol's lead message): kAuto when there
-  // are more than 64 workers (where rank 0's messages start to limit the efficiency, by the
-  // README's model), kByNode always (hosts with two or more workers), kNone never.
+  // Whether rank 0 groups the workers by node (the protocol's lead message): kAuto by
+  // groups_by_node(), kByNode always (hosts with two or more workers), kNone never.
   enum class Grouping { kAuto, kByNode, kNone };
   // Rank 0, before evaluator(): how the next evaluator groups the workers (kAuto until set).
   void set_grouping(Grouping grouping) { grouping_ = grouping; }
@@ -137,6 +136,15 @@ class Cluster {
   ClusterStatistics statistics_;
   std::string layout_;
 };
+
+// With Cluster::Grouping::kAuto, workers are grouped by node beyond this many. By the
+// README's model (10 ms designs, 32 one-thread ranks a node), rank 0 talking to every worker
+// is ahead up to 256 ranks (94-97 % against 91-94 %), behind from 1024 at one design per
+// thread (89 % against 91 %) and from 2048 at four (90 % against 92 %).
+inline constexpr int kMostWorkersUngrouped = 512;
+
+// Whether rank 0 groups `workers` worker ranks by node under `grouping`.
+bool groups_by_node(Cluster::Grouping grouping, int workers);
 
 // Threads this process evaluates on: `requested` (the --threads option) when > 0, else the
 // run file's evaluation.threads when > 0, else the CPUs this process may run on (its affinity
