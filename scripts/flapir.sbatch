@@ -19,6 +19,8 @@
 #   FLAPIR_RANK0_THREADS       rank 0's own evaluation threads (default: --cpus-per-task like the
 #                              others); --cpus-per-task - 1 leaves its dispatching thread a core,
 #                              0 makes it dispatch only (for one CPU per task; README "Cluster runs")
+#   FLAPIR_NODE_LEADERS        auto (default: on beyond 512 workers), on or off: the workers of a
+#                              node grouped under a leader (README "Cluster runs")
 # The resource lines below are an example; sbatch's own options override them.
 #SBATCH --job-name=flapir
 #SBATCH --nodes=2
@@ -38,13 +40,14 @@ read -r -a mpirun_args <<< "${FLAPIR_MPIRUN_ARGS:-}"
 requeues=${SLURM_RESTART_COUNT:-0}
 max_requeues=${FLAPIR_MAX_REQUEUES:-20}
 threads=${SLURM_CPUS_PER_TASK:-1}
-rank0=()
-[ -n "${FLAPIR_RANK0_THREADS:-}" ] && rank0=(--rank0-threads "$FLAPIR_RANK0_THREADS")
+placement=()
+[ -n "${FLAPIR_RANK0_THREADS:-}" ] && placement=(--rank0-threads "$FLAPIR_RANK0_THREADS")
+[ -n "${FLAPIR_NODE_LEADERS:-}" ] && placement+=(--node-leaders "$FLAPIR_NODE_LEADERS")
 
 if [ -e "$run_dir/run.yaml" ]; then
-  command=(resume "$run_dir" --threads "$threads" "${rank0[@]}")
+  command=(resume "$run_dir" --threads "$threads" "${placement[@]}")
 else
-  command=(optimize "$run_file" -o "$run_dir" --threads "$threads" "${rank0[@]}")
+  command=(optimize "$run_file" -o "$run_dir" --threads "$threads" "${placement[@]}")
 fi
 echo "flapir job $SLURM_JOB_ID (requeued $requeues times): ${command[*]} on $SLURM_NTASKS ranks x $threads threads"
 

@@ -54,7 +54,7 @@ struct ClusterStatistics {
   long long designs = 0;          // designs in them
   long long designs_remote = 0;   // of which evaluated by the workers
   long long chunks = 0;           // work messages sent (one per chunk)
-  long long bytes_sent = 0;       // by rank 0: start, work and end messages
+  long long bytes_sent = 0;       // by rank 0: start, lead, work and end messages
   long long bytes_received = 0;   // by rank 0: ready, result and stop messages
   double batch_seconds = 0.0;     // wall time inside batches
   double between_batches_seconds = 0.0;  // from the end of each batch to the start of the next
@@ -62,10 +62,10 @@ struct ClusterStatistics {
   double first_between_seconds = 0.0;    // of which after a session's first batch (its one-off
                                          // setup: the first copy of a generation for the
                                          // writer allocates; about 3 ms at 1024 designs)
-  double dispatch_seconds = 0.0;         // of which rank 0's main thread spent sending chunks and
-                                         // receiving and unpacking results (not waiting; wall time,
-                                  // by the steady clock: the thread's CPU clock cost 1.6 us a
-                                  // reading here, two per message, more than a message's work)
+  // Of the batches' time, what rank 0's main thread spent sending chunks and receiving and
+  // unpacking results (not waiting), by the steady clock (the thread's CPU clock cost 1.6 us
+  // a reading here, two per message, more than a message's work).
+  double dispatch_seconds = 0.0;
   long long first_chunks = 0;              // each worker's first chunk of each batch
   double first_round_trip_seconds = 0.0;   // over them: from sending to receiving the results,
                                            // less the worker's wall time on the chunk (the
@@ -138,9 +138,10 @@ class Cluster {
 };
 
 // With Cluster::Grouping::kAuto, workers are grouped by node beyond this many. By the
-// README's model (10 ms designs, 32 one-thread ranks a node), rank 0 talking to every worker
-// is ahead up to 256 ranks (94-97 % against 91-94 %), behind from 1024 at one design per
-// thread (89 % against 91 %) and from 2048 at four (90 % against 92 %).
+// README's model (10 ms designs, nodes of 32 one-thread ranks, rank 0 dispatching), rank 0
+// talking to every worker is ahead up to 256 ranks (96-98 % against 93-94 %); at 1024 it is
+// behind at one design per thread (90 % against 92 %) and ahead at four (94 % against 93 %);
+// from 2048 it is behind (84 % against 90 % at one per thread).
 inline constexpr int kMostWorkersUngrouped = 512;
 
 // Whether rank 0 groups `workers` worker ranks by node under `grouping`.
