@@ -23,8 +23,8 @@ evaluation, a further chunk started w after the one before. Arrangements of rank
 evaluating on T threads like every rank; dispatching only (its T cores evaluate nothing);
 evaluating on T - 1 threads (T > 1), its main thread having the last core, for which lambda,
 tau and w are taken from the dispatching run (an assumption: this machine has no core to
-spare for it); and, for one-thread ranks, dispatching to node leaders, each a dispatcher of
-its own over its node's ranks (leader_chunk()).
+spare for it); and, for one-thread ranks, dispatching to node leaders, each only a
+dispatcher over its node's other ranks (leader_chunk()).
 sigma(N): rank 0's own work per generation outside the batch (DE step, progress line, the
 generation handed to the writer; measured at the default study's batch sizes and at fixed
 populations of 256 and 1024; the first interval of each run, its one-off setup, left out),
@@ -185,14 +185,15 @@ def schedule(n, targets, local_threads, cost, tau, latency, wait):
 
 
 def leader_chunk(group_ranks, cost, tau, latency, wait):
-    """A node leader's time for a chunk: its own ChunkDispatcher over the other
-    `group_ranks` - 1 ranks of its node (one thread each), itself evaluating on its one thread."""
+    """A node leader's time for a chunk: its own ChunkDispatcher over the other `group_ranks`
+    - 1 ranks of its node (one thread each); a one-thread leader only dispatches (its threads
+    but one evaluate)."""
     members = [(1, plain_chunk(1, cost))] * (group_ranks - 1)
     memo = {}
 
     def chunk_time(count):
         if count not in memo:
-            memo[count] = schedule(count, members, 1, cost, tau, latency, wait)[1]
+            memo[count] = schedule(count, members, 0, cost, tau, latency, wait)[1]
         return memo[count]
     return chunk_time
 
@@ -283,7 +284,7 @@ def main():
             own = f"{100 * rows['one']['run_wall'] / r['run_wall'] / r['cores']:.0f} %"
         out.append(f"| {r['label']} | {r['wall']:.2f} ({r['range'][0]:.2f}-{r['range'][1]:.2f}) | {speedup} | {efficiency} "
                    f"| {r['run_wall']:.2f} | {own} | {per_design} | {per_gen} |")
-    tau_d, latency_e = costs["dispatching"][0], costs["evaluating"][1]
+    tau_d, latency_d = costs["dispatching"][0], costs["dispatching"][1]
     out += ["", "Efficiency per core: speed-up over one process on one thread, divided by the cores evaluating "
             "(at most 2 here; 1 with rank 0 dispatching, whose core is left out). The run's own clock (fitness.csv's wall_time_s at the last generation) leaves out "
             "the start (mpirun starting the ranks, MPI_Init, reading the run) and the end. Bytes: what rank 0 sent and received (design vectors out; objectives, "
@@ -301,9 +302,9 @@ def main():
                        "in flight)." for key, (tau, latency, wait) in costs.items())
             + f" Assumed network round trip between nodes L_net = {1e6 * NETWORK_ROUND_TRIP_S:.0f} us per chunk sent by rank 0. "
             f"Node leaders (nodes of {CORES_PER_NODE} one-thread ranks; rank 0's node: a group of the other "
-            f"{CORES_PER_NODE - 1}): rank 0 dispatching only, every leader evaluating on its thread while it spreads "
-            f"its group's chunks, with rank 0 evaluating's lambda ({1e6 * latency_e:.0f} us, its main thread shares a core "
-            f"with its runner) and the dispatching tau ({1e6 * tau_d:.1f} us) within the node. "
+            f"{CORES_PER_NODE - 1}): rank 0 dispatching only, and every leader too (a one-thread leader evaluates "
+            f"on its threads but one: none), with the dispatching lambda ({1e6 * latency_d:.0f} us) and tau "
+            f"({1e6 * tau_d:.1f} us) within the node. "
             "Efficiency counts every core of the job, rank 0's included.", "",
             "Each arrangement is shown at its own populations: 34 (the default study's), and one and four designs "
             "per thread that evaluates (N in brackets).", "",
@@ -330,10 +331,10 @@ def main():
                                                                             if threads > 1 else [])
             leaders = []  # one group per node of one-thread ranks
             if threads == 1 and ranks > CORES_PER_NODE:
-                tau_e, lat_e, w_e = costs["evaluating"]
+                _, lat_d, w_d = costs["dispatching"]
                 for node in range(ranks // CORES_PER_NODE):
                     size = CORES_PER_NODE - 1 if node == 0 else CORES_PER_NODE
-                    leaders.append((size, leader_chunk(size, cost, tau_d, lat_e, w_e)))
+                    leaders.append((size - 1, leader_chunk(size, cost, tau_d, lat_d, w_d)))
             for label, per_thread in (("34", 0), ("1 per thread", 1), ("4 per thread", 4)):
                 cells = []
                 for rank0_threads, key in arrangements:
@@ -342,7 +343,7 @@ def main():
                     cells.append(f"[{n}] {chunks}, {cell}" if key == "evaluating" else f"[{n}] {cell}")
                 cells += ["-"] * (3 - len(cells))
                 if leaders:
-                    n = 34 if per_thread == 0 else per_thread * (ranks - 1)
+                    n = 34 if per_thread == 0 else per_thread * sum(t for t, _ in leaders)
                     chunks, cell = efficiency(n, leaders, 0, ranks, cost, "dispatching")
                     cells.append(f"[{n}] {chunks}, {cell}")
                 else:

@@ -118,7 +118,8 @@ TEST(Cluster, ADispatchingRankZeroGivesTheResultsOfOneProcess) {
 }
 
 // Node groups forced on one host (--node-leaders on): rank 1 leads ranks 2 and 3 and spreads
-// the chunks rank 0 gives it over them; the results are one process's, with rank 0
+// the chunks rank 0 gives it over them (a one-thread leader only dispatches; with two threads
+// it evaluates on one); the results are one process's, with rank 0
 // evaluating and with rank 0 dispatching only, and a run stopped by SIGUSR1 mid-run under
 // them resumes in one process to the uninterrupted result.
 TEST(Cluster, NodeLeadersGiveTheResultsOfOneProcessAndStopCleanly) {
@@ -130,16 +131,21 @@ TEST(Cluster, NodeLeadersGiveTheResultsOfOneProcessAndStopCleanly) {
       4, "optimize " + file + " -o " + led.string() + " --threads 1 --node-leaders on");
   ASSERT_EQ(r.code, 0) << r.err;
   expect_same_results(one, led);
-  EXPECT_NE(
-      r.err.find("evaluating on 4 MPI ranks on 1 host, 4 evaluation threads (per rank: 4 x 1); "
-                 "node leaders, each spreading its node's chunks: 1"),
-      std::string::npos)
+  EXPECT_NE(r.err.find(
+                "evaluating on 4 MPI ranks on 1 host, 3 evaluation threads (per rank: 1, 0, 1, 1); "
+                "node leaders, each spreading its node's chunks: 1"),
+            std::string::npos)
       << r.err;
   const CommandResult d =
       flapir_on_ranks(4, "optimize " + file + " -o " + dispatched.string() +
-                             " --threads 1 --rank0-threads 0 --node-leaders on");
+                             " --threads 2 --rank0-threads 0 --node-leaders on");
   ASSERT_EQ(d.code, 0) << d.err;
   expect_same_results(one, dispatched);
+  EXPECT_NE(d.err.find(
+                "evaluating on 4 MPI ranks on 1 host, 5 evaluation threads (per rank: 0, 1, 2, 2); "
+                "rank 0 dispatches only; node leaders, each spreading its node's chunks: 1"),
+            std::string::npos)
+      << d.err;
   std::smatch designs;
   ASSERT_TRUE(std::regex_search(d.err, designs, std::regex("cluster: (\\d+) designs")));
   EXPECT_EQ(designs_by_workers(d.err), std::stoll(designs[1])) << d.err;  // all through the leader

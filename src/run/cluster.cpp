@@ -550,9 +550,9 @@ class ClusterEvaluator final : public opt::Evaluator {
   // The workers rank 0 talks to. With node groups (Cluster::Grouping), the workers of each
   // host with two or more of them are one group: its lowest rank leads it (a lead message
   // gives it the others and their threads) and takes the group's chunks, which it spreads
-  // over them; rank 0 talks to the leaders and to the workers alone on their host. Sets the
-  // layout.
-  std::vector<DispatchTarget> form_groups(const std::vector<int>& threads_per_rank,
+  // over them and its own threads but one; rank 0 talks to the leaders and to the workers
+  // alone on their host. Sets the layout (a leader's count: the threads it evaluates on).
+  std::vector<DispatchTarget> form_groups(std::vector<int> threads_per_rank,
                                           const std::vector<std::string>& hosts) {
     const int workers = cluster_.size() - 1;
     const bool grouped = groups_by_node(cluster_.grouping_, workers);
@@ -570,7 +570,9 @@ class ClusterEvaluator final : public opt::Evaluator {
       if (group.front() != w) continue;  // a member: its leader takes its chunks
       Packer lead;
       lead.put(static_cast<std::uint32_t>(group.size() - 1));
-      int group_threads = threads_per_rank[static_cast<std::size_t>(w)];
+      int& leader_threads = threads_per_rank[static_cast<std::size_t>(w)];
+      leader_threads = std::max(0, leader_threads - 1);  // its main thread keeps a core
+      int group_threads = leader_threads;
       for (std::size_t k = 1; k < group.size(); ++k) {
         const int t = threads_per_rank[static_cast<std::size_t>(group[k])];
         lead.put(static_cast<std::int32_t>(group[k]));
@@ -710,8 +712,14 @@ int Cluster::serve() {
         member.rank = in.get<std::int32_t>();
         member.threads = in.get<std::int32_t>();
       }
-      group.emplace(std::move(members), std::move(evaluator), threads, size_, &group_statistics,
-                    nullptr, nullptr);
+      // Its threads but one evaluate; its main thread, which dispatches, keeps the last core
+      // (as rank 0's does with --rank0-threads T - 1), so that it answers its group at once.
+      evaluator.reset();
+      const int own = threads - 1;
+      group.emplace(
+          std::move(members),
+          own > 0 ? std::make_unique<opt::BatchEvaluator>(files->problem(), own) : nullptr, own,
+          size_, &group_statistics, nullptr, nullptr);
     } else if (m.tag == kWork && (evaluator || group)) {
       const double waited = std::chrono::duration<double>(std::chrono::steady_clock::now() - idle_since).count();
       const auto first = in.get<std::uint64_t>(), count = in.get<std::uint64_t>();

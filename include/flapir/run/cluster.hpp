@@ -17,9 +17,11 @@
 //   lead   (node groups only) to the lowest worker rank of each host with two or more: the
 //          other workers of its host and their threads. It becomes their leader: it takes
 //          the chunks for the group's threads together from rank 0 and spreads each over
-//          itself and them as rank 0 spreads a batch (work messages from the leader, results
-//          back to it), then answers rank 0 with the whole chunk's results. Rank 0 then
-//          handles two messages per group chunk instead of two per worker chunk.
+//          them and its own threads but one (its main thread, dispatching, keeps a core; a
+//          one-thread leader only dispatches) as rank 0 spreads a batch (work messages from
+//          the leader, results back to it), then answers rank 0 with the whole chunk's
+//          results. Rank 0 then handles two messages per group chunk instead of two per
+//          worker chunk.
 //   end    the exit code every rank exits with.
 // A worker that receives SIGINT, SIGTERM, SIGUSR1 or SIGUSR2 forwards it to rank 0 as a stop
 // request (a group's member too, directly); rank 0 stops the run after the generation in
@@ -139,9 +141,8 @@ class Cluster {
 
 // With Cluster::Grouping::kAuto, workers are grouped by node beyond this many. By the
 // README's model (10 ms designs, nodes of 32 one-thread ranks, rank 0 dispatching), rank 0
-// talking to every worker is ahead up to 256 ranks (96-98 % against 93-94 %); at 1024 it is
-// behind at one design per thread (90 % against 92 %) and ahead at four (94 % against 93 %);
-// from 2048 it is behind (84 % against 90 % at one per thread).
+// talking to every worker is ahead up to 256 ranks (93-97 % against 91-94 %) and behind from
+// 1024 (86 % against 89 % at one design per thread, 79 % against 87 % at 2048).
 inline constexpr int kMostWorkersUngrouped = 512;
 
 // Whether rank 0 groups `workers` worker ranks by node under `grouping`.
