@@ -313,11 +313,10 @@ def main():
             "| rank 0 dispatching only, node leaders: N, chunks sent, efficiency |",
             "|---|---|---|---|---|---|---|"]
 
-    def efficiency(n, targets, local_threads, cores, cost, key, latency=None):
+    def efficiency(n, targets, local_threads, cores, cost, key):
         """The chunks rank 0 sent and the cell: the efficiency, marked (idle threads) when N is
         below the threads evaluating, (met) when every thread is busy and it is >= 90 %."""
-        tau, measured_latency, wait = costs[key]
-        latency = measured_latency if latency is None else latency
+        tau, latency, wait = costs[key]
         chunks, batch = schedule(n, targets, local_threads, cost, tau, latency + NETWORK_ROUND_TRIP_S, wait)
         e = n * cost / cores / (sigma(n) + batch)
         idle = n < sum(threads for threads, _ in targets) + local_threads

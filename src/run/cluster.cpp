@@ -245,22 +245,22 @@ class ChunkDispatcher {
   // `on_message`: called on any message other than results during a batch (rank 0: stop
   // requests); null when only results are received (a leader).
   ChunkDispatcher(std::vector<DispatchTarget> targets, std::unique_ptr<opt::BatchEvaluator> local,
-                  int local_threads, int world_size, ClusterStatistics* stats,
-                  std::function<void(const Message&)> on_message,
+                  ClusterStatistics* stats, std::function<void(const Message&)> on_message,
                   std::function<void()> on_dispatched)
       : targets_(std::move(targets)),
         local_(std::move(local)),
-        local_threads_(local_ ? local_threads : 0),
+        local_threads_(local_ ? local_->threads() : 0),
         stats_(stats),
         on_message_(std::move(on_message)),
         on_dispatched_(std::move(on_dispatched)),
-        index_of_(static_cast<std::size_t>(world_size), -1),
         awaiting_first_(targets_.size(), false),
         sent_at_(targets_.size()),
         work_in_flight_(targets_.size()) {
     total_threads_ = local_threads_;
     for (std::size_t i = 0; i < targets_.size(); ++i) {
-      index_of_[static_cast<std::size_t>(targets_[i].rank)] = static_cast<int>(i);
+      const auto rank = static_cast<std::size_t>(targets_[i].rank);
+      if (index_of_.size() <= rank) index_of_.resize(rank + 1, -1);
+      index_of_[rank] = static_cast<int>(i);
       total_threads_ += targets_[i].threads;
     }
   }
@@ -312,7 +312,8 @@ class ChunkDispatcher {
       try {
         if (m.tag == kResult) {
           --outstanding;
-          const int index = index_of_[static_cast<std::size_t>(m.source)];
+          const auto source = static_cast<std::size_t>(m.source);
+          const int index = source < index_of_.size() ? index_of_[source] : -1;
           if (index < 0)
             throw std::runtime_error("rank " + std::to_string(m.source) +
                                      " sent results it was not given");
@@ -442,7 +443,8 @@ class ChunkDispatcher {
   ClusterStatistics* const stats_;
   const std::function<void(const Message&)> on_message_;
   const std::function<void()> on_dispatched_;  // called once each batch's first chunks are out
-  std::vector<int> index_of_;                  // per world rank: its index in targets_, or -1
+  // Per world rank up to the last target's: its index in targets_, or -1.
+  std::vector<int> index_of_;
   std::vector<bool> awaiting_first_;           // per target: no result of this batch has come yet
   std::vector<std::chrono::steady_clock::time_point>
       sent_at_;  // per target: its first chunk's sending
@@ -469,8 +471,8 @@ class ClusterEvaluator final : public opt::Evaluator {
     std::vector<DispatchTarget> targets = form_groups(threads_per_rank, hosts);
     dispatcher_.emplace(
         std::move(targets),
-        threads > 0 ? std::make_unique<opt::BatchEvaluator>(problem, threads) : nullptr, threads,
-        cluster.size(), &cluster.statistics_, [this](const Message& m) { on_message(m); },
+        threads > 0 ? std::make_unique<opt::BatchEvaluator>(problem, threads) : nullptr,
+        &cluster.statistics_, [this](const Message& m) { take_stop_request(m, "during a batch"); },
         std::move(on_dispatched));
   }
 
@@ -491,10 +493,7 @@ class ClusterEvaluator final : public opt::Evaluator {
     Message m;
     while (receive_if_any(MPI_ANY_SOURCE, &m)) {  // stop requests sent since the last result
       stats.bytes_received += static_cast<long long>(m.bytes.size());
-      if (m.tag != kStopRequest)
-        throw std::runtime_error("rank " + std::to_string(m.source) +
-                                 " sent an unexpected message between batches");
-      note_stop_request(m);
+      take_stop_request(m, "between batches");
     }
     ++stats.batches;
     stats.designs += static_cast<long long>(xs.size());
@@ -592,9 +591,10 @@ class ClusterEvaluator final : public opt::Evaluator {
       while (r + run < threads_per_rank.size() && threads_per_rank[r + run] == threads_per_rank[r])
         ++run;
       const std::string t = std::to_string(threads_per_rank[r]);
-      for (std::size_t k = 0; k < (run >= 3 ? 1 : run); ++k)
-        per_rank +=
-            (per_rank.empty() ? "" : ", ") + (run >= 3 ? std::to_string(run) + " x " + t : t);
+      const std::string counts = run >= 3   ? std::to_string(run) + " x " + t
+                                 : run == 2 ? t + ", " + t
+                                            : t;
+      per_rank += (per_rank.empty() ? "" : ", ") + counts;
       total += threads_per_rank[r] * static_cast<int>(run);
       r += run;
     }
@@ -609,11 +609,13 @@ class ClusterEvaluator final : public opt::Evaluator {
     return targets;
   }
 
-  void on_message(const Message& m) const {
+  // Notes `m` as a stop request; throws std::runtime_error for any other message (`when`:
+  // where it came).
+  void take_stop_request(const Message& m, const char* when) const {
     if (m.tag != kStopRequest)
       throw std::runtime_error("rank " + std::to_string(m.source) +
-                               " sent an unexpected message (tag " + std::to_string(m.tag) +
-                               ") during a batch");
+                               " sent an unexpected message (tag " + std::to_string(m.tag) + ") " +
+                               when);
     note_stop_request(m);
   }
 
@@ -663,7 +665,6 @@ int Cluster::serve() {
   std::unique_ptr<opt::BatchEvaluator> evaluator;
   ClusterStatistics group_statistics;  // a leader's own figures: not reported
   std::optional<ChunkDispatcher> group;
-  int threads = 0;
   bool forwarded = false;
   PollSleep poll(kWorkerSpin);
   Message m;
@@ -692,7 +693,7 @@ int Cluster::serve() {
         files = std::make_unique<detail::RunFiles>(dir);
         if (files->config_hash() != hash)
           throw std::runtime_error(dir + "/run.yaml and base_design.yaml differ from rank 0's");
-        threads = evaluation_threads(requested, files->config().threads);
+        const int threads = evaluation_threads(requested, files->config().threads);
         evaluator = std::make_unique<opt::BatchEvaluator>(files->problem(), threads);
         Packer ready;
         ready.put(static_cast<std::int32_t>(threads));
@@ -714,12 +715,12 @@ int Cluster::serve() {
       }
       // Its threads but one evaluate; its main thread, which dispatches, keeps the last core
       // (as rank 0's does with --rank0-threads T - 1), so that it answers its group at once.
+      const int own = evaluator->threads() - 1;
       evaluator.reset();
-      const int own = threads - 1;
       group.emplace(
           std::move(members),
-          own > 0 ? std::make_unique<opt::BatchEvaluator>(files->problem(), own) : nullptr, own,
-          size_, &group_statistics, nullptr, nullptr);
+          own > 0 ? std::make_unique<opt::BatchEvaluator>(files->problem(), own) : nullptr,
+          &group_statistics, nullptr, nullptr);
     } else if (m.tag == kWork && (evaluator || group)) {
       const double waited = std::chrono::duration<double>(std::chrono::steady_clock::now() - idle_since).count();
       const auto first = in.get<std::uint64_t>(), count = in.get<std::uint64_t>();
