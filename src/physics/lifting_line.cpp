@@ -26,6 +26,26 @@ static_assert(kVectorRows == 4);
 constexpr double kProgress = 0.99;
 constexpr int kStagnation = 6;
 
+// The triangle of L's four columns k0..k0+3 (column-major, leading dimension ld) applied to
+// x's rows k0..k0+3 as a column-by-column forward substitution does: rows k0+1..k0+3 by the
+// block's triangle; y receives the four rows after it.
+FLAPIR_ALWAYS_INLINE void apply_block_triangle(const double* l, int ld, int k0, double* x,
+                                               double* y) {
+  const double* c0 = l + k0 * ld;
+  const double* c1 = c0 + ld;
+  const double* c2 = c1 + ld;
+  y[0] = x[k0];
+  x[k0 + 1] -= c0[k0 + 1] * y[0];
+  x[k0 + 2] -= c0[k0 + 2] * y[0];
+  x[k0 + 3] -= c0[k0 + 3] * y[0];
+  y[1] = x[k0 + 1];
+  x[k0 + 2] -= c1[k0 + 2] * y[1];
+  x[k0 + 3] -= c1[k0 + 3] * y[1];
+  y[2] = x[k0 + 2];
+  x[k0 + 3] -= c2[k0 + 3] * y[2];
+  y[3] = x[k0 + 3];
+}
+
 // The four columns k0..k0+3 of a unit lower triangular L (column-major, leading dimension ld,
 // rows padded to ld) applied to x as in a column-by-column forward substitution: x's rows
 // k0+1..k0+3 by the block's triangle, then every row from k0+4 to ld by the block's four
@@ -37,26 +57,75 @@ FLAPIR_ALWAYS_INLINE void apply_lower_block(const double* l, int ld, int k0, dou
   const double* __restrict c1 = c0 + ld;
   const double* __restrict c2 = c1 + ld;
   const double* __restrict c3 = c2 + ld;
-  const double y0 = x[k0];
-  x[k0 + 1] -= c0[k0 + 1] * y0;
-  x[k0 + 2] -= c0[k0 + 2] * y0;
-  x[k0 + 3] -= c0[k0 + 3] * y0;
-  const double y1 = x[k0 + 1];
-  x[k0 + 2] -= c1[k0 + 2] * y1;
-  x[k0 + 3] -= c1[k0 + 3] * y1;
-  const double y2 = x[k0 + 2];
-  x[k0 + 3] -= c2[k0 + 3] * y2;
-  const double y3 = x[k0 + 3];
+  double y[4];
+  apply_block_triangle(l, ld, k0, x, y);
   double* __restrict rows = x;
 #pragma omp simd
   for (int i = k0 + kVectorRows; i < ld; ++i) {
     double r = rows[i];
-    r -= c0[i] * y0;
-    r -= c1[i] * y1;
-    r -= c2[i] * y2;
-    r -= c3[i] * y3;
+    r -= c0[i] * y[0];
+    r -= c1[i] * y[1];
+    r -= c2[i] * y[2];
+    r -= c3[i] * y[3];
     rows[i] = r;
   }
+}
+
+// apply_lower_block on two vectors x and z in one pass, each loaded element of L serving both
+// (each result the same as apply_lower_block's on it alone): factor()'s later columns by pairs.
+FLAPIR_ALWAYS_INLINE void apply_lower_block_to_two(const double* l, int ld, int k0, double* x,
+                                                   double* z) {
+  const double* __restrict c0 = l + k0 * ld;
+  const double* __restrict c1 = c0 + ld;
+  const double* __restrict c2 = c1 + ld;
+  const double* __restrict c3 = c2 + ld;
+  double y[4], v[4];
+  apply_block_triangle(l, ld, k0, x, y);
+  apply_block_triangle(l, ld, k0, z, v);
+  double* __restrict xs = x;
+  double* __restrict zs = z;
+#pragma omp simd
+  for (int i = k0 + kVectorRows; i < ld; ++i) {
+    double r = xs[i], q = zs[i];
+    r -= c0[i] * y[0];
+    q -= c0[i] * v[0];
+    r -= c1[i] * y[1];
+    q -= c1[i] * v[1];
+    r -= c2[i] * y[2];
+    q -= c2[i] * v[2];
+    r -= c3[i] * y[3];
+    q -= c3[i] * v[3];
+    xs[i] = r;
+    zs[i] = q;
+  }
+}
+
+// Rows i0..i0+kRows-1 of y = K x (+ h when h is not null), K an n x n column-major matrix:
+// the block's sums held in registers across the columns (one load of K per multiply-add),
+// each row's sum formed in column order from 0.
+template <int kRows>
+FLAPIR_ALWAYS_INLINE void multiply_row_block(int n, const double* k, const double* x,
+                                             const double* h, int i0, double* y) {
+  double sum[kRows] = {};
+  for (int j = 0; j < n; ++j) {
+    const double xj = x[j];
+    const double* __restrict column = k + j * n + i0;
+#pragma omp simd
+    for (int r = 0; r < kRows; ++r) sum[r] += column[r] * xj;
+  }
+  for (int r = 0; r < kRows; ++r) y[i0 + r] = h ? sum[r] + h[i0 + r] : sum[r];
+}
+
+// y = K x (+ h when h is not null) inside a run_vectorised body, by blocks of 16 rows, then
+// of kVectorRows, then single rows.
+FLAPIR_ALWAYS_INLINE void multiply_kernel(int n, const double* k, const double* x, const double* h,
+                                          double* y) {
+  constexpr int kBlockRows = 16;
+  int i0 = 0;
+  for (; i0 + kBlockRows <= n; i0 += kBlockRows) multiply_row_block<kBlockRows>(n, k, x, h, i0, y);
+  for (; i0 + kVectorRows <= n; i0 += kVectorRows)
+    multiply_row_block<kVectorRows>(n, k, x, h, i0, y);
+  for (; i0 < n; ++i0) multiply_row_block<1>(n, k, x, h, i0, y);
 }
 }  // namespace
 
@@ -207,15 +276,8 @@ void LiftingLine::commit_lag() {
 }
 
 void LiftingLine::factor(const Eigen::VectorXd& slopes) {
-  // J = I + diag(c_i a_i g_i / 2) K (the derivative of eq. 3.37 in Gamma; g_i the gain of
-  // strip i's downwash lag, 1 quasi-steady).
-  for (Eigen::Index i = 0; i < chord_.size(); ++i)
-    half_chord_slope_[i] = 0.5 * (chord_[i] * slopes[i] * lag_gain_[i]);
   const auto n = static_cast<int>(chord_.size());
   const auto ld = static_cast<int>(upper_.rows());  // n rounded up to whole vectors
-  upper_.topRows(n).noalias() = half_chord_slope_.asDiagonal() * kernel();
-  upper_.bottomRows(ld - n).setZero();
-  upper_.diagonal().array() += 1.0;
   // Right-looking LU with partial pivoting (Golub & Van Loan, Alg. 3.4.1), built in upper_; a
   // zero pivot leaves inf or NaN, which the iteration treats as a failed step. L's multipliers
   // go to lower_ (its unit diagonal implied) and U's diagonal to inverse_diagonal_ as
@@ -231,19 +293,36 @@ void LiftingLine::factor(const Eigen::VectorXd& slopes) {
   double* l = lower_.data();
   int* piv = pivots_.data();
   double* inverse_diagonal = inverse_diagonal_.data();
+  const double* kernel_columns = kernel().data();  // n x n, column-major
+  const double* slope = slopes.data();
+  const double* chord = chord_.data();
+  const double* gain = lag_gain_.data();
+  double* half_chord_slope = half_chord_slope_.data();
   detail::run_vectorised([&]() FLAPIR_INLINE_BODY {
+    // J = I + diag(c_i a_i g_i / 2) K (the derivative of eq. 3.37 in Gamma; g_i the gain of
+    // strip i's downwash lag, 1 quasi-steady) into upper_, its padding rows 0.
+    double* __restrict d = half_chord_slope;
+#pragma omp simd
+    for (int i = 0; i < n; ++i) d[i] = 0.5 * (chord[i] * slope[i] * gain[i]);
+    for (int j = 0; j < n; ++j) {
+      const double* __restrict kernel_column = kernel_columns + j * n;
+      double* __restrict column = a + j * ld;
+#pragma omp simd
+      for (int i = 0; i < ld; ++i) column[i] = i < n ? d[i] * kernel_column[i] : 0.0;
+      column[j] += 1.0;
+    }
     for (int k0 = 0; k0 < n; k0 += kVectorRows) {
       const int panel_end = std::min(k0 + kVectorRows, n);
       for (int k = k0; k < panel_end; ++k) {  // the panel, column by column
+        // The pivot: the first row of largest magnitude at or below k (a vectorised maximum,
+        // then the first row that reaches it; k when none does: a NaN in the column).
+        const double* __restrict candidates = a + k * ld;
+        double largest = 0.0;
+#pragma omp simd reduction(max : largest)
+        for (int i = k; i < n; ++i) largest = std::max(largest, std::abs(candidates[i]));
         int p = k;
-        double largest = std::abs(a[k + k * ld]);
-        for (int i = k + 1; i < n; ++i) {
-          const double size = std::abs(a[i + k * ld]);
-          if (size > largest) {
-            largest = size;
-            p = i;
-          }
-        }
+        while (p < n && std::abs(candidates[p]) != largest) ++p;
+        if (p == n) p = k;
         piv[k] = p;
         if (p != k) {
           for (int j = 0; j < n; ++j) std::swap(a[k + j * ld], a[p + j * ld]);
@@ -268,7 +347,9 @@ void LiftingLine::factor(const Eigen::VectorXd& slopes) {
       if (panel_end == n) break;  // (a panel short of kVectorRows columns is the last)
       // The later columns: U's panel rows by forward substitution with the panel's unit lower
       // triangle, then the panel's four updates of the rows below it.
-      for (int j = panel_end; j < n; ++j) apply_lower_block(l, ld, k0, a + j * ld);
+      int j = panel_end;
+      for (; j + 1 < n; j += 2) apply_lower_block_to_two(l, ld, k0, a + j * ld, a + (j + 1) * ld);
+      if (j < n) apply_lower_block(l, ld, k0, a + j * ld);
     }
   });
 }
@@ -345,8 +426,11 @@ void LiftingLine::solve_step() {
 }
 
 void LiftingLine::compute_downwash() {
-  downwash_.noalias() = kernel() * gamma_;
-  if (unsteady_) downwash_ += wake_.history();
+  const auto n = static_cast<int>(gamma_.size());
+  const double* history = unsteady_ ? wake_.history().data() : nullptr;
+  detail::run_vectorised([&]() FLAPIR_INLINE_BODY {
+    multiply_kernel(n, kernel().data(), gamma_.data(), history, downwash_.data());
+  });
 }
 
 double LiftingLine::evaluate(const double* speed, const double* alpha_unsteady,
