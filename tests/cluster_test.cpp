@@ -12,6 +12,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <numeric>
 #include <regex>
 #include <string>
 #include <vector>
@@ -54,6 +55,16 @@ long long designs_by_workers(const std::string& err) {
   return std::stoll(m[1]);
 }
 
+// The generations of the progress lines in `err`, in the order printed.
+std::vector<int> progress_generations(const std::string& err) {
+  std::vector<int> out;
+  const std::regex line("(^|\n)generation (\\d+)[ /]");
+  for (auto it = std::sregex_iterator(err.begin(), err.end(), line); it != std::sregex_iterator();
+       ++it)
+    out.push_back(std::stoi((*it)[2]));
+  return out;
+}
+
 // The pid of the process of rank `rank` among `mpirun_pid`'s children (-1: none found).
 pid_t rank_pid(pid_t mpirun_pid, int rank) {
   const std::string wanted = "OMPI_COMM_WORLD_RANK=" + std::to_string(rank);
@@ -89,6 +100,16 @@ TEST(Cluster, ThreeRanksGiveTheResultsOfOneProcess) {
       << r.err;
   EXPECT_GT(designs_by_workers(r.err), 0) << r.err;
   EXPECT_EQ(occurrences(r.out, "wrote "), 1) << r.out;  // rank 0 alone speaks
+  // Rank 0's writer reports each generation's progress once the next batch is out: every
+  // generation once, in order, the last before the run's closing lines.
+  std::smatch last;
+  ASSERT_TRUE(std::regex_search(r.err, last, std::regex("finished: .* after generation (\\d+)")))
+      << r.err;
+  std::vector<int> every(static_cast<std::size_t>(std::stoi(last[1]) + 1));
+  std::iota(every.begin(), every.end(), 0);
+  EXPECT_EQ(progress_generations(r.err), every) << r.err;
+  EXPECT_LT(r.err.rfind("\ngeneration " + std::string(last[1]) + " "), r.err.find("refining"))
+      << r.err;
 }
 
 // Rank 0 dispatching only (--rank0-threads 0): the workers evaluate every design, with the

@@ -417,7 +417,9 @@ class Session {
   // Reports a generation's progress (here, so that a stop it asks for comes before the next
   // generation) and hands its logs, checkpoint and (at durable points) results to the writer,
   // which starts on them at once or, on rank 0 of a cluster run, once the next batch is
-  // dispatched.
+  // dispatched; there the writer reports the progress too (on this machine, a line written
+  // to mpirun's pipe held rank 0 for 0.5 ms, as long as the rest of its work between
+  // batches).
   void commit_generation(opt::GenerationRecord record) {
     const double now = elapsed();
     ck_.wall_time_s = wall_before_ + now;
@@ -430,11 +432,17 @@ class Session {
     generation->best = de_->best_index(ck_.state);
     generation->stats = files_.statistics(ck_, generation->best);
     generation->record = std::move(record);
-    report_progress(generation->stats, static_cast<double>(session_evaluations_) / std::max(now, 1e-9));
+    const double rate = static_cast<double>(session_evaluations_) / std::max(now, 1e-9);
+    const bool report_on_writer = writer_start_ == BackgroundTask::Start::kOnRelease;
+    if (!report_on_writer) report_progress(ck_, generation->stats, rate);
     settle_files();
     written_ = ck_;  // assigned over the last copy, reusing its vectors' memory
-    writer_.start([this, generation, durable] { write_generation(written_, *generation, durable); },
-                  writer_start_);
+    writer_.start(
+        [this, generation, durable, report_on_writer, rate] {
+          if (report_on_writer) report_progress(written_, generation->stats, rate);
+          write_generation(written_, *generation, durable);
+        },
+        writer_start_);
   }
 
   // On the writer: the files of generation `c` (its log sizes set here, which settle_files()
@@ -456,14 +464,15 @@ class Session {
     ck_.fitness_log_bytes = written_.fitness_log_bytes;
   }
 
-  // The progress after the generation just ended, at `rate` evaluations per second.
-  void report_progress(const GenerationStats& stats, double rate) const {
+  // The progress after the generation of checkpoint `c` (ck_, or its copy on the writer), at
+  // `rate` evaluations per second.
+  void report_progress(const Checkpoint& c, const GenerationStats& stats, double rate) const {
     if (!options_.on_generation) return;
     RunProgress p;
-    p.generation = ck_.state.generation;
+    p.generation = c.state.generation;
     // jSO and L-SHADE have no generation limit: their budget is in evaluations.
-    p.max_generations = de_->shrinks() ? 0 : ck_.max_generations;
-    p.evaluations = ck_.state.evaluations;
+    p.max_generations = de_->shrinks() ? 0 : c.max_generations;
+    p.evaluations = c.state.evaluations;
     p.max_evaluations = de_->budget();
     for (const auto& o : files_.config().objectives) p.objectives.push_back(o.output);
     p.best = stats.best;
@@ -471,14 +480,14 @@ class Session {
     p.hypervolume = stats.hypervolume;
     p.evaluations_per_second = rate;
     rate = std::max(rate, 1e-9);
-    const double per_generation = static_cast<double>(ck_.state.population.size()) / rate;
+    const double per_generation = static_cast<double>(c.state.population.size()) / rate;
     // The nearer of the limits set (NaN when none is: a tolerance stop cannot be foreseen).
     p.seconds_left = kNaN;
     if (p.max_generations > 0)
-      p.seconds_left = (p.max_generations - ck_.state.generation) * per_generation;
+      p.seconds_left = (p.max_generations - c.state.generation) * per_generation;
     if (p.max_evaluations > 0)
-      p.seconds_left = std::fmin(p.seconds_left,
-                                 static_cast<double>(p.max_evaluations - ck_.state.evaluations) / rate);
+      p.seconds_left = std::fmin(
+          p.seconds_left, static_cast<double>(p.max_evaluations - c.state.evaluations) / rate);
     options_.on_generation(p);
   }
 

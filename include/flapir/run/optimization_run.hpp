@@ -51,7 +51,10 @@ struct RunOptions {
   int rank0_threads = -1;
   // Checked after every generation: non-zero stops the run there, checkpointed.
   const std::atomic<int>* stop_requested = nullptr;
-  std::function<void(const RunProgress&)> on_generation;  // may be empty
+  // Called after every generation (may be empty); on rank 0 of a cluster of several ranks, on
+  // the run's writer thread once the next batch is dispatched, so that a stop it asks for
+  // takes effect a generation later there.
+  std::function<void(const RunProgress&)> on_generation;
   std::function<void(const std::string&)> on_message;     // notes for the user; may be empty
 };
 
