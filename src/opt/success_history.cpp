@@ -29,6 +29,7 @@
 #include <cmath>
 #include <numbers>
 #include <numeric>
+#include <tuple>
 
 #include "flapir/opt/differential_evolution.hpp"
 
@@ -69,16 +70,38 @@ double lehmer_mean(const std::vector<double>& s, const std::vector<double>& w) {
   return den > 0.0 ? num / den : 0.0;
 }
 
-// The indices of `standings` from the best by the feasibility rules, ties by index: a stable
-// insertion sort (populations are small; std::stable_sort allocates a buffer on every call,
-// and took the 10-D sphere run 5 % longer, 322-324 against 305-309 ns per evaluation).
+// Populations up to this size are ranked by insertion, larger ones by std::sort.
+constexpr std::size_t kInsertionRanking = 128;
+
+// The indices of `standings` from the best by the feasibility rules, ties by index (the order
+// a stable sort by better() gives). Up to kInsertionRanking members a stable insertion sort
+// (std::stable_sort allocates a buffer on every call: 5 % more time on the 10-D sphere run at
+// 50 members); beyond, its O(n^2) took a third of L-SHADE's own time at 1024 members, and
+// std::sort of (violation, objective, index) gives the same order: better()
+// is the lexicographic order of (violation, objective), a standing's objective being 0 when it
+// is infeasible, and no violation is NaN (a failed or non-finite evaluation's is infinite).
 std::vector<std::size_t> ranked(const std::vector<Standing>& standings) {
   std::vector<std::size_t> order(standings.size());
-  for (std::size_t i = 0; i < order.size(); ++i) {
-    std::size_t k = i;
-    for (; k > 0 && better(standings[i], standings[order[k - 1]]); --k) order[k] = order[k - 1];
-    order[k] = i;
+  if (order.size() <= kInsertionRanking) {
+    for (std::size_t i = 0; i < order.size(); ++i) {
+      std::size_t k = i;
+      for (; k > 0 && better(standings[i], standings[order[k - 1]]); --k) order[k] = order[k - 1];
+      order[k] = i;
+    }
+    return order;
   }
+  struct Key {
+    double violation, objective;
+    std::size_t index;
+  };
+  std::vector<Key> keys(standings.size());
+  for (std::size_t i = 0; i < keys.size(); ++i)
+    keys[i] = {standings[i].violation, standings[i].objective, i};
+  std::sort(keys.begin(), keys.end(), [](const Key& x, const Key& y) {
+    return std::tie(x.violation, x.objective, x.index) <
+           std::tie(y.violation, y.objective, y.index);
+  });
+  for (std::size_t r = 0; r < keys.size(); ++r) order[r] = keys[r].index;
   return order;
 }
 

@@ -71,6 +71,35 @@ void BM_SphereRun(benchmark::State& state) {
 }
 BENCHMARK(BM_SphereRun)->ArgsProduct({{0, 1}, {1, 2}})->Unit(benchmark::kMillisecond)->UseRealTime();
 
+// The optimiser's own time per evaluation at the populations of a cluster run (a design per
+// core): 20 generations' worth of the 5-D sphere on one thread. Arg 0: classic DE (rand/1/bin,
+// 20 generations); 1: L-SHADE (budget 20 x population, the population shrinking from its
+// initial size, the archive trimmed every generation). Arg 1: the (initial) population.
+void BM_LargePopulationRun(benchmark::State& state) {
+  const auto problem = flapir::opt::make_test_problem("sphere", 5);
+  flapir::opt::DeSettings s;
+  s.algorithm =
+      state.range(0) == 0 ? flapir::opt::Algorithm::kClassic : flapir::opt::Algorithm::kLshade;
+  s.self_adaptive = false;
+  s.population = static_cast<int>(state.range(1));
+  if (state.range(0) == 0)
+    s.max_generations = 20;
+  else
+    s.max_evaluations = 20 * state.range(1);
+  const flapir::opt::DifferentialEvolution de(*problem, s);
+  const flapir::opt::BatchEvaluator evaluator(*problem, 1);
+  long long evaluations = 0;
+  const auto t0 = std::chrono::steady_clock::now();
+  for (auto _ : state) evaluations += de.run(evaluator).evaluations;
+  const double ns =
+      std::chrono::duration<double, std::nano>(std::chrono::steady_clock::now() - t0).count();
+  state.counters["ns_per_evaluation"] = ns / static_cast<double>(evaluations);
+}
+BENCHMARK(BM_LargePopulationRun)
+    ->ArgsProduct({{0, 1}, {1024, 4096}})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+
 #ifdef FLAPIR_HAVE_PAGMO
 // The same run with pagmo2's de (rand/1/bin, F = 0.5, CR = 0.9, 50 members, 200 generations),
 // single-threaded as pagmo's algorithms are, for the side-by-side overhead.
