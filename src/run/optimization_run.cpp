@@ -9,7 +9,8 @@
 // machine costs at most the last second of generations; pareto.csv, best.yaml and status.yaml
 // are rewritten then too. (Syncing every generation cost 13 % of the default run's time.)
 //
-// A generation's progress is reported as it ends; its files are written on a thread of their
+// A generation's progress is reported as it ends (on rank 0 of a cluster run, by the writer
+// once the next batch is dispatched); its files are written on a thread of their
 // own (BackgroundTask, SCHED_BATCH: woken, it waits for its turn on the core instead of taking
 // it from the thread that woke it) while the next generation evaluates, from a copy of the
 // checkpoint taken when the generation ended (assigned over the previous one, so its vectors'
