@@ -101,7 +101,7 @@ TEST(Cluster, ThreeRanksGiveTheResultsOfOneProcess) {
   EXPECT_GT(designs_by_workers(r.err), 0) << r.err;
   EXPECT_EQ(occurrences(r.out, "wrote "), 1) << r.out;  // rank 0 alone speaks
   // Rank 0's writer reports each generation's progress once the next batch is out: every
-  // generation once, in order, the last before the run's closing lines.
+  // generation once, in order, the last before the refinement starts.
   std::smatch last;
   ASSERT_TRUE(std::regex_search(r.err, last, std::regex("finished: .* after generation (\\d+)")))
       << r.err;

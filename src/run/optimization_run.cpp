@@ -418,9 +418,8 @@ class Session {
   // Reports a generation's progress (here, so that a stop it asks for comes before the next
   // generation) and hands its logs, checkpoint and (at durable points) results to the writer,
   // which starts on them at once or, on rank 0 of a cluster run, once the next batch is
-  // dispatched; there the writer reports the progress too (on this machine, a line written
-  // to mpirun's pipe held rank 0 for 0.5 ms, as long as the rest of its work between
-  // batches).
+  // dispatched; there the writer reports the progress too (on this machine a line written to
+  // mpirun's pipe held rank 0 for 0.5 ms, most of its work between batches of 1024 designs).
   void commit_generation(opt::GenerationRecord record) {
     const double now = elapsed();
     ck_.wall_time_s = wall_before_ + now;
