@@ -74,12 +74,13 @@ double lehmer_mean(const std::vector<double>& s, const std::vector<double>& w) {
 constexpr std::size_t kInsertionRanking = 128;
 
 // The indices of `standings` from the best by the feasibility rules, ties by index (the order
-// a stable sort by better() gives). Up to kInsertionRanking members a stable insertion sort
-// (std::stable_sort allocates a buffer on every call: 5 % more time on the 10-D sphere run at
-// 50 members); beyond, its O(n^2) took a third of L-SHADE's own time at 1024 members, and
-// std::sort of (violation, objective, index) gives the same order: better()
-// is the lexicographic order of (violation, objective), a standing's objective being 0 when it
-// is infeasible, and no violation is NaN (a failed or non-finite evaluation's is infinite).
+// a stable sort by better() gives): std::sort of (violation, objective, index), which gives
+// that order since better() is the lexicographic order of (violation, objective) (a
+// standing's objective is 0 when it is infeasible, and no violation is NaN: a failed or
+// non-finite evaluation's is infinite). Up to kInsertionRanking members a stable insertion
+// sort instead: on the 10-D sphere run at 50 members std::sort took 296-298 ns per
+// evaluation against its 285-286 (std::stable_sort, which allocates a buffer on every call,
+// 5 % more); beyond, its O(n^2) took a third of L-SHADE's own time at 1024 members.
 std::vector<std::size_t> ranked(const std::vector<Standing>& standings) {
   std::vector<std::size_t> order(standings.size());
   if (order.size() <= kInsertionRanking) {
