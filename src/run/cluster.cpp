@@ -203,6 +203,35 @@ std::string host_name() {
   return std::string(name, static_cast<std::size_t>(length));
 }
 
+// The layout line: ranks, hosts, evaluation threads in all and per rank (runs of three or
+// more equal counts as "N x T"), and whether rank 0 only dispatches and how many node leaders
+// there are.
+std::string layout_text(const std::vector<int>& threads_per_rank,
+                        const std::vector<std::string>& hosts, int leaders) {
+  const std::set<std::string> distinct(hosts.begin(), hosts.end());
+  std::string per_rank;
+  int total = 0;
+  for (std::size_t r = 0; r < threads_per_rank.size();) {
+    std::size_t run = 1;
+    while (r + run < threads_per_rank.size() && threads_per_rank[r + run] == threads_per_rank[r])
+      ++run;
+    const std::string t = std::to_string(threads_per_rank[r]);
+    const std::string counts = run >= 3   ? std::to_string(run) + " x " + t
+                               : run == 2 ? t + ", " + t
+                                          : t;
+    per_rank += (per_rank.empty() ? "" : ", ") + counts;
+    total += threads_per_rank[r] * static_cast<int>(run);
+    r += run;
+  }
+  return std::to_string(threads_per_rank.size()) + " MPI ranks on " +
+         std::to_string(distinct.size()) + (distinct.size() == 1 ? " host, " : " hosts, ") +
+         std::to_string(total) + " evaluation threads (per rank: " + per_rank + ")" +
+         (threads_per_rank[0] == 0 ? "; rank 0 dispatches only" : "") +
+         (leaders > 0
+              ? "; node leaders, each spreading its node's chunks: " + std::to_string(leaders)
+              : "");
+}
+
 // The results of designs [first, first + n) of a chunk, as a result message, with how long
 // the worker had waited for the chunk since it sent its previous results and how long it took
 // to evaluate it (wall time).
@@ -582,30 +611,7 @@ class ClusterEvaluator final : public opt::Evaluator {
       targets.push_back({w, group_threads});
       ++leaders;
     }
-    std::set<std::string> distinct(hosts.begin(), hosts.end());
-    // Per rank, runs of three or more equal counts as "N x T".
-    std::string per_rank;
-    int total = 0;
-    for (std::size_t r = 0; r < threads_per_rank.size();) {
-      std::size_t run = 1;
-      while (r + run < threads_per_rank.size() && threads_per_rank[r + run] == threads_per_rank[r])
-        ++run;
-      const std::string t = std::to_string(threads_per_rank[r]);
-      const std::string counts = run >= 3   ? std::to_string(run) + " x " + t
-                                 : run == 2 ? t + ", " + t
-                                            : t;
-      per_rank += (per_rank.empty() ? "" : ", ") + counts;
-      total += threads_per_rank[r] * static_cast<int>(run);
-      r += run;
-    }
-    cluster_.layout_ =
-        std::to_string(cluster_.size()) + " MPI ranks on " + std::to_string(distinct.size()) +
-        (distinct.size() == 1 ? " host, " : " hosts, ") + std::to_string(total) +
-        " evaluation threads (per rank: " + per_rank + ")" +
-        (threads_per_rank[0] == 0 ? "; rank 0 dispatches only" : "") +
-        (leaders > 0
-             ? "; node leaders, each spreading its node's chunks: " + std::to_string(leaders)
-             : "");
+    cluster_.layout_ = layout_text(threads_per_rank, hosts, leaders);
     return targets;
   }
 

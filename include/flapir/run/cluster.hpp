@@ -141,8 +141,8 @@ class Cluster {
 
 // With Cluster::Grouping::kAuto, workers are grouped by node beyond this many. By the
 // README's model (10 ms designs, nodes of 32 one-thread ranks, rank 0 dispatching), rank 0
-// talking to every worker is ahead up to 256 ranks (93-97 % against 91-94 %) and behind from
-// 1024 (86 % against 89 % at one design per thread, 79 % against 87 % at 2048).
+// talking to every worker is ahead or level up to 256 ranks (95-98 % against 94-95 %) and
+// behind from 1024 (86 % against 94 % at one design per thread, 92 % against 94 % at four).
 inline constexpr int kMostWorkersUngrouped = 512;
 
 // Whether rank 0 groups `workers` worker ranks by node under `grouping`.
