@@ -55,6 +55,21 @@ long long designs_by_workers(const std::string& err) {
   return std::stoll(m[1]);
 }
 
+// `flapir optimize FILE -o DIR OPTIONS` on `ranks` ranks: it must exit 0 with the results of
+// the one-process run in `one`, and say `layout` after "evaluating on ". Returns what it
+// printed.
+CommandResult optimize_on_ranks(int ranks, const std::string& file, const fs::path& dir,
+                                const std::string& options, const fs::path& one,
+                                const std::string& layout) {
+  const CommandResult r =
+      flapir_on_ranks(ranks, "optimize " + file + " -o " + dir.string() + " " + options);
+  EXPECT_EQ(r.code, 0) << r.err;
+  if (r.code != 0) return r;
+  expect_same_results(one, dir);
+  EXPECT_NE(r.err.find("evaluating on " + layout), std::string::npos) << r.err;
+  return r;
+}
+
 // The generations of the progress lines in `err`, in the order printed.
 std::vector<int> progress_generations(const std::string& err) {
   std::vector<int> out;
@@ -91,13 +106,9 @@ TEST(Cluster, ThreeRanksGiveTheResultsOfOneProcess) {
   const std::string file = small_run(8, 12);
   const fs::path one = scratch_directory() / "one", ranks = scratch_directory() / "ranks";
   ASSERT_EQ(flapir("optimize " + file + " -o " + one.string() + " --threads 1").code, 0);
-  const CommandResult r = flapir_on_ranks(3, "optimize " + file + " -o " + ranks.string() + " --threads 2");
-  ASSERT_EQ(r.code, 0) << r.err;
-  expect_same_results(one, ranks);
-  EXPECT_NE(
-      r.err.find("evaluating on 3 MPI ranks on 1 host, 6 evaluation threads (per rank: 3 x 2)"),
-      std::string::npos)
-      << r.err;
+  const CommandResult r =
+      optimize_on_ranks(3, file, ranks, "--threads 2", one,
+                        "3 MPI ranks on 1 host, 6 evaluation threads (per rank: 3 x 2)");
   EXPECT_GT(designs_by_workers(r.err), 0) << r.err;
   EXPECT_EQ(occurrences(r.out, "wrote "), 1) << r.out;  // rank 0 alone speaks
   // Rank 0's writer reports each generation's progress once the next batch is out: every
@@ -118,16 +129,9 @@ TEST(Cluster, ADispatchingRankZeroGivesTheResultsOfOneProcess) {
   const std::string file = small_run(8, 12);
   const fs::path one = scratch_directory() / "one", ranks = scratch_directory() / "ranks";
   ASSERT_EQ(flapir("optimize " + file + " -o " + one.string() + " --threads 1").code, 0);
-  const CommandResult r = flapir_on_ranks(
-      3, "optimize " + file + " -o " + ranks.string() + " --threads 2 --rank0-threads 0");
-  ASSERT_EQ(r.code, 0) << r.err;
-  expect_same_results(one, ranks);
-  EXPECT_NE(
-      r.err.find(
-          "evaluating on 3 MPI ranks on 1 host, 4 evaluation threads (per rank: 0, 2, 2); rank 0 "
-          "dispatches only"),
-      std::string::npos)
-      << r.err;
+  const CommandResult r = optimize_on_ranks(
+      3, file, ranks, "--threads 2 --rank0-threads 0", one,
+      "3 MPI ranks on 1 host, 4 evaluation threads (per rank: 0, 2, 2); rank 0 dispatches only");
   std::smatch designs;
   ASSERT_TRUE(std::regex_search(r.err, designs, std::regex("cluster: (\\d+) designs")));
   EXPECT_EQ(designs_by_workers(r.err), std::stoll(designs[1])) << r.err;
@@ -148,25 +152,13 @@ TEST(Cluster, NodeLeadersGiveTheResultsOfOneProcessAndStopCleanly) {
   const fs::path one = scratch_directory() / "one", led = scratch_directory() / "led",
                  dispatched = scratch_directory() / "dispatched";
   ASSERT_EQ(flapir("optimize " + file + " -o " + one.string() + " --threads 1").code, 0);
-  const CommandResult r = flapir_on_ranks(
-      4, "optimize " + file + " -o " + led.string() + " --threads 1 --node-leaders on");
-  ASSERT_EQ(r.code, 0) << r.err;
-  expect_same_results(one, led);
-  EXPECT_NE(r.err.find(
-                "evaluating on 4 MPI ranks on 1 host, 3 evaluation threads (per rank: 1, 0, 1, 1); "
-                "node leaders, each spreading its node's chunks: 1"),
-            std::string::npos)
-      << r.err;
-  const CommandResult d =
-      flapir_on_ranks(4, "optimize " + file + " -o " + dispatched.string() +
-                             " --threads 2 --rank0-threads 0 --node-leaders on");
-  ASSERT_EQ(d.code, 0) << d.err;
-  expect_same_results(one, dispatched);
-  EXPECT_NE(d.err.find(
-                "evaluating on 4 MPI ranks on 1 host, 5 evaluation threads (per rank: 0, 1, 2, 2); "
-                "rank 0 dispatches only; node leaders, each spreading its node's chunks: 1"),
-            std::string::npos)
-      << d.err;
+  optimize_on_ranks(4, file, led, "--threads 1 --node-leaders on", one,
+                    "4 MPI ranks on 1 host, 3 evaluation threads (per rank: 1, 0, 1, 1); node "
+                    "leaders, each spreading its node's chunks: 1");
+  const CommandResult d = optimize_on_ranks(
+      4, file, dispatched, "--threads 2 --rank0-threads 0 --node-leaders on", one,
+      "4 MPI ranks on 1 host, 5 evaluation threads (per rank: 0, 1, 2, 2); rank 0 dispatches "
+      "only; node leaders, each spreading its node's chunks: 1");
   std::smatch designs;
   ASSERT_TRUE(std::regex_search(d.err, designs, std::regex("cluster: (\\d+) designs")));
   EXPECT_EQ(designs_by_workers(d.err), std::stoll(designs[1])) << d.err;  // all through the leader
@@ -200,14 +192,8 @@ TEST(Cluster, SixtySixRanksGiveTheResultsOfOneProcess) {
   const std::string file = small_run(8, 12);
   const fs::path one = scratch_directory() / "one", many = scratch_directory() / "many";
   ASSERT_EQ(flapir("optimize " + file + " -o " + one.string() + " --threads 1").code, 0);
-  const CommandResult r =
-      flapir_on_ranks(66, "optimize " + file + " -o " + many.string() + " --threads 1");
-  ASSERT_EQ(r.code, 0) << r.err;
-  expect_same_results(one, many);
-  EXPECT_NE(r.err.find(
-                "evaluating on 66 MPI ranks on 1 host, 66 evaluation threads (per rank: 66 x 1)\n"),
-            std::string::npos)
-      << r.err;
+  optimize_on_ranks(66, file, many, "--threads 1", one,
+                    "66 MPI ranks on 1 host, 66 evaluation threads (per rank: 66 x 1)\n");
 }
 
 TEST(Cluster, AParetoRunOnTwoRanksGivesTheResultsOfOneProcess) {
