@@ -22,6 +22,7 @@ namespace fs = std::filesystem;
 Checkpoint sample() {
   Checkpoint c;
   c.config_hash = hash_text("run.yaml + base_design.yaml");
+  c.algorithm = "lshade_nlpsr";
   c.max_generations = 40;
   c.max_evaluations = 5000;
   c.state.generation = 17;
@@ -84,6 +85,7 @@ TEST(Checkpoint, RoundTripsBitForBit) {
   const Checkpoint a = sample();
   const Checkpoint b = parse_checkpoint(serialize_checkpoint(a), "ck");
   EXPECT_EQ(b.config_hash, a.config_hash);
+  EXPECT_EQ(b.algorithm, "lshade_nlpsr");
   EXPECT_EQ(b.max_generations, 40);
   EXPECT_EQ(b.max_evaluations, 5000);
   EXPECT_EQ(b.state.generation, 17);
@@ -118,12 +120,14 @@ TEST(Checkpoint, RoundTripsBitForBit) {
 // classic DE state.
 TEST(Checkpoint, ReadsFormat1) {
   Checkpoint a = sample();
+  a.algorithm.clear();
   a.state.memory_f.clear();
   a.state.memory_cr.clear();
   a.state.memory_slot = 0;
   std::string text = serialize_checkpoint(a);
   text = text.substr(0, text.rfind("checksum "));
-  text.replace(text.find("flapir-checkpoint 2"), 19, "flapir-checkpoint 1");
+  text.replace(text.find("flapir-checkpoint 3"), 19, "flapir-checkpoint 1");
+  text.erase(text.find("algorithm -\n"), 12);
   text.erase(text.find("memory 0 0\n"), 11);
   text += "checksum " + hash_text(text) + "\n";
   const Checkpoint b = parse_checkpoint(text, "ck");
@@ -132,6 +136,33 @@ TEST(Checkpoint, ReadsFormat1) {
   ASSERT_EQ(b.state.population.size(), 3u);
   expect_same(a.state.population[2], b.state.population[2]);
   EXPECT_EQ(serialize_checkpoint(b), serialize_checkpoint(a));
+}
+
+// A checkpoint of format 2 (written before L-SHADE-NLPSR: no algorithm line) reads with the
+// algorithm not recorded (RunFiles::settings then takes L-SHADE for the default); one that
+// names an unknown optimiser is refused with its line.
+TEST(Checkpoint, ReadsFormat2AndRefusesAnUnknownAlgorithm) {
+  const Checkpoint a = sample();
+  std::string text = serialize_checkpoint(a);
+  text = text.substr(0, text.rfind("checksum "));
+  text.replace(text.find("flapir-checkpoint 3"), 19, "flapir-checkpoint 2");
+  text.erase(text.find("algorithm lshade_nlpsr\n"), 23);
+  const Checkpoint b = parse_checkpoint(text + "checksum " + hash_text(text) + "\n", "ck");
+  EXPECT_EQ(b.algorithm, "");
+  expect_same(b.state.memory_f, a.state.memory_f);
+  EXPECT_EQ(b.state.evaluations, 720);
+
+  std::string unknown = serialize_checkpoint(a);
+  unknown = unknown.substr(0, unknown.rfind("checksum "));
+  unknown.replace(unknown.find("lshade_nlpsr"), 12, "lshade_xyz");
+  try {
+    parse_checkpoint(unknown + "checksum " + hash_text(unknown) + "\n", "ck");
+    FAIL() << "an unknown algorithm was accepted";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.line(), 3);
+    EXPECT_NE(std::string(e.what()).find("unknown optimiser 'lshade_xyz'"), std::string::npos)
+        << e.what();
+  }
 }
 
 TEST(Checkpoint, EveryTruncationIsRefused) {

@@ -74,7 +74,8 @@ wings:
 )";
 
 // A run file maximising thrust at 2 N of lift; `design` is a path. `algorithm` empty: the
-// default (L-SHADE, whose `generations` set the budget); "classic" for tests that count generations.
+// default (L-SHADE-NLPSR, whose `generations` set the budget); "classic" for tests that count
+// generations.
 inline std::string run_text(const std::string& design, int generations, int population,
                      const std::string& extra = "", const std::string& algorithm = "") {
   return "design: " + design + R"(

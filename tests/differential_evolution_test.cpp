@@ -132,24 +132,38 @@ TEST(DifferentialEvolution, ConvergesOnMultimodalProblemsWithinBudget) {
 }
 
 // Every algorithm, for the tests that hold for all of them.
-constexpr Algorithm kAlgorithms[] = {Algorithm::kJso, Algorithm::kLshade, Algorithm::kClassic};
+constexpr Algorithm kAlgorithms[] = {Algorithm::kJso, Algorithm::kLshade, Algorithm::kLshadeNlpsr,
+                                     Algorithm::kClassic};
+// The success-history algorithms.
+constexpr Algorithm kShrinking[] = {Algorithm::kJso, Algorithm::kLshade, Algorithm::kLshadeNlpsr};
 
 const char* name_of(Algorithm a) {
-  return a == Algorithm::kJso ? "jSO" : a == Algorithm::kLshade ? "L-SHADE" : a == Algorithm::kDemo ? "DEMO" : "classic";
+  return a == Algorithm::kJso           ? "jSO"
+         : a == Algorithm::kLshade      ? "L-SHADE"
+         : a == Algorithm::kLshadeNlpsr ? "L-SHADE-NLPSR"
+         : a == Algorithm::kDemo        ? "DEMO"
+                                        : "classic";
 }
 
 // jSO and L-SHADE: after every generation the population has the size of the linear
-// reduction [5, eq. 7] for the evaluations spent, never grows, and ends at 4 members within
-// the budget; the archive holds at most r_arc times the population; the memories stay valid.
+// reduction [5, eq. 7] (L-SHADE-NLPSR: the non-linear one [9]) for the evaluations spent,
+// never grows, and ends at 4 members within the budget; the archive holds at most r_arc times
+// the population; the memories stay valid.
 TEST(DifferentialEvolution, SuccessHistoryShrinksThePopulationOverTheBudget) {
   const auto p = make_test_problem("rastrigin", 10);
   BatchEvaluator eval(*p, 1);
-  for (Algorithm algorithm : {Algorithm::kJso, Algorithm::kLshade}) {
+  for (Algorithm algorithm : kShrinking) {
     DeSettings s;
     s.algorithm = algorithm;
     s.max_evaluations = 20000;
     DifferentialEvolution de(*p, s);
-    EXPECT_EQ(de.population_size(), 67);  // 25 ln 10 sqrt 10 = 182 and 18 x 10 = 180, cut to 20000 / 300
+    // 25 ln 10 sqrt 10 = 182 and 18 x 10 = 180, cut to 20000 / 300 (the non-linear
+    // reduction: 20000 / 223)
+    const bool nonlinear = algorithm == Algorithm::kLshadeNlpsr;
+    EXPECT_EQ(de.population_size(), nonlinear ? 90 : 67);
+    // The reduction's curve at a quarter of the budget: 67 - 63 / 4 = 51.25, and
+    // 90 - 86 x 0.25^0.75 = 59.6.
+    EXPECT_EQ(de.population_after(5000), nonlinear ? 60 : 51);
     DeState st = de.initialise(eval);
     ASSERT_EQ(de.check_state(st), "");
     std::size_t size = st.population.size();
@@ -180,7 +194,7 @@ TEST(DifferentialEvolution, SuccessHistorySolvesTheBenchmarkSet) {
                         {"rotated_ellipsoid", 1e-8}, {"ackley", 1e-8}, {"griewank", 0.05},
                         {"rosenbrock", 1.0}, {"rastrigin", 3.0},         {"rotated_rastrigin", 5.0},
                         {"schwefel", 120.0}, {"levy", 1e-8},             {"rotated_ackley", 1e-8}};
-  for (Algorithm algorithm : {Algorithm::kJso, Algorithm::kLshade}) {
+  for (Algorithm algorithm : kShrinking) {
     for (const auto& [name, limit] : cases) {
       const auto p = make_test_problem(name, 10);
       BatchEvaluator eval(*p, 1);
@@ -278,6 +292,7 @@ TEST(DifferentialEvolution, IdenticalForAnyThreadCount) {
   };
   const Case cases[] = {{"rastrigin", Algorithm::kJso},
                         {"rastrigin", Algorithm::kLshade},
+                        {"rastrigin", Algorithm::kLshadeNlpsr},
                         {"rastrigin", Algorithm::kClassic},
                         {"zdt1", Algorithm::kClassic},
                         {"zdt1", Algorithm::kDemo},
@@ -312,7 +327,8 @@ TEST(DifferentialEvolution, IdenticalForAnyThreadCount) {
 // Stopping half-way and continuing from the state (what a checkpoint holds) gives the
 // uninterrupted run, for every algorithm (DEMO on ZDT1).
 TEST(DifferentialEvolution, ContinuedRunEqualsUninterruptedRun) {
-  for (Algorithm algorithm : {Algorithm::kJso, Algorithm::kLshade, Algorithm::kClassic, Algorithm::kDemo}) {
+  for (Algorithm algorithm : {Algorithm::kJso, Algorithm::kLshade, Algorithm::kLshadeNlpsr,
+                              Algorithm::kClassic, Algorithm::kDemo}) {
     const auto p = make_test_problem(algorithm == Algorithm::kDemo ? "zdt1" : "ackley", 4);
     BatchEvaluator eval(*p, 2);
     DeSettings s;

@@ -26,14 +26,15 @@ TEST(Optimize, WritesARunDirectoryWhoseBestDesignSimulates) {
   for (const char* f : {"run.yaml", "base_design.yaml", "checkpoint", "checkpoint.prev", "fitness.csv",
                         "evaluations.csv", "pareto.csv", "best.yaml", "status.yaml"})
     EXPECT_TRUE(fs::exists(run / f)) << f;
-  // L-SHADE on a budget of 7 x 10 evaluations, its population shrinking linearly from 10 to 4:
-  // generations 0..9 of 10, 10, 8, 8, 7, 6, 6, 5, 5, 4 members (69 evaluations; the next
-  // generation would exceed the budget), and the refinement's, each logged once.
-  EXPECT_EQ(count_lines(run / "fitness.csv"), 1 + 10);
+  // L-SHADE-NLPSR on a budget of 7 x 10 evaluations, its population shrinking from 10 to 4 as
+  // round(10 - 6 t^(1 - t)) at t = evaluations / 70: generations 0..10 of 10, 9, 8, 7, 6, 5,
+  // 5, 5, 4, 4, 4 members (67 evaluations; the next generation would exceed the budget), and
+  // the refinement's, each logged once.
+  EXPECT_EQ(count_lines(run / "fitness.csv"), 1 + 11);
   const std::string evaluations = slurp(run / "evaluations.csv");
-  EXPECT_EQ(count_lines(run / "evaluations.csv"), 1 + 69 + 30);
-  EXPECT_NE(evaluations.find("\n9,refine,0,"), std::string::npos);  // after generation 9
-  EXPECT_NE(r.err.find("generation 9  evaluations 69/70"), std::string::npos) << r.err;
+  EXPECT_EQ(count_lines(run / "evaluations.csv"), 1 + 67 + 30);
+  EXPECT_NE(evaluations.find("\n10,refine,0,"), std::string::npos);  // after generation 10
+  EXPECT_NE(r.err.find("generation 10  evaluations 67/70"), std::string::npos) << r.err;
   const std::string status = slurp(run / "status.yaml");
   EXPECT_NE(status.find("state: finished"), std::string::npos) << status;
   EXPECT_NE(status.find("refinement:"), std::string::npos) << status;
@@ -129,6 +130,40 @@ TEST(Optimize, SigintStopsAtAGenerationAndTheRunResumes) {
   EXPECT_NE(slurp(stopped / "status.yaml").find("state: interrupted"), std::string::npos);
   ASSERT_EQ(flapir("resume " + stopped.string()).code, 0);
   expect_same_results(whole, stopped);
+}
+
+// A run started before L-SHADE-NLPSR became the default, from a run file that names no
+// optimiser, resumes as the L-SHADE it was started with: its checkpoint (format 2) records no
+// optimiser. Made here from a run that names lshade, stopped, its run file's line removed and
+// its checkpoint written as format 2 for that run file; the resumed run gives the
+// uninterrupted L-SHADE run's results.
+TEST(Optimize, ACheckpointFromBeforeTheDefaultChangedResumesWithLshade) {
+  const std::string file = default_run(40, "max_evaluations: 30", "lshade");
+  const fs::path whole = scratch_directory() / "whole", old = scratch_directory() / "old";
+  ASSERT_EQ(flapir("optimize " + file + " -o " + whole.string()).code, 0);
+  const int status = optimize_then_signal(file, old, 8, SIGINT);
+  ASSERT_TRUE(WIFEXITED(status));
+  ASSERT_EQ(WEXITSTATUS(status), 130);
+
+  std::string run_yaml = slurp(old / "run.yaml");
+  const std::string named = "\n  algorithm: lshade";
+  ASSERT_NE(run_yaml.find(named), std::string::npos) << run_yaml;
+  run_yaml.erase(run_yaml.find(named), named.size());
+  std::ofstream(old / "run.yaml", std::ios::binary) << run_yaml;
+  std::string text = slurp(old / "checkpoint");
+  text = text.substr(0, text.rfind("checksum "));
+  text.replace(text.find("flapir-checkpoint 3"), 19, "flapir-checkpoint 2");
+  text.erase(text.find("algorithm lshade\n"), 17);
+  const std::string hash = run::hash_text(run_yaml + slurp(old / "base_design.yaml"));
+  const std::size_t at = text.find("config ") + 7;
+  text.replace(at, text.find('\n', at) - at, hash);
+  std::ofstream(old / "checkpoint", std::ios::binary)
+      << text + "checksum " + run::hash_text(text) + "\n";
+
+  const CommandResult r = flapir("resume " + old.string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  expect_same_results(whole, old);
+  EXPECT_EQ(run::read_checkpoint((old / "checkpoint").string()).algorithm, "lshade");
 }
 
 TEST(Optimize, SigtermStopsTooWithItsOwnExitCode) {

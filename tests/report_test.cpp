@@ -84,7 +84,11 @@ TEST(Report, OneObjectiveShowsTheRunTheBestDesignAndTheRefinement) {
   EXPECT_NE(md.find("| `mean.lift_N` | >= 2 N | " + shown(best.at("constraint:mean.lift_N"), "N") + " | " +
                     shown(best.at("constraint:mean.lift_N") - 2.0, "N") + " |"),
             std::string::npos) << md;
-  EXPECT_NE(md.find("| evaluations (DE) | 69 |"), std::string::npos);
+  EXPECT_NE(md.find("| evaluations (DE) | 67 |"), std::string::npos);
+  EXPECT_NE(md.find("L-SHADE-NLPSR (success-history adaptation"), std::string::npos) << md;
+  EXPECT_NE(md.find("population 10 shrinking on NL-SHADE-RSP's curve to 4 over 70 evaluations"),
+            std::string::npos)
+      << md;
   EXPECT_NE(md.find("| evaluations (refinement) | 30 |"), std::string::npos);
   EXPECT_NE(md.find("| wall time | " + shown(status_value(run, "wall_time_s"), "s") + " |"), std::string::npos);
   EXPECT_NE(md.find("| gain | " + shown(status_value(run, "gain"), "N") + " |"), std::string::npos) << md;

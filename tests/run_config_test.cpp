@@ -194,14 +194,19 @@ TEST(RunConfig, ErrorsInTheDesignNameTheDesignFile) {
   expect_error(replace(kRun, "design: design.yaml", "design: missing.yaml"), 1, "design", "not found");
 }
 
-// The optimiser: L-SHADE by default for one objective, DEMO for several; the classic DE's own
+// The optimiser: L-SHADE-NLPSR by default for one objective (L-SHADE by name), DEMO for
+// several; the classic DE's own
 // keys select the classic DE when no algorithm is named (files from before the choice), go with
 // DEMO, and are refused beside jSO or L-SHADE; jSO and L-SHADE refuse several objectives, DEMO
 // one.
 TEST(RunConfig, ChoosesTheAlgorithm) {
   const std::string classic_keys = "  strategy: best/1\n";
   const std::string lshade = replace(kRun, classic_keys, "");
-  EXPECT_EQ(load_run_config(write_run(lshade)).optimizer.algorithm, opt::Algorithm::kLshade);
+  EXPECT_EQ(load_run_config(write_run(lshade)).optimizer.algorithm, opt::Algorithm::kLshadeNlpsr);
+  EXPECT_EQ(load_run_config(write_run(replace(lshade, "  population: 10",
+                                              "  algorithm: lshade\n  population: 10")))
+                .optimizer.algorithm,
+            opt::Algorithm::kLshade);
   EXPECT_EQ(load_run_config(write_run(kRun)).optimizer.algorithm, opt::Algorithm::kClassic);
   EXPECT_EQ(load_run_config(write_run(replace(lshade, "  population: 10", "  algorithm: jso\n  population: 10")))
                 .optimizer.algorithm,

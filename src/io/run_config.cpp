@@ -23,7 +23,10 @@ using detail::Section;
 namespace {
 
 const std::vector<std::pair<std::string, opt::Algorithm>> kAlgorithms = {
-    {"lshade", opt::Algorithm::kLshade}, {"jso", opt::Algorithm::kJso}, {"classic", opt::Algorithm::kClassic},
+    {"lshade_nlpsr", opt::Algorithm::kLshadeNlpsr},
+    {"lshade", opt::Algorithm::kLshade},
+    {"jso", opt::Algorithm::kJso},
+    {"classic", opt::Algorithm::kClassic},
     {"demo", opt::Algorithm::kDemo}};
 // The settings of the classic DE and DEMO alone.
 constexpr const char* kClassicKeys[] = {"strategy", "crossover", "F", "CR", "self_adaptive"};
@@ -95,6 +98,11 @@ study::FlappingProblem make_problem(const RunConfig& config) {
 }
 
 std::string algorithm_name(opt::Algorithm algorithm) { return name_of(algorithm, kAlgorithms); }
+std::optional<opt::Algorithm> algorithm_of_name(const std::string& name) {
+  for (const auto& [text, algorithm] : kAlgorithms)
+    if (text == name) return algorithm;
+  return std::nullopt;
+}
 std::string strategy_name(opt::Strategy strategy) { return name_of(strategy, kStrategies); }
 std::string crossover_name(opt::Crossover crossover) { return name_of(crossover, kCrossovers); }
 
@@ -200,11 +208,11 @@ RunConfig load_run_config(const std::string& path) {
   }
 
   opt::DeSettings& de = c.optimizer;
-  // L-SHADE for one objective, DEMO for several; a file that sets the classic DE's own keys
+  // L-SHADE-NLPSR for one objective, DEMO for several; a file that sets the classic DE's own keys
   // without naming an algorithm means the classic DE (GDE3 for several objectives), as files
   // did before there was a choice.
   const bool multi = c.objectives.size() > 1;
-  de.algorithm = multi ? opt::Algorithm::kDemo : opt::Algorithm::kLshade;
+  de.algorithm = multi ? opt::Algorithm::kDemo : opt::Algorithm::kLshadeNlpsr;
   if (top.has("optimizer")) {
     const Section s = top.child("optimizer");
     s.only({"algorithm", "strategy", "crossover", "population", "F", "CR", "self_adaptive",
@@ -228,8 +236,8 @@ RunConfig load_run_config(const std::string& path) {
     }
     if (de.algorithm == opt::Algorithm::kDemo && !multi)
       throw InputError(path, line_of(s.raw("algorithm")), s.key("algorithm"),
-                       "demo is for several objectives; one objective needs lshade (the default), "
-                       "jso or classic");
+                       "demo is for several objectives; one objective needs lshade_nlpsr (the "
+                       "default), lshade, jso or classic");
     de.strategy = s.choice("strategy", de.strategy, kStrategies);
     de.crossover = s.choice("crossover", de.crossover, kCrossovers);
     de.population = s.integer("population", de.population);

@@ -101,13 +101,17 @@ DifferentialEvolution::DifferentialEvolution(const Problem& problem, DeSettings 
 int DifferentialEvolution::initial_population(const DeSettings& settings, std::size_t dimension) {
   if (settings.population > 0) return settings.population;
   const double n = static_cast<double>(dimension);
-  double automatic = settings.algorithm == Algorithm::kJso      ? 25.0 * std::log(n) * std::sqrt(n)
-                     : settings.algorithm == Algorithm::kLshade ? 18.0 * n
-                                                                : 10.0 * n;
+  const Algorithm a = settings.algorithm;
+  double automatic = a == Algorithm::kJso    ? 25.0 * std::log(n) * std::sqrt(n)
+                     : is_success_history(a) ? 18.0 * n
+                                             : 10.0 * n;
   // The published sizes are for budgets of 10,000 evaluations per variable; on shorter ones
   // they leave too few generations (measured: results/de_comparison/).
-  if (is_success_history(settings.algorithm) && settings.max_evaluations > 0)
-    automatic = std::min(automatic, static_cast<double>(settings.max_evaluations) / kEvaluationsPerMember);
+  if (is_success_history(a) && settings.max_evaluations > 0) {
+    const double per_member =
+        a == Algorithm::kLshadeNlpsr ? kEvaluationsPerMemberNonlinear : kEvaluationsPerMember;
+    automatic = std::min(automatic, static_cast<double>(settings.max_evaluations) / per_member);
+  }
   return std::clamp(static_cast<int>(std::lround(automatic)), 8, kMaxPopulation);
 }
 

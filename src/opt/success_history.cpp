@@ -1,5 +1,6 @@
 // jSO and L-SHADE: success-history adaptation of F and CR, current-to-pbest/1 mutation with
-// an external archive, linear population size reduction (see differential_evolution.hpp).
+// an external archive, linear or non-linear population size reduction (see
+// differential_evolution.hpp).
 //
 // One generation g of N members, with nfe evaluations spent of the budget B (progress
 // t = nfe / B), following L-SHADE [5, Algorithm 1] and jSO [6, Algorithm 1]:
@@ -22,7 +23,8 @@
 //    successful CR was 0 and stays so. k cycles over the H slots (jSO: over H - 1, the last
 //    slot holding F = CR = 0.9).
 //  - the population shrinks to population_after(nfe + N) by dropping its worst members [5,
-//    eq. 7], and the archive to round(r_arc N) by dropping random members.
+//    eq. 7] (L-SHADE-NLPSR: on NL-SHADE-RSP's curve [9]), and the archive to round(r_arc N)
+//    by dropping random members. L-SHADE-NLPSR is L-SHADE in every other respect.
 // Randomness: member i of generation g draws from Random(seed, g, i), the archive's cut from
 // Random(seed, g, kArchiveStream): bit-identical for any thread count and across a resume.
 #include <algorithm>
@@ -121,8 +123,10 @@ int DifferentialEvolution::success_history_size() const {
 int DifferentialEvolution::population_after(long long evaluations) const {
   if (!shrinks()) return population_;
   const double t = std::min(1.0, static_cast<double>(evaluations) / static_cast<double>(budget_));
+  // [5, eq. 7], or NL-SHADE-RSP's [9]
+  const double shape = s_.algorithm == Algorithm::kLshadeNlpsr ? std::pow(t, 1.0 - t) : t;
   const double n = static_cast<double>(population_) +
-                   (static_cast<double>(kMinPopulation) - static_cast<double>(population_)) * t;
+                   (static_cast<double>(kMinPopulation) - static_cast<double>(population_)) * shape;
   return std::max(kMinPopulation, static_cast<int>(std::lround(n)));
 }
 

@@ -1,31 +1,31 @@
 // Checkpoint files (see checkpoint.hpp). Format, one item per line:
-//   flapir-checkpoint 2
-//   config <hash> | max_generations <n> | max_evaluations <n> | generation <n> |
-//   evaluations <n> | wall_time <hex float> | sessions <n> | fitness_log_bytes <n> |
-//   evaluations_log_bytes <n> | stop_reason <text or -> | hypervolume_reference <k> <v>...
-//   population <n>, then n individual lines; archive <n>, then n individual lines
-//   memory <H> <slot> <F memories>... <CR memories>... (H = 0 for classic DE; not in format 1)
-//   refinement none | refinement <evaluations> <algorithm> <improved> <nlopt result>, then
-//   the start and best as individual lines
-//   checksum <FNV-1a of everything above>
-// Individual line: "ind <F> <CR> x <n> <v>... obj <n> <v>... con <n> <v>... ok <0|1> failure <text or ->"
-// Numbers are hexadecimal floats without the 0x prefix (std::to_chars): exact round trip.
+//   flapir-checkpoint 3
+//   config <hash> | algorithm <run-file name, e.g. lshade_nlpsr> | max_generations <n> |
+//   max_evaluations <n> | generation <n> | evaluations <n> | wall_time <hex float> | sessions <n> |
+//   fitness_log_bytes <n> | evaluations_log_bytes <n> | stop_reason <text or -> |
+//   hypervolume_reference <k> <v>... population <n>, then n individual lines; archive <n>, then n
+//   individual lines memory <H> <slot> <F memories>... <CR memories>... (H = 0 for classic DE; not
+//   in format 1) refinement none | refinement <evaluations> <algorithm> <improved> <nlopt result>,
+//   then the start and best as individual lines checksum <FNV-1a of everything above>
+// Individual line: "ind <F> <CR> x <n> <v>... obj <n> <v>... con <n> <v>... ok <0|1> failure <text
+// or ->" Numbers are hexadecimal floats without the 0x prefix (std::to_chars): exact round trip.
 #include "flapir/run/checkpoint.hpp"
+
+#include <unistd.h>
 
 #include <algorithm>
 #include <charconv>
 #include <cinttypes>
 #include <cmath>
-#include <limits>
 #include <cstdio>
 #include <filesystem>
+#include <limits>
 #include <sstream>
 #include <stdexcept>
 
-#include <unistd.h>
-
 #include "flapir/io/atomic_file.hpp"
 #include "flapir/io/input_error.hpp"
+#include "flapir/io/run_config.hpp"
 
 namespace flapir::run {
 
@@ -50,9 +50,11 @@ std::string hash_text(const std::string& text) {
 
 namespace {
 
-constexpr const char* kMagic = "flapir-checkpoint 2";
-// Format 1 (before jSO and L-SHADE): no memory line; still read.
+constexpr const char* kMagic = "flapir-checkpoint 3";
+// Formats 1 (before jSO and L-SHADE: no memory line) and 2 (before L-SHADE-NLPSR: no
+// algorithm line), still read.
 constexpr const char* kMagicFormat1 = "flapir-checkpoint 1";
+constexpr const char* kMagicFormat2 = "flapir-checkpoint 2";
 
 // Appends the exact hexadecimal form of v without the 0x prefix, e.g. "-1.8e9a3p-1", "inf",
 // "nan". (Appending to one string: an ostream cost three times as much per checkpoint.)
@@ -179,7 +181,7 @@ class Reader {
  private:
   std::istringstream in_;
   const std::string& file_;
-  int line_ = 0;
+  int line_ = 1;  // the format line, read before the body
 };
 
 }  // namespace
@@ -196,6 +198,7 @@ std::string serialize_checkpoint(const Checkpoint& c) {
   out += kMagic;
   out += '\n';
   line("config", c.config_hash);
+  line("algorithm", one_line(c.algorithm));
   line("max_generations", std::to_string(c.max_generations));
   line("max_evaluations", std::to_string(c.max_evaluations));
   line("generation", std::to_string(c.state.generation));
@@ -248,13 +251,23 @@ Checkpoint parse_checkpoint(const std::string& text, const std::string& file) {
   if (stored != hash_text(body))
     throw InputError(file, checksum_line, "checksum",
                      "checksum mismatch: the checkpoint is corrupt or was edited");
-  const bool format1 = body.rfind(std::string(kMagicFormat1) + "\n", 0) == 0;
-  if (!format1 && body.rfind(std::string(kMagic) + "\n", 0) != 0)
-    throw InputError(file, 1, "", "not a FlapIR checkpoint of format 1 or 2");
+  const auto starts = [&](const char* magic) {
+    return body.rfind(std::string(magic) + "\n", 0) == 0;
+  };
+  const bool format1 = starts(kMagicFormat1), format2 = starts(kMagicFormat2);
+  if (!format1 && !format2 && !starts(kMagic))
+    throw InputError(file, 1, "", "not a FlapIR checkpoint of format 1, 2 or 3");
 
   Reader r(body.substr(std::string(kMagic).size() + 1), file);
   Checkpoint c;
   c.config_hash = r.value<std::string>("config");
+  if (!format1 && !format2) {
+    c.algorithm = r.value<std::string>("algorithm");
+    if (c.algorithm == "-")
+      c.algorithm.clear();
+    else if (!io::algorithm_of_name(c.algorithm))
+      r.fail("algorithm", "unknown optimiser '" + c.algorithm + "'");
+  }
   c.max_generations = r.at_least<int>("max_generations", 0);
   c.max_evaluations = r.at_least<long long>("max_evaluations", 0);
   c.state.generation = r.at_least<int>("generation", 0);

@@ -273,6 +273,7 @@ class Session {
   // A new run: logs with their headers, limits from the run file.
   void open_new() {
     ck_.config_hash = files_.config_hash();
+    ck_.algorithm = io::algorithm_name(files_.config().optimizer.algorithm);
     ck_.max_generations = files_.config().optimizer.max_generations;
     ck_.max_evaluations = files_.config().optimizer.max_evaluations;
     io::write_file_atomically((dir_ / "fitness.csv").string(), files_.fitness_header());
@@ -308,6 +309,8 @@ class Session {
       throw InputError(path.string(), 0, "config",
                        "written for another run.yaml or base_design.yaml than this directory's; " + way_on);
     }
+    // The optimiser the run started with, recorded from here on (see RunFiles::settings).
+    ck_.algorithm = io::algorithm_name(files_.settings(ck_).algorithm);
     // The logs and the sizes the checkpoint records for them.
     const std::pair<const char*, std::uint64_t> logs[] = {{"fitness.csv", ck_.fitness_log_bytes},
                                                           {"evaluations.csv", ck_.evaluations_log_bytes}};

@@ -519,13 +519,18 @@ ReportResult write_report(const std::string& run_dir_text, const ReportOptions& 
   doc.heading("Run");
   const int refine_evals = ck.refinement ? ck.refinement->evaluations : 0;
   const double rate = static_cast<double>(ck.state.evaluations + refine_evals) / std::max(ck.wall_time_s, 1e-9);
-  const opt::DeSettings& de = cfg.optimizer;
+  const opt::DeSettings& de = run.settings;  // (the optimiser the run started with)
   const opt::DifferentialEvolution optimiser(*run.problem, run.settings);
   std::string algorithm;
   if (optimiser.shrinks()) {
-    algorithm = std::string(de.algorithm == opt::Algorithm::kJso ? "jSO" : "L-SHADE") +
+    const bool nonlinear = de.algorithm == opt::Algorithm::kLshadeNlpsr;
+    algorithm = std::string(de.algorithm == opt::Algorithm::kJso ? "jSO"
+                            : nonlinear                          ? "L-SHADE-NLPSR"
+                                                                 : "L-SHADE") +
                 " (success-history adaptation of F and CR, current-to-pbest/1 with an archive), "
-                "population " + std::to_string(optimiser.population_size()) + " shrinking to " +
+                "population " +
+                std::to_string(optimiser.population_size()) +
+                (nonlinear ? " shrinking on NL-SHADE-RSP's curve to " : " shrinking linearly to ") +
                 std::to_string(opt::DifferentialEvolution::kMinPopulation) + " over " +
                 std::to_string(optimiser.budget()) + " evaluations (now " +
                 std::to_string(ck.state.population.size()) + ")";

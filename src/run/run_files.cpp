@@ -120,9 +120,15 @@ RunFiles::RunFiles(const fs::path& dir)
 
 opt::DeSettings RunFiles::settings(const Checkpoint& c) const {
   opt::DeSettings s = config_.optimizer;
+  // The optimiser the run started with: the checkpoint's. One that does not say (formats 1
+  // and 2) was written before L-SHADE-NLPSR existed, when a run file's default was L-SHADE.
+  if (!c.algorithm.empty())
+    s.algorithm = *io::algorithm_of_name(c.algorithm);
+  else if (s.algorithm == opt::Algorithm::kLshadeNlpsr)
+    s.algorithm = opt::Algorithm::kLshade;
   // The initial population is the run file's, whatever a resume did to the budget (L-SHADE's
   // and jSO's automatic size depends on it).
-  s.population = opt::DifferentialEvolution::initial_population(config_.optimizer, config_.variables.size());
+  s.population = opt::DifferentialEvolution::initial_population(s, config_.variables.size());
   s.max_generations = c.max_generations;
   s.max_evaluations = c.max_evaluations;
   return s;

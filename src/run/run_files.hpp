@@ -73,7 +73,8 @@ class RunFiles {
   const io::RunConfig& config() const { return config_; }
   const study::FlappingProblem& problem() const { return problem_; }
   const std::filesystem::path& dir() const { return dir_; }
-  // The run file's optimiser settings with the limits the checkpoint holds (resume can extend).
+  // The run file's optimiser settings with the limits the checkpoint holds (resume can extend)
+  // and the optimiser it records (a run keeps the one it started with).
   opt::DeSettings settings(const Checkpoint& c) const;
   // hash_text of run.yaml + base_design.yaml as they were read by the constructor.
   const std::string& config_hash() const { return config_hash_; }

@@ -2,12 +2,13 @@
 // design, design variables, objectives, constraints and the optimiser's settings.
 #pragma once
 
+#include <optional>
 #include <string>
 #include <vector>
 
-#include "flapir/physics/design.hpp"
 #include "flapir/opt/differential_evolution.hpp"
 #include "flapir/opt/local_refinement.hpp"
+#include "flapir/physics/design.hpp"
 #include "flapir/study/flapping_problem.hpp"
 
 namespace flapir::io {
@@ -40,8 +41,10 @@ RunConfig load_run_config(const std::string& path);
 // and out-of-polar limit): the one every evaluator of a run builds.
 study::FlappingProblem make_problem(const RunConfig& config);
 
-// The run-file name of an optimiser ("lshade", "jso", "classic").
+// The run-file name of an optimiser ("lshade_nlpsr", "lshade", "jso", "classic", "demo").
 std::string algorithm_name(opt::Algorithm algorithm);
+// The optimiser of a run-file name (algorithm_name's inverse); nullopt for an unknown name.
+std::optional<opt::Algorithm> algorithm_of_name(const std::string& name);
 // The run-file names of a DE strategy ("rand/1", "best/1", "current-to-best/1", "rand/2") and
 // of a crossover ("binomial", "exponential").
 std::string strategy_name(opt::Strategy strategy);

@@ -1,7 +1,8 @@
-// Differential Evolution: L-SHADE (the default) and jSO, the success-history DE of the CEC
-// competitions, for one objective; the classic DE of Storn & Price with fixed or self-adaptive
-// (jDE) F and CR; for several objectives DEMO with hypervolume truncation (the default) and
-// GDE3; feasibility rules for constraints in all of them.
+// Differential Evolution: L-SHADE (with a non-linear population reduction, the default; or as
+// published) and jSO, the success-history DE of the CEC competitions, for one objective; the
+// classic DE of Storn & Price with fixed or self-adaptive (jDE) F and CR; for several objectives
+// DEMO with hypervolume truncation (the default) and GDE3; feasibility rules for constraints in all
+// of them.
 //
 // References
 //  [1] R. Storn, K. Price, "Differential evolution - a simple and efficient heuristic for global
@@ -20,6 +21,9 @@
 //      EMO 2005, LNCS 3410.
 //  [8] N. Beume, B. Naujoks, M. Emmerich, "SMS-EMOA: multiobjective selection based on
 //      dominated hypervolume", EJOR 181(3), 2007.
+//  [9] V. Stanovov, S. Akhmedova, E. Semenkin, "NL-SHADE-RSP algorithm with adaptive archive
+//      and selective pressure for CEC 2021 numerical optimization", IEEE CEC 2021 (its
+//      non-linear population size reduction).
 //
 // Determinism: every random decision for individual i in generation g comes from
 // Random(seed, g, i), and a generation's trials are all built before any is evaluated, so a
@@ -39,24 +43,29 @@ namespace flapir::opt {
 
 // Which optimiser. The success-history algorithms [5, 6] use current-to-pbest/1 mutation with
 // an external archive of replaced parents, binomial crossover, F and CR drawn around memories
-// of the values that succeeded, and a population that shrinks linearly from its initial size
-// to 4 over the evaluation budget; they are single-objective.
+// of the values that succeeded, and a population that shrinks from its initial size to 4 over
+// the evaluation budget (see population_after); they are single-objective.
 enum class Algorithm {
-  kLshade,   // L-SHADE [5] as published (the default: ahead of jSO on separable multimodal
-             // problems at short budgets, measured in results/de_comparison/)
-  kJso,      // jSO [6]: L-SHADE with a weighted mutation and schedules of p, F and CR
-  kClassic,  // DE [1] with `strategy` and `crossover`, jDE [2] when self_adaptive; GDE3 [4]
-             // for several objectives
-  kDemo,     // several objectives only (their default): the classic DE's variation and
-             // GDE3's trial-against-parent rule, as in DEMO [7], with the front that does not
-             // fit cut by hypervolume contribution as in SMS-EMOA [8] instead of by crowding,
-             // and trials outside the bounds projected onto them (ahead of NSGA-II on ZDT1-4,
-             // ZDT6 and DTLZ2, measured in results/de_comparison/)
+  kLshadeNlpsr,  // L-SHADE [5] with the non-linear population size reduction of NL-SHADE-RSP
+                 // [9] (the default: behind the better of pagmo's sade and de1220 on 2 of the
+                 // 48 cases of results/de_comparison/, L-SHADE as published on 4)
+  kLshade,       // L-SHADE [5] as published (ahead of jSO on separable multimodal problems at
+                 // short budgets, measured in results/de_comparison/)
+  kJso,          // jSO [6]: L-SHADE with a weighted mutation and schedules of p, F and CR
+  kClassic,      // DE [1] with `strategy` and `crossover`, jDE [2] when self_adaptive; GDE3 [4]
+                 // for several objectives
+  kDemo,         // several objectives only (their default): the classic DE's variation and
+                 // GDE3's trial-against-parent rule, as in DEMO [7], with the front that does not
+                 // fit cut by hypervolume contribution as in SMS-EMOA [8] instead of by crowding,
+                 // and trials outside the bounds projected onto them (ahead of NSGA-II on ZDT1-4,
+                 // ZDT6 and DTLZ2, measured in results/de_comparison/)
 };
 
-// True for the single-objective success-history algorithms (jSO, L-SHADE), whose population
-// shrinks over the evaluation budget.
-constexpr bool is_success_history(Algorithm a) { return a == Algorithm::kLshade || a == Algorithm::kJso; }
+// True for the single-objective success-history algorithms (jSO, both L-SHADEs), whose
+// population shrinks over the evaluation budget.
+constexpr bool is_success_history(Algorithm a) {
+  return a == Algorithm::kLshadeNlpsr || a == Algorithm::kLshade || a == Algorithm::kJso;
+}
 
 // Mutation strategies of [1]: v = base + F (differences).
 enum class Strategy {
@@ -72,7 +81,7 @@ inline constexpr int kMaxPopulation = 100000;
 
 // Settings with defaults; validate() says what is wrong.
 struct DeSettings {
-  Algorithm algorithm = Algorithm::kLshade;
+  Algorithm algorithm = Algorithm::kLshadeNlpsr;
   // Classic DE and DEMO only:
   Strategy strategy = Strategy::kRand1;
   Crossover crossover = Crossover::kBinomial;
@@ -80,9 +89,9 @@ struct DeSettings {
   double cr = 0.9;           // crossover rate (initial value when self-adaptive)
   bool self_adaptive = true; // jDE [2]: tau1 = tau2 = 0.1, F in [0.1, 1], CR in [0, 1]
   // All algorithms:
-  int population = 0;        // initial size; 0: jSO 25 ln(D) sqrt(D), L-SHADE 18 D [5, 6]
-                             // (with max_evaluations: at most max_evaluations / 300), classic
-                             // 10 D; at least 8
+  int population = 0;             // initial size; 0: jSO 25 ln(D) sqrt(D), L-SHADE 18 D [5, 6]
+                                  // (with max_evaluations: at most max_evaluations / 300, with the
+                                  // non-linear reduction / 223), classic 10 D; at least 8
   int max_generations = 100;      // 0: no limit (another stopping rule is then required).
                                   // jSO, L-SHADE: no generation limit; without max_evaluations
                                   // it sets the budget, population x (max_generations + 1)
@@ -156,8 +165,10 @@ class DifferentialEvolution {
   // jSO, L-SHADE: true (the population shrinks; the size after generation g depends on the
   // evaluations spent). Classic DE: false.
   bool shrinks() const { return is_success_history(s_.algorithm); }
-  // The population size jSO or L-SHADE keeps after `evaluations` [5, eq. 7]: from
-  // population_size() linearly down to kMinPopulation at the budget (never below it).
+  // The population size jSO or L-SHADE keeps after `evaluations` (t = evaluations / budget()),
+  // from population_size() = N0 down to kMinPopulation = N1 at the budget, rounded (never
+  // below N1): linearly, N0 + (N1 - N0) t [5, eq. 7], or with the non-linear reduction
+  // N0 + (N1 - N0) t^(1 - t) [9], which shrinks faster early (half-way at t = 0.35).
   int population_after(long long evaluations) const;
   // The evaluation budget: max_evaluations, or for jSO and L-SHADE without it the one
   // max_generations sets (0: none).
@@ -169,8 +180,13 @@ class DifferentialEvolution {
   std::string check_state(const DeState& state) const;
 
   static constexpr int kMinPopulation = 4;  // final population of jSO and L-SHADE [5, 6]
-  // jSO, L-SHADE: the automatic initial population is at most max_evaluations / this.
+  // jSO, L-SHADE: the automatic initial population is at most max_evaluations / this
+  // (measured: results/de_comparison/). With the non-linear reduction: at most
+  // max_evaluations / kEvaluationsPerMemberNonlinear, the same mean population over the
+  // budget: the mean of 1 - t^(1 - t) over t in [0, 1] is 0.3715 against the line's 0.5,
+  // and 300 x 0.3715 / 0.5 = 223.
   static constexpr double kEvaluationsPerMember = 300.0;
+  static constexpr double kEvaluationsPerMemberNonlinear = 223.0;
 
  private:
   void step_classic(DeState& state, const Evaluator& evaluator, GenerationRecord* record) const;

@@ -16,6 +16,10 @@ namespace flapir::run {
 
 struct Checkpoint {
   std::string config_hash;          // hash_text() of the run directory's run.yaml + base_design.yaml
+  // The optimiser the run started with (io::algorithm_name), which a resume keeps; empty when
+  // not recorded (formats 1 and 2, written before L-SHADE-NLPSR became the default: see
+  // RunFiles::settings).
+  std::string algorithm;
   int max_generations = 0;          // the run's current limits (resume can extend them)
   long long max_evaluations = 0;
   opt::DeState state;
