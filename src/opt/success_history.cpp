@@ -10,10 +10,9 @@
 //    t < 0.6.
 //  - v = x_i + Fw (x_pbest - x_i) + F_i (x_r1 - x_r2) [5, eq. 3], x_pbest one of the best
 //    max(2, round(p N)) members, x_r1 from the population, x_r2 from the population and the
-//    archive, all distinct from i and from each other (L-SHADE-NLPSR: x_r2 from the archive
-//    with probability 1/2 when it has members, else from the population [9]). L-SHADE: Fw = F_i, p
-//    = 0.11. jSO [6, eq. 6]: Fw = 0.7 F_i while t < 0.2, 0.8 F_i while t < 0.4, else 1.2 F_i; p
-//    falls linearly from 0.25 to 0.125 over the budget.
+//    archive, all distinct from i and from each other. L-SHADE: Fw = F_i, p = 0.11. jSO [6,
+//    eq. 6]: Fw = 0.7 F_i while t < 0.2, 0.8 F_i while t < 0.4, else 1.2 F_i; p falls
+//    linearly from 0.25 to 0.125 over the budget.
 //  - binomial crossover; a component outside the bounds goes halfway to the bound [5].
 //  - selection by the feasibility rules, ties to the trial. A trial strictly better than its
 //    parent sends the parent to the archive and records (F_i, CR_i) with a weight: the
@@ -47,22 +46,15 @@ struct SuccessHistoryParameters {
   double p_start, p_end;   // pbest fraction at the start and at the end of the budget
   double initial_f, initial_cr;
   bool jso;                // jSO's schedules, weighted mutation and memory update
-  // 0: x_r2 uniform over the population and the archive [5, 6]; else the chance that it is
-  // drawn from the (non-empty) archive, and from the population otherwise [9]
-  double archive_share;
 };
-constexpr SuccessHistoryParameters kLshade{6,   2.6, 0.11,  0.11,
-                                           0.5, 0.5, false, 0.0};                   // [5], CEC 2014
-constexpr SuccessHistoryParameters kJso{5, 1.0, 0.25, 0.125, 0.3, 0.8, true, 0.0};  // [6]
-// L-SHADE with NL-SHADE-RSP's x_r2 from the archive at its starting rate, 1/2 [9] (its
-// adaptation of the rate measured no better here: results/de_comparison/, README).
-constexpr SuccessHistoryParameters kLshadeNlpsr{6, 2.6, 0.11, 0.11, 0.5, 0.5, false, 0.5};
+constexpr SuccessHistoryParameters kLshade{6, 2.6, 0.11, 0.11, 0.5, 0.5, false};  // [5], CEC 2014
+constexpr SuccessHistoryParameters kJso{5, 1.0, 0.25, 0.125, 0.3, 0.8, true};     // [6]
 constexpr double kJsoFixedMemory = 0.9;  // jSO's last memory slot, F and CR [6]
 constexpr double kSpread = 0.1;          // scale of the Normal and Cauchy draws [5]
 constexpr std::uint64_t kArchiveStream = 0xFFFFFFFFULL;  // above any member index
 
 const SuccessHistoryParameters& parameters(Algorithm a) {
-  return a == Algorithm::kJso ? kJso : a == Algorithm::kLshadeNlpsr ? kLshadeNlpsr : kLshade;
+  return a == Algorithm::kJso ? kJso : kLshade;
 }
 
 // The archive's size limit for a population of n, round(r_arc n) [5].
@@ -224,12 +216,7 @@ void DifferentialEvolution::step_success_history(DeState& state, const Evaluator
     const std::size_t best = rank[rng.below(top)];
     std::size_t r1 = i, r2 = i;
     while (r1 == i) r1 = rng.below(n);
-    if (p.archive_share > 0.0 && archived > 0 && rng.uniform() < p.archive_share)
-      r2 = n + rng.below(archived);  // L-SHADE-NLPSR: from the archive at this rate [9]
-    else if (p.archive_share > 0.0)
-      while (r2 == i || r2 == r1) r2 = rng.below(n);
-    else
-      while (r2 == i || r2 == r1) r2 = rng.below(n + archived);
+    while (r2 == i || r2 == r1) r2 = rng.below(n + archived);
     const std::vector<double>& x2 = r2 < n ? pop[r2].x : state.archive[r2 - n].x;
     const std::vector<double>& xi = pop[i].x;
     std::vector<double> u = xi;

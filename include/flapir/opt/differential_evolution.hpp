@@ -23,7 +23,7 @@
 //      dominated hypervolume", EJOR 181(3), 2007.
 //  [9] V. Stanovov, S. Akhmedova, E. Semenkin, "NL-SHADE-RSP algorithm with adaptive archive
 //      and selective pressure for CEC 2021 numerical optimization", IEEE CEC 2021 (its
-//      non-linear population size reduction and its archive's share of x_r2).
+//      non-linear population size reduction).
 //
 // Determinism: every random decision for individual i in generation g comes from
 // Random(seed, g, i), and a generation's trials are all built before any is evaluated, so a
@@ -46,10 +46,9 @@ namespace flapir::opt {
 // of the values that succeeded, and a population that shrinks from its initial size to 4 over
 // the evaluation budget (see population_after); they are single-objective.
 enum class Algorithm {
-  kLshadeNlpsr,  // L-SHADE [5] with two rules of NL-SHADE-RSP [9]: its non-linear population
-                 // size reduction, and x_r2 drawn from the archive with probability 1/2 (the
-                 // default: behind the better of pagmo's sade and de1220 on 1 of the 48 cases
-                 // of results/de_comparison/, L-SHADE as published on 4)
+  kLshadeNlpsr,  // L-SHADE [5] with the non-linear population size reduction of NL-SHADE-RSP
+                 // [9] (the default: behind the better of pagmo's sade and de1220 on 2 of the
+                 // 48 cases of results/de_comparison/, L-SHADE as published on 4)
   kLshade,       // L-SHADE [5] as published (ahead of jSO on separable multimodal problems at
                  // short budgets, measured in results/de_comparison/)
   kJso,          // jSO [6]: L-SHADE with a weighted mutation and schedules of p, F and CR
