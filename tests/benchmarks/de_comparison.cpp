@@ -1,5 +1,6 @@
 // FlapIR's optimisers against pagmo2's DE family on the analytic problems, at equal evaluation
-// budgets: FlapIR's jSO and L-SHADE (their own population rules) and its classic jDE
+// budgets: FlapIR's L-SHADE-NLPSR (the default), L-SHADE and jSO (their own population rules)
+// and its classic jDE
 // (rand/1/bin and rand/1/exp), pagmo's sade (jDE, rand/1/exp, its default), de1220 (jDE with
 // self-adapted mutation variants) and de (rand/1/exp, F 0.8, CR 0.9, its defaults), each
 // fixed-population optimiser at populations 20, 50 and 100. Prints one CSV row per problem,
@@ -79,12 +80,16 @@ int main(int argc, char** argv) {
       return finals;
     };
     // FlapIR's success-history DE with its own population rules.
-    for (const auto algorithm : {flapir::opt::Algorithm::kJso, flapir::opt::Algorithm::kLshade}) {
+    for (const auto algorithm : {flapir::opt::Algorithm::kJso, flapir::opt::Algorithm::kLshade,
+                                 flapir::opt::Algorithm::kLshadeNlpsr}) {
       flapir::opt::DeSettings s;
       s.algorithm = algorithm;
       s.max_evaluations = budget;
       const int population = flapir::opt::DifferentialEvolution::initial_population(s, dimension);
-      print(name, dimension, algorithm == flapir::opt::Algorithm::kJso ? "FlapIR jSO" : "FlapIR L-SHADE",
+      print(name, dimension,
+            algorithm == flapir::opt::Algorithm::kJso      ? "FlapIR jSO"
+            : algorithm == flapir::opt::Algorithm::kLshade ? "FlapIR L-SHADE"
+                                                           : "FlapIR L-SHADE-NLPSR",
             population, budget, run_seeds([&](unsigned seed) {
               s.seed = seed;
               return flapir_run(*problem, s);

@@ -52,12 +52,15 @@ BENCHMARK(BM_DefaultGeneration)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->
 // A whole run on the 10-D sphere, 50 members, 10,050 evaluations, one or two threads: the
 // evaluation costs nanoseconds, so the time per evaluation (ns_per_evaluation) is the
 // optimiser's own overhead, thread hand-over included. Arg 0: classic DE, rand/1/bin with
-// F = 0.5, CR = 0.9 (like pagmo's de below); 1: L-SHADE, the default (population 50
-// shrinking to 4).
+// F = 0.5, CR = 0.9 (like pagmo's de below); 1: L-SHADE (population 50 shrinking linearly to
+// 4); 2: L-SHADE-NLPSR, the default (50 shrinking to 4 on NL-SHADE-RSP's curve: more
+// generations of small populations).
 void BM_SphereRun(benchmark::State& state) {
   const auto problem = flapir::opt::make_test_problem("sphere", 10);
   flapir::opt::DeSettings s;
-  s.algorithm = state.range(0) == 0 ? flapir::opt::Algorithm::kClassic : flapir::opt::Algorithm::kLshade;
+  s.algorithm = state.range(0) == 0   ? flapir::opt::Algorithm::kClassic
+                : state.range(0) == 1 ? flapir::opt::Algorithm::kLshade
+                                      : flapir::opt::Algorithm::kLshadeNlpsr;
   s.self_adaptive = false;
   s.population = 50;
   s.max_generations = 200;
@@ -69,7 +72,10 @@ void BM_SphereRun(benchmark::State& state) {
   const double ns = std::chrono::duration<double, std::nano>(std::chrono::steady_clock::now() - t0).count();
   state.counters["ns_per_evaluation"] = ns / static_cast<double>(evaluations);
 }
-BENCHMARK(BM_SphereRun)->ArgsProduct({{0, 1}, {1, 2}})->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_SphereRun)
+    ->ArgsProduct({{0, 1, 2}, {1, 2}})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 
 // The optimiser's own time per evaluation at the populations of a cluster run (a design per
 // core): 20 generations' worth of the 5-D sphere on one thread. Arg 0: classic DE (rand/1/bin,
