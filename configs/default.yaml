@@ -15,9 +15,10 @@ constraints:
   - {output: mean.lift_N, min: 2.45}            # weight of 0.25 kg
   - {output: extremes.power_max_W, max: 35.0}   # motor limit
 optimizer:
-  algorithm: lshade                # lshade | jso | classic (configs/README.md, "Run files")
-  max_evaluations: 10050           # the budget L-SHADE's population (34 members, from
-                                   # 10,050 / 300) shrinks over to 4; about a minute
+  algorithm: lshade_nlpsr          # lshade_nlpsr | lshade | jso | classic (configs/README.md,
+                                   # "Run files")
+  max_evaluations: 10050           # the budget L-SHADE-NLPSR's population (45 members, from
+                                   # 10,050 / 223) shrinks over to 4; about a minute
   seed: 1
 refinement:                        # NLopt polish of the best design (COBYLA: constrained)
   enabled: true

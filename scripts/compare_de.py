@@ -1,9 +1,10 @@
 #!/usr/bin/python3
 """Tables of tests/benchmarks/de_comparison's CSV files (one per dimension and budget): per
-problem, the median final error over the seeds and the worst seed, of FlapIR's L-SHADE (the
-default) and jSO, and of each fixed-population optimiser at its best population (20, 50 or 100,
-chosen per problem by median: the peer as well tuned as it can be), and the verdict of L-SHADE
-against the better of pagmo's sade and de1220 by a two-sided Mann-Whitney U test (p < 0.05).
+problem, the median final error over the seeds and the worst seed, of FlapIR's L-SHADE-NLPSR
+(the default), L-SHADE as published and jSO, and of each fixed-population optimiser at its best
+population (20, 50 or 100, chosen per problem by median: the peer as well tuned as it can be),
+and the verdict of L-SHADE-NLPSR against the better of pagmo's sade and de1220 by a two-sided
+Mann-Whitney U test (p < 0.05); below each table the same verdicts' count for L-SHADE.
 Errors below 1e-8 count as 0 (the CEC competitions' rule), so solved problems tie. SciPy's
 differential_evolution comes from tests/benchmarks/scipy_comparison.py's d<D>_b<budget>_scipy.csv
 beside each file, when it has been run, with its own verdict column.
@@ -16,10 +17,12 @@ import sys
 from scipy.stats import mannwhitneyu
 
 SOLVED = 1e-8
-DEFAULT = "FlapIR L-SHADE"
+DEFAULT = "FlapIR L-SHADE-NLPSR"
+PUBLISHED = "FlapIR L-SHADE"  # as published: its verdicts counted below each table
+OWN_POPULATION = (DEFAULT, PUBLISHED, "FlapIR jSO")  # population rules of their own
 PEERS = ("pagmo sade", "pagmo de1220")
 SCIPY = "scipy differential_evolution"
-COLUMNS = ("FlapIR L-SHADE", "FlapIR jSO", "pagmo sade", "pagmo de1220", "pagmo de", SCIPY,
+COLUMNS = (DEFAULT, PUBLISHED, "FlapIR jSO", "pagmo sade", "pagmo de1220", "pagmo de", SCIPY,
            "FlapIR jDE rand/1/bin", "FlapIR jDE rand/1/exp")
 
 
@@ -33,7 +36,7 @@ def fmt(v):
 
 
 def verdict(ours, peer):
-    """L-SHADE's verdict against `peer`, each (median, population, values): "ahead", "tie" or
+    """Our optimiser's verdict against `peer`, each (median, population, values): "ahead", "tie" or
     "behind" by a two-sided Mann-Whitney U test at p < 0.05, with p."""
     if ours[2] == peer[2] or (max(ours[2]) == 0.0 and max(peer[2]) == 0.0):
         p = 1.0
@@ -56,13 +59,14 @@ def table(path):
                     (statistics.median(values), int(r["population"]), values))
     head = ["problem"] + [c.replace("FlapIR ", "").replace(" differential_evolution", " DE")
                           for c in COLUMNS] + [
-        "L-SHADE against the better of sade and de1220", "L-SHADE against SciPy"]
+        "L-SHADE-NLPSR against the better of sade and de1220", "L-SHADE-NLPSR against SciPy"]
     out = ["%s variables, %s evaluations, %d seeds: median error (worst seed), population in "
            "brackets for the fixed-population optimisers (the best of 20, 50, 100 per problem)"
            % (dimension, budget, seeds), "", "| " + " | ".join(head) + " |",
            "|---" * len(head) + "|"]
     tally = {"ahead": 0, "tie": 0, "behind": 0}
     scipy_tally = {"ahead": 0, "tie": 0, "behind": 0}
+    published_tally = {"ahead": 0, "tie": 0, "behind": 0}
     for problem, by in results.items():
         best = {o: min(runs, key=lambda t: t[0]) for o, runs in by.items()}
         cells = [problem]
@@ -72,12 +76,15 @@ def table(path):
                 continue
             m, pop, values = best[o]
             cell = "%s (%s)" % (fmt(m), fmt(max(values)))
-            if o not in ("FlapIR L-SHADE", "FlapIR jSO"):
+            if o not in OWN_POPULATION:
                 cell += " [%d]" % pop
             cells.append(cell)
         ours = best[DEFAULT]
-        word, p = verdict(ours, min((best[o] for o in PEERS), key=lambda t: t[0]))
+        better_peer = min((best[o] for o in PEERS), key=lambda t: t[0])
+        word, p = verdict(ours, better_peer)
         tally[word] += 1
+        if PUBLISHED in best:
+            published_tally[verdict(best[PUBLISHED], better_peer)[0]] += 1
         cells.append("%s (p = %.2g)" % (word, p))
         if SCIPY in best:
             word, p = verdict(ours, best[SCIPY])
@@ -86,11 +93,14 @@ def table(path):
         else:
             cells.append("not run")
         out.append("| " + " | ".join(cells) + " |")
-    out += ["", "L-SHADE against the better of sade and de1220: ahead on %(ahead)d, tied on %(tie)d, "
-            "behind on %(behind)d." % tally]
+    out += ["", "L-SHADE-NLPSR against the better of sade and de1220: ahead on %(ahead)d, tied on "
+            "%(tie)d, behind on %(behind)d." % tally]
     if sum(scipy_tally.values()):
-        out += ["L-SHADE against SciPy: ahead on %(ahead)d, tied on %(tie)d, behind on %(behind)d."
+        out += ["L-SHADE-NLPSR against SciPy: ahead on %(ahead)d, tied on %(tie)d, behind on %(behind)d."
                 % scipy_tally]
+    if sum(published_tally.values()):
+        out += ["L-SHADE (as published) against the better of sade and de1220: ahead on %(ahead)d, "
+                "tied on %(tie)d, behind on %(behind)d." % published_tally]
     return "\n".join(out + [""])
 
 

@@ -4,7 +4,7 @@
 # 10,000 evaluations per variable, 11 seeds (README "The optimiser against pagmo2"). Installs
 # libpagmo-dev and python3-scipy when missing, builds tests/benchmarks/de_comparison and the
 # Python module, runs them and writes results/de_comparison/d<D>_b<budget>.csv (FlapIR and
-# pagmo: about 90 minutes on one core, most of it the 30-variable, 300,000-evaluation set),
+# pagmo: about 15 minutes on one core, 10 of them the 30-variable, 300,000-evaluation set),
 # d<D>_b<budget>_scipy.csv (tests/benchmarks/scipy_comparison.py, vectorized: 10-30 us per
 # evaluation, about 35 minutes on one core, 33 of them the two long sets) and table.md.
 # Usage: scripts/compare_de.sh [seeds] [all|scipy|table]   (default 11 all; scipy: only SciPy's

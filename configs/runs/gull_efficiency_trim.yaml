@@ -16,7 +16,7 @@ constraints:
   - {output: mean.lift_N, min: 2.45}
   - {output: mean.thrust_N, min: 0.30}
 optimizer:
-  algorithm: lshade
+  algorithm: lshade_nlpsr
   max_evaluations: 15050           # 50 members shrinking to 4
   population: 50
   seed: 7
