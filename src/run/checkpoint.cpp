@@ -1,14 +1,18 @@
 // Checkpoint files (see checkpoint.hpp). Format, one item per line:
 //   flapir-checkpoint 3
-//   config <hash> | algorithm <run-file name, e.g. lshade_nlpsr> | max_generations <n> |
-//   max_evaluations <n> | generation <n> | evaluations <n> | wall_time <hex float> | sessions <n> |
-//   fitness_log_bytes <n> | evaluations_log_bytes <n> | stop_reason <text or -> |
-//   hypervolume_reference <k> <v>... population <n>, then n individual lines; archive <n>, then n
-//   individual lines memory <H> <slot> <F memories>... <CR memories>... (H = 0 for classic DE; not
-//   in format 1) refinement none | refinement <evaluations> <algorithm> <improved> <nlopt result>,
-//   then the start and best as individual lines checksum <FNV-1a of everything above>
-// Individual line: "ind <F> <CR> x <n> <v>... obj <n> <v>... con <n> <v>... ok <0|1> failure <text
-// or ->" Numbers are hexadecimal floats without the 0x prefix (std::to_chars): exact round trip.
+//   config <hash> | algorithm <run-file name, or - when not recorded> | max_generations <n> |
+//   max_evaluations <n> | generation <n> | evaluations <n> | wall_time <hex float> |
+//   sessions <n> | fitness_log_bytes <n> | evaluations_log_bytes <n> |
+//   stop_reason <text or -> | hypervolume_reference <k> <v>...
+//   population <n>, then n individual lines; archive <n>, then n individual lines
+//   memory <H> <slot> <F memories>... <CR memories>... (H = 0 for classic DE; not in format 1)
+//   refinement none | refinement <evaluations> <algorithm> <improved> <nlopt result>, then
+//   the start and best as individual lines
+//   checksum <FNV-1a of everything above>
+// Formats 1 and 2 have no algorithm line.
+// Individual line:
+//   ind <F> <CR> x <n> <v>... obj <n> <v>... con <n> <v>... ok <0|1> failure <text or ->
+// Numbers are hexadecimal floats without the 0x prefix (std::to_chars): exact round trip.
 #include "flapir/run/checkpoint.hpp"
 
 #include <unistd.h>

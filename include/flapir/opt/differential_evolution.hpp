@@ -1,8 +1,8 @@
-// Differential Evolution: L-SHADE (with a non-linear population reduction, the default; or as
-// published) and jSO, the success-history DE of the CEC competitions, for one objective; the
-// classic DE of Storn & Price with fixed or self-adaptive (jDE) F and CR; for several objectives
-// DEMO with hypervolume truncation (the default) and GDE3; feasibility rules for constraints in all
-// of them.
+// Differential Evolution: L-SHADE (with a non-linear population reduction, the default; or
+// as published) and jSO, the success-history DE of the CEC competitions, for one objective;
+// the classic DE of Storn & Price with fixed or self-adaptive (jDE) F and CR; for several
+// objectives DEMO with hypervolume truncation (the default) and GDE3; feasibility rules for
+// constraints in all of them.
 //
 // References
 //  [1] R. Storn, K. Price, "Differential evolution - a simple and efficient heuristic for global
