@@ -175,6 +175,20 @@ TEST(DynamicStall, TrialSlopeIsTheDerivativeOfTheTrialLift) {
     a.update(&alpha, &cl, &cd, &cm);
   }
   EXPECT_GT(checked, 200);
+
+  // The first step holds the steady state at each trial angle itself: the trial lift is the
+  // static table's, and so is the slope, through stall too (where f < 1: the held-state slope
+  // returned before was 0.6 to 11 off at four of these angles).
+  LeishmanBeddoesArray first(1, airfoil);
+  first.start();
+  for (const double deg : {-16.3, -9.6, 4.4, 14.7, 17.3, 21.6}) {
+    const double alpha = deg * kDeg;
+    const auto trial = first.coefficients_at(0, alpha);
+    EXPECT_DOUBLE_EQ(trial.cl, airfoil->polar().lookup(alpha).cl) << deg;
+    const double numeric =
+        (first.coefficients_at(0, alpha + h).cl - first.coefficients_at(0, alpha - h).cl) / (2 * h);
+    EXPECT_NEAR(trial.cl_slope, numeric, 1e-5 * (1.0 + std::abs(numeric))) << deg;
+  }
 }
 
 TEST(DynamicStall, TrialLiftRisesWithTheAngleThroughAStallCycleOnARaggedLowReynoldsPolar) {

@@ -774,13 +774,18 @@ PolarPoint LeishmanBeddoesArray::coefficients_at(std::size_t i, double alpha_e) 
   const HeldFactors f =
       first_ ? held_factors(p, h, f_exponent_[i], ds_[i]) : HeldFactors{e_f_[i], feed_[i]};
   const double eh_f = f.e_f, fed = f.feed;
-  if (set_)
-    return element_step<true>(p, static_table(i), separation_table(i), h, alpha_e, ds_[i],
-                              e_p_[i], eh_f, e_v_[i], fed)
-        .out;
-  return element_step<true>(p, polar_table_, separation_table_, h, alpha_e, ds_[i], e_p_[i],
-                            eh_f, e_v_[i], fed)
-      .out;
+  PolarPoint out = set_ ? element_step<true>(p, static_table(i), separation_table(i), h, alpha_e,
+                                             ds_[i], e_p_[i], eh_f, e_v_[i], fed)
+                              .out
+                        : element_step<true>(p, polar_table_, separation_table_, h, alpha_e, ds_[i],
+                                             e_p_[i], eh_f, e_v_[i], fed)
+                              .out;
+  // On the first step the held state follows the trial angle (the steady state there), so
+  // c_l is the static table's at alpha_e and so is its slope; the step's slope, with the
+  // state held, is not the derivative then.
+  if (first_)
+    out.cl_slope = (set_ ? static_table(i).lookup(alpha_e) : polar_table_.lookup(alpha_e)).cl_slope;
+  return out;
 }
 
 namespace {
