@@ -744,11 +744,7 @@ ElementState steady_state(const LeishmanBeddoesParameters& p, const Table& separ
 }
 }  // namespace
 
-detail::LeishmanBeddoesState LeishmanBeddoesArray::held(std::size_t i, double alpha_e) const {
-  if (first_) {
-    return set_ ? steady_state(parameters(i), separation_table(i), alpha_e)
-                : steady_state(airfoil_->parameters(), separation_table_, alpha_e);
-  }
+detail::LeishmanBeddoesState LeishmanBeddoesArray::held(std::size_t i) const {
 #define FLAPIR_LB_LOAD(f) held_.f[i],
   return {FLAPIR_LB_FIELDS(FLAPIR_LB_LOAD)};
 #undef FLAPIR_LB_LOAD
@@ -768,24 +764,21 @@ void LeishmanBeddoesArray::hold_steady(const double* alpha_e) {
 }
 
 PolarPoint LeishmanBeddoesArray::coefficients_at(std::size_t i, double alpha_e) const {
-  const ElementState h = held(i, alpha_e);
-  // (On the first step the held state is the steady one at alpha_e, so are its factors.)
+  if (first_) {
+    // The first step holds the steady state at the trial angle itself (no lag, no vortex), so
+    // c_l and its slope are the static table's there.
+    const PolarPoint st = set_ ? static_table(i).lookup(alpha_e) : polar_table_.lookup(alpha_e);
+    return {.cl = st.cl, .cl_slope = st.cl_slope, .out_of_range = st.out_of_range};
+  }
+  const ElementState h = held(i);
   const LeishmanBeddoesParameters p = parameters(i);
-  const HeldFactors f =
-      first_ ? held_factors(p, h, f_exponent_[i], ds_[i]) : HeldFactors{e_f_[i], feed_[i]};
-  const double eh_f = f.e_f, fed = f.feed;
-  PolarPoint out = set_ ? element_step<true>(p, static_table(i), separation_table(i), h, alpha_e,
-                                             ds_[i], e_p_[i], eh_f, e_v_[i], fed)
-                              .out
-                        : element_step<true>(p, polar_table_, separation_table_, h, alpha_e, ds_[i],
-                                             e_p_[i], eh_f, e_v_[i], fed)
-                              .out;
-  // On the first step the held state follows the trial angle (the steady state there), so
-  // c_l is the static table's at alpha_e and so is its slope; the step's slope, with the
-  // state held, is not the derivative then.
-  if (first_)
-    out.cl_slope = (set_ ? static_table(i).lookup(alpha_e) : polar_table_.lookup(alpha_e)).cl_slope;
-  return out;
+  if (set_)
+    return element_step<true>(p, static_table(i), separation_table(i), h, alpha_e, ds_[i], e_p_[i],
+                              e_f_[i], e_v_[i], feed_[i])
+        .out;
+  return element_step<true>(p, polar_table_, separation_table_, h, alpha_e, ds_[i], e_p_[i],
+                            e_f_[i], e_v_[i], feed_[i])
+      .out;
 }
 
 namespace {
@@ -946,7 +939,7 @@ int LeishmanBeddoesArray::step_elements(const double* alpha_e, double* cl, doubl
 }
 
 void LeishmanBeddoesArray::lift_all(const double* alpha_e, double* cl, double* slope) const {
-  if (first_) {  // the first step holds the steady state of each trial angle
+  if (first_) {  // the first step holds the steady state of each trial angle: the static table
     for (std::size_t i = 0; i < n_; ++i) {
       const PolarPoint out = coefficients_at(i, alpha_e[i]);
       cl[i] = out.cl;

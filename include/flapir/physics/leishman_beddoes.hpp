@@ -261,7 +261,8 @@ class LeishmanBeddoesArray {
   void begin_step(const double* ds);
   // c_l of element i at trial circulatory angle alpha_e (rad), states held, with its slope
   // dc_l/dalpha (through the lags too) for the lifting line's Newton iteration; c_d and c_m
-  // are not computed (0).
+  // are not computed (0). On the first step (the steady state at the trial angle itself):
+  // the static table's c_l and slope.
   PolarPoint coefficients_at(std::size_t i, double alpha_e) const;
   // c_l and dc_l/dalpha of every element at trial angles alpha_e (size()), as coefficients_at
   // (one vectorised loop: the lifting line's evaluation).
@@ -292,8 +293,8 @@ class LeishmanBeddoesArray {
   // Element i's static and separation tables (on a set: at its bracket).
   BracketTable static_table(std::size_t i) const;
   BracketTable separation_table(std::size_t i) const;
-  // Element i's held state (the steady state at alpha_e on the first step).
-  detail::LeishmanBeddoesState held(std::size_t i, double alpha_e) const;
+  // Element i's held state (after the first step).
+  detail::LeishmanBeddoesState held(std::size_t i) const;
   // The first step: holds the steady state at each element's angle alpha_e (and its T_f factor).
   void hold_steady(const double* alpha_e);
   // Runs body(airfoil) as a vectorised body (detail::run_vectorised), `airfoil` the elements'
