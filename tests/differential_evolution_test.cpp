@@ -137,14 +137,6 @@ constexpr Algorithm kAlgorithms[] = {Algorithm::kJso, Algorithm::kLshade, Algori
 // The success-history algorithms.
 constexpr Algorithm kShrinking[] = {Algorithm::kJso, Algorithm::kLshade, Algorithm::kLshadeNlpsr};
 
-const char* name_of(Algorithm a) {
-  return a == Algorithm::kJso           ? "jSO"
-         : a == Algorithm::kLshade      ? "L-SHADE"
-         : a == Algorithm::kLshadeNlpsr ? "L-SHADE-NLPSR"
-         : a == Algorithm::kDemo        ? "DEMO"
-                                        : "classic";
-}
-
 // jSO and L-SHADE: after every generation the population has the size of the linear
 // reduction [5, eq. 7] (L-SHADE-NLPSR: the non-linear one [9]) for the evaluations spent,
 // never grows, and ends at 4 members within the budget; the archive holds at most r_arc times
@@ -172,7 +164,8 @@ TEST(DifferentialEvolution, SuccessHistoryShrinksThePopulationOverTheBudget) {
       ASSERT_EQ(st.population.size(), static_cast<std::size_t>(de.population_after(st.evaluations)));
       ASSERT_LE(st.population.size(), size);
       size = st.population.size();
-      ASSERT_EQ(de.check_state(st), "") << name_of(algorithm) << " generation " << st.generation;
+      ASSERT_EQ(de.check_state(st), "")
+          << algorithm_title(algorithm) << " generation " << st.generation;
     }
     EXPECT_EQ(st.stop_reason, "budget");
     EXPECT_LE(st.evaluations, 20000);
@@ -207,8 +200,8 @@ TEST(DifferentialEvolution, SuccessHistorySolvesTheBenchmarkSet) {
         DifferentialEvolution de(*p, s);
         results.push_back(best_objective(de, de.run(eval)));
       }
-      std::printf("%s %s: median best %.3e\n", name_of(algorithm), name, median(results));
-      EXPECT_LT(median(results), limit) << name_of(algorithm) << " " << name;
+      std::printf("%s %s: median best %.3e\n", algorithm_title(algorithm), name, median(results));
+      EXPECT_LT(median(results), limit) << algorithm_title(algorithm) << " " << name;
     }
   }
 }
@@ -255,13 +248,13 @@ TEST(DifferentialEvolution, KeepsTrialsInsideBoundsAndSurvivesFailures) {
         }
       }
     }
-    EXPECT_EQ(p.outside.load(), 0) << name_of(algorithm);
-    EXPECT_GT(failures, 0) << name_of(algorithm);
+    EXPECT_EQ(p.outside.load(), 0) << algorithm_title(algorithm);
+    EXPECT_GT(failures, 0) << algorithm_title(algorithm);
     const Individual& best = st.population[de.best_index(st)];
     EXPECT_TRUE(best.evaluation.ok);
-    EXPECT_NEAR(best.x[0], 0.8, 1e-3) << name_of(algorithm);
-    EXPECT_NEAR(best.x[1], 0.5, 1e-6) << name_of(algorithm);
-    EXPECT_NEAR(best.x[2], 3.0, 1e-6) << name_of(algorithm);
+    EXPECT_NEAR(best.x[0], 0.8, 1e-3) << algorithm_title(algorithm);
+    EXPECT_NEAR(best.x[1], 0.5, 1e-6) << algorithm_title(algorithm);
+    EXPECT_NEAR(best.x[2], 3.0, 1e-6) << algorithm_title(algorithm);
   }
 }
 
@@ -278,8 +271,8 @@ TEST(DifferentialEvolution, FeasibilityRulesFindTheConstrainedOptimum) {
     DifferentialEvolution de(*p, s);
     const DeState r = de.run(eval);
     const Individual& best = r.population[de.best_index(r)];
-    EXPECT_TRUE(best.evaluation.feasible()) << name_of(algorithm);
-    EXPECT_NEAR(best.evaluation.objectives[0], 7.0 / 18.0, 1e-6) << name_of(algorithm);
+    EXPECT_TRUE(best.evaluation.feasible()) << algorithm_title(algorithm);
+    EXPECT_NEAR(best.evaluation.objectives[0], 7.0 / 18.0, 1e-6) << algorithm_title(algorithm);
   }
 }
 
@@ -343,17 +336,17 @@ TEST(DifferentialEvolution, ContinuedRunEqualsUninterruptedRun) {
     const DeState saved = copy;
     copy = saved;
     while (copy.stop_reason.empty()) full.step(copy, eval);
-    ASSERT_EQ(copy.generation, uninterrupted.generation) << name_of(algorithm);
+    ASSERT_EQ(copy.generation, uninterrupted.generation) << algorithm_title(algorithm);
     ASSERT_EQ(copy.population.size(), uninterrupted.population.size());
     for (std::size_t i = 0; i < copy.population.size(); ++i) {
-      EXPECT_EQ(copy.population[i].x, uninterrupted.population[i].x) << name_of(algorithm);
+      EXPECT_EQ(copy.population[i].x, uninterrupted.population[i].x) << algorithm_title(algorithm);
       EXPECT_EQ(copy.population[i].cr, uninterrupted.population[i].cr);
     }
     ASSERT_EQ(copy.archive.size(), uninterrupted.archive.size());
     for (std::size_t i = 0; i < copy.archive.size(); ++i) EXPECT_EQ(copy.archive[i].x, uninterrupted.archive[i].x);
     EXPECT_EQ(copy.memory_f, uninterrupted.memory_f);
     EXPECT_EQ(copy.evaluations, uninterrupted.evaluations);
-    EXPECT_EQ(full.check_state(copy), "") << name_of(algorithm);
+    EXPECT_EQ(full.check_state(copy), "") << algorithm_title(algorithm);
   }
 }
 

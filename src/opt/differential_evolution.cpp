@@ -98,6 +98,22 @@ DifferentialEvolution::DifferentialEvolution(const Problem& problem, DeSettings 
                                 std::to_string(population_) + ")");
 }
 
+const char* algorithm_title(Algorithm a) {
+  switch (a) {
+    case Algorithm::kLshadeNlpsr:
+      return "L-SHADE-NLPSR";
+    case Algorithm::kLshade:
+      return "L-SHADE";
+    case Algorithm::kJso:
+      return "jSO";
+    case Algorithm::kClassic:
+      return "classic DE";
+    case Algorithm::kDemo:
+      return "DEMO";
+  }
+  return "?";
+}
+
 int DifferentialEvolution::initial_population(const DeSettings& settings, std::size_t dimension) {
   if (settings.population > 0) return settings.population;
   const double n = static_cast<double>(dimension);

@@ -524,9 +524,7 @@ ReportResult write_report(const std::string& run_dir_text, const ReportOptions& 
   std::string algorithm;
   if (optimiser.shrinks()) {
     const bool nonlinear = de.algorithm == opt::Algorithm::kLshadeNlpsr;
-    algorithm = std::string(de.algorithm == opt::Algorithm::kJso ? "jSO"
-                            : nonlinear                          ? "L-SHADE-NLPSR"
-                                                                 : "L-SHADE") +
+    algorithm = std::string(opt::algorithm_title(de.algorithm)) +
                 " (success-history adaptation of F and CR, current-to-pbest/1 with an archive), "
                 "population " +
                 std::to_string(optimiser.population_size()) +

@@ -86,10 +86,7 @@ int main(int argc, char** argv) {
       s.algorithm = algorithm;
       s.max_evaluations = budget;
       const int population = flapir::opt::DifferentialEvolution::initial_population(s, dimension);
-      print(name, dimension,
-            algorithm == flapir::opt::Algorithm::kJso      ? "FlapIR jSO"
-            : algorithm == flapir::opt::Algorithm::kLshade ? "FlapIR L-SHADE"
-                                                           : "FlapIR L-SHADE-NLPSR",
+      print(name, dimension, std::string("FlapIR ") + flapir::opt::algorithm_title(algorithm),
             population, budget, run_seeds([&](unsigned seed) {
               s.seed = seed;
               return flapir_run(*problem, s);

@@ -33,6 +33,23 @@ flapir::study::FlappingProblem default_problem() {
   return {c.base, c.variables, c.objectives, c.constraints, c.max_out_of_polar_fraction};
 }
 
+// The time per evaluation since t0 (ns_per_evaluation) over `evaluations`.
+void count_ns_per_evaluation(benchmark::State& state, std::chrono::steady_clock::time_point t0,
+                             long long evaluations) {
+  const double ns =
+      std::chrono::duration<double, std::nano>(std::chrono::steady_clock::now() - t0).count();
+  state.counters["ns_per_evaluation"] = ns / static_cast<double>(evaluations);
+}
+
+// Whole runs of `de` while the benchmark lasts, timed per evaluation.
+void time_runs(benchmark::State& state, const flapir::opt::DifferentialEvolution& de,
+               const flapir::opt::Evaluator& evaluator) {
+  long long evaluations = 0;
+  const auto t0 = std::chrono::steady_clock::now();
+  for (auto _ : state) evaluations += de.run(evaluator).evaluations;
+  count_ns_per_evaluation(state, t0, evaluations);
+}
+
 // One generation (50 designs, the default run's population, drawn uniformly in the bounds) evaluated on
 // 1 or 2 threads; compare the two times for the speed-up.
 void BM_DefaultGeneration(benchmark::State& state) {
@@ -65,12 +82,7 @@ void BM_SphereRun(benchmark::State& state) {
   s.population = 50;
   s.max_generations = 200;
   const flapir::opt::DifferentialEvolution de(*problem, s);
-  const flapir::opt::BatchEvaluator evaluator(*problem, static_cast<int>(state.range(1)));
-  long long evaluations = 0;
-  const auto t0 = std::chrono::steady_clock::now();
-  for (auto _ : state) evaluations += de.run(evaluator).evaluations;
-  const double ns = std::chrono::duration<double, std::nano>(std::chrono::steady_clock::now() - t0).count();
-  state.counters["ns_per_evaluation"] = ns / static_cast<double>(evaluations);
+  time_runs(state, de, flapir::opt::BatchEvaluator(*problem, static_cast<int>(state.range(1))));
 }
 BENCHMARK(BM_SphereRun)
     ->ArgsProduct({{0, 1, 2}, {1, 2}})
@@ -93,13 +105,7 @@ void BM_LargePopulationRun(benchmark::State& state) {
   else
     s.max_evaluations = 20 * state.range(1);
   const flapir::opt::DifferentialEvolution de(*problem, s);
-  const flapir::opt::BatchEvaluator evaluator(*problem, 1);
-  long long evaluations = 0;
-  const auto t0 = std::chrono::steady_clock::now();
-  for (auto _ : state) evaluations += de.run(evaluator).evaluations;
-  const double ns =
-      std::chrono::duration<double, std::nano>(std::chrono::steady_clock::now() - t0).count();
-  state.counters["ns_per_evaluation"] = ns / static_cast<double>(evaluations);
+  time_runs(state, de, flapir::opt::BatchEvaluator(*problem, 1));
 }
 BENCHMARK(BM_LargePopulationRun)
     ->ArgsProduct({{0, 1}, {1024, 4096}})
@@ -129,8 +135,7 @@ void BM_SphereRunPagmoDe(benchmark::State& state) {
     benchmark::DoNotOptimize(algo.evolve(pop).champion_f());
     evaluations += 50 * 201;
   }
-  const double ns = std::chrono::duration<double, std::nano>(std::chrono::steady_clock::now() - t0).count();
-  state.counters["ns_per_evaluation"] = ns / static_cast<double>(evaluations);
+  count_ns_per_evaluation(state, t0, evaluations);
 }
 BENCHMARK(BM_SphereRunPagmoDe)->Unit(benchmark::kMillisecond)->UseRealTime();
 #endif

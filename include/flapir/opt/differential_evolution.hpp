@@ -67,6 +67,10 @@ constexpr bool is_success_history(Algorithm a) {
   return a == Algorithm::kLshadeNlpsr || a == Algorithm::kLshade || a == Algorithm::kJso;
 }
 
+// The optimiser's name in reports and tables: "L-SHADE-NLPSR", "L-SHADE", "jSO", "classic DE"
+// or "DEMO".
+const char* algorithm_title(Algorithm a);
+
 // Mutation strategies of [1]: v = base + F (differences).
 enum class Strategy {
   kRand1,           // x_r1 + F (x_r2 - x_r3)
